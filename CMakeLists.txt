@@ -1,0 +1,31 @@
+cmake_minimum_required(VERSION 3.25)
+project(tdgr VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(TDGR_NATIVE "Compile for the host's vector extensions (-march=native)" ON)
+option(TDGR_WERROR "Treat compiler warnings in project code as errors" OFF)
+option(TDGR_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(TDGR_BUILD_TESTS "Build the test suite" ON)
+
+include(cmake/Dependencies.cmake)
+include(cmake/CompilerOptions.cmake)
+
+# Where the MJCF scenes live. Executables look here unless TDGR_MODELS_DIR is set in the environment.
+set(TDGR_MODELS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/models" CACHE PATH "Directory of the MJCF scene files")
+
+add_subdirectory(schema)
+add_subdirectory(runtime)
+add_subdirectory(trainer)
+
+if(TDGR_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

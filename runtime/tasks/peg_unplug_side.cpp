@@ -1,0 +1,15 @@
+// PLACEHOLDER: replaced by the real task (scene, placement, observation, success, expert).
+#include "runtime/tasks/tasks.hpp"
+
+namespace tdgr {
+
+std::unique_ptr<Task> create_peg_unplug_side(const TaskInfo& info, Status* status) {
+  *status = Status::error(StatusCode::not_found, "%s: not implemented yet", info.name);
+  return nullptr;
+}
+
+void peg_unplug_side_expert(const double*, double a[kActionDim]) {
+  for (int i = 0; i < kActionDim; ++i) a[i] = 0;
+}
+
+}  // namespace tdgr
