@@ -24,6 +24,7 @@ set(TDGR_MODELS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/models" CACHE PATH "Directory o
 add_subdirectory(schema)
 add_subdirectory(runtime)
 add_subdirectory(trainer)
+add_subdirectory(bench)
 
 if(TDGR_BUILD_TESTS)
   enable_testing()

@@ -6,7 +6,7 @@
   <!-- Sized to these scenes instead of MuJoCo's 10 MB default stack and 500-row constraint buffers:
        creation takes ~0.1 ms instead of ~8 ms of page faults, and the buffers stay in cache. The
        memory tests check d->maxuse_stack against nstack, and a full buffer is reported as a fault. -->
-  <size njmax="300" nconmax="80" nstack="150000"/>
+  <size njmax="300" nconmax="80" nstack="20000"/>
   <visual>
     <global offwidth="640" offheight="480"/>
   </visual>

@@ -22,3 +22,28 @@ tdgr_test_executable(tdgr_memory_tests memory ${TDGR_MEMORY_TESTS})
 
 file(GLOB TDGR_INTEGRATION_TESTS CONFIGURE_DEPENDS integration/*.cpp)
 tdgr_test_executable(tdgr_integration_tests integration ${TDGR_INTEGRATION_TESTS})
+
+file(GLOB TDGR_SLOW_TESTS CONFIGURE_DEPENDS slow/*.cpp)
+tdgr_test_executable(tdgr_slow_tests slow ${TDGR_SLOW_TESTS})
+
+# Command-line errors: one clear line and a non-zero exit, never a crash.
+set(TDGR_EXPECT "${CMAKE_CURRENT_SOURCE_DIR}/cli/expect_error.sh")
+set(TDGR_CLI_TMP "${CMAKE_CURRENT_BINARY_DIR}/tmp")
+file(MAKE_DIRECTORY "${TDGR_CLI_TMP}")
+file(WRITE "${TDGR_CLI_TMP}/not-a-dataset.tdgrd" "this is not a FlatBuffer, just text long enough to pass size checks")
+function(tdgr_cli_error_test name regex)
+  add_test(NAME cli/${name} COMMAND bash "${TDGR_EXPECT}" "${regex}" ${ARGN})
+  set_tests_properties(cli/${name} PROPERTIES LABELS integration ENVIRONMENT "TDGR_MODELS_DIR=${TDGR_MODELS_DIR}")
+endfunction()
+tdgr_cli_error_test(tdgr-unknown-subcommand "unknown subcommand 'frobnicate'" $<TARGET_FILE:tdgr> frobnicate)
+tdgr_cli_error_test(tdgr-unknown-flag "unknown flag '--frobnicate'" $<TARGET_FILE:tdgr> --frobnicate)
+tdgr_cli_error_test(tdgr-collect-unknown-flag "not expected: --bogus" $<TARGET_FILE:tdgr> collect --out x --bogus)
+tdgr_cli_error_test(tdgr-collect-unknown-task "unknown task 'pish'" $<TARGET_FILE:tdgr> collect --tasks pish
+                    --out "${TDGR_CLI_TMP}/never-written.tdgrd")
+tdgr_cli_error_test(tdgr-data-info-missing "missing.tdgrd: cannot open" $<TARGET_FILE:tdgr> data-info
+                    "${TDGR_CLI_TMP}/missing.tdgrd")
+tdgr_cli_error_test(tdgr-data-info-foreign "not-a-dataset.tdgrd: not a tdgr dataset" $<TARGET_FILE:tdgr> data-info
+                    "${TDGR_CLI_TMP}/not-a-dataset.tdgrd")
+tdgr_cli_error_test(tdgr-run-unknown-task "unknown task 'pussh'" $<TARGET_FILE:tdgr-run> --task pussh)
+tdgr_cli_error_test(tdgr-run-unknown-flag "not expected: --bogus" $<TARGET_FILE:tdgr-run> --task push --bogus)
+tdgr_cli_error_test(tdgr-run-bad-episodes "--episodes" $<TARGET_FILE:tdgr-run> --task push --episodes -3)

@@ -1,5 +1,12 @@
 # The trainer: data collection, (later) learners, generators, methods and the protocol, and the tdgr CLI.
 add_library(tdgr_trainer STATIC
-  atomic_file.cpp)
+  atomic_file.cpp
+  dataset.cpp
+  collect.cpp
+  cli/collect_command.cpp)
 target_include_directories(tdgr_trainer PUBLIC "${PROJECT_SOURCE_DIR}")
-target_link_libraries(tdgr_trainer PUBLIC tdgr_runtime tdgr_schema PRIVATE tdgr_options)
+find_package(Threads REQUIRED)
+target_link_libraries(tdgr_trainer PUBLIC tdgr_runtime tdgr_schema Threads::Threads PRIVATE tdgr_options)
+
+add_executable(tdgr cli/tdgr.cpp)
+target_link_libraries(tdgr PRIVATE tdgr_trainer CLI11::CLI11 tdgr_options)

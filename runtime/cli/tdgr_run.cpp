@@ -82,8 +82,7 @@ int main(int argc, char** argv) {
   CLI::App app{"tdgr-run: run a controller on the CW10 tasks in the fixed-memory runtime"};
   app.set_version_flag("--version", tdgr::version_report("tdgr-run"));
   Options opt;
-  app.add_option("--task,--tasks", opt.tasks, "task names (push, push-v2, ...) or cw10 for all ten")
-      ->required()
+  app.add_option("--task,--tasks", opt.tasks, "task names (push, push-v2, ...) or cw10 for all ten; required")
       ->delimiter(',');
   app.add_option("--controller", opt.controller, "who acts: expert (the scripted policy)")
       ->check(CLI::IsMember({"expert"}));
@@ -96,6 +95,11 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     std::fprintf(stderr, "tdgr-run: error: %s (see tdgr-run --help)\n", e.what());
+    return 2;
+  }
+  // Checked after parsing so that an unknown flag is reported first.
+  if (opt.tasks.empty()) {
+    std::fprintf(stderr, "tdgr-run: error: --task NAME is required (see tdgr-run --help)\n");
     return 2;
   }
   return run_tasks(opt);

@@ -1,15 +1,66 @@
-// PLACEHOLDER: replaced by the real task (scene, placement, observation, success, expert).
+// faucet-close-v2: rotate the faucet handle to the closed side (cw10-tasks.md §3.3).
 #include "runtime/tasks/tasks.hpp"
 
 namespace tdgr {
 
+namespace {
+
+class FaucetCloseTask final : public Task {
+ public:
+  using Task::Task;
+
+ private:
+  Status bind() override {
+    Status s = find(mjOBJ_BODY, "faucetBase", &base_body_);
+    if (s) s = find(mjOBJ_SITE, "handleStartClose", &tip_site_);
+    if (s) s = find_joint("knob_Joint_1", &knob_qpos_, &knob_dof_);
+    return s;
+  }
+
+  void place(Rng& rng) override {
+    const Vec3 b{rng.uniform(-0.1, 0.1), rng.uniform(0.8, 0.85), 0.0};
+    // The faucet base is a static fixture: Meta-World moves it by writing model.body_pos. Task::model()
+    // is const, but the model is this task's own, so writing the fixture's position here is safe.
+    mjModel* m = const_cast<mjModel*>(model());
+    for (int i = 0; i < 3; ++i) m->body_pos[3 * base_body_ + i] = b[i];
+    // The simulator reset already put the hinge at 0; keep it explicit.
+    data()->qpos[knob_qpos_] = 0;
+    data()->qvel[knob_dof_] = 0;
+    goal_ = b + Vec3{-0.175, 0, 0.125};
+  }
+
+  Vec3 tip() const { return site_pos(tip_site_) + Vec3{0, 0, -0.01}; }
+
+  void object_slots(double s[14]) const override {
+    const Vec3 p = tip();
+    s[0] = p[0], s[1] = p[1], s[2] = p[2];
+    body_quat_wxyz(base_body_, s + 3);  // static base: stays (1, 0, 0, 0)
+    for (int i = 7; i < 14; ++i) s[i] = 0;
+  }
+
+  bool evaluate_success() const override { return dist3(tip(), goal_) <= 0.07; }
+
+  int base_body_ = -1, tip_site_ = -1, knob_qpos_ = -1, knob_dof_ = -1;
+};
+
+}  // namespace
+
 std::unique_ptr<Task> create_faucet_close(const TaskInfo& info, Status* status) {
-  *status = Status::error(StatusCode::not_found, "%s: not implemented yet", info.name);
-  return nullptr;
+  return make_task<FaucetCloseTask>(info, status);
 }
 
-void faucet_close_expert(const double*, double a[kActionDim]) {
-  for (int i = 0; i < kActionDim; ++i) a[i] = 0;
+void faucet_close_expert(const double obs[kObsDim], double a[kActionDim]) {
+  const ExpertView v(obs);
+  const Vec3 f = v.obj1 + Vec3{0.04, 0, 0.03};
+  Vec3 target;
+  if (xy_dist(v.hand, f) > 0.04) {
+    target = f + Vec3{0, 0, 0.1};
+  } else if (z_dist(v.hand, f) > 0.04) {
+    target = f;
+  } else {
+    target = f + Vec3{-0.1, 0.05, 0};
+  }
+  move_to(v.hand, target, 25.0, 1.0, a);
 }
 
 }  // namespace tdgr

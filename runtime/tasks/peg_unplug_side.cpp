@@ -1,15 +1,76 @@
-// PLACEHOLDER: replaced by the real task (scene, placement, observation, success, expert).
+// peg-unplug-side-v2: pull the plug sideways out of the wall socket (cw10-tasks.md §3.10).
+#include <algorithm>
+
 #include "runtime/tasks/tasks.hpp"
 
 namespace tdgr {
 
+namespace {
+
+class PegUnplugSideTask final : public Task {
+ public:
+  using Task::Task;
+
+ private:
+  Status bind() override {
+    Status s = find(mjOBJ_BODY, "box", &wall_body_);
+    if (s) s = find(mjOBJ_BODY, "plug1", &plug_body_);
+    if (s) s = find(mjOBJ_SITE, "pegEnd", &end_site_);
+    if (s) s = find_joint("plug1_joint", &plug_qpos_, &plug_dof_);
+    return s;
+  }
+
+  void place(Rng& rng) override {
+    const Vec3 b{rng.uniform(-0.25, -0.15), rng.uniform(0.6, 0.8), rng.uniform(-0.001, 0.001)};
+    // The socket wall is a static fixture: Meta-World moves it by writing model.body_pos. Task::model()
+    // is const, but the model is this task's own, so writing the fixture's position here is safe.
+    mjModel* m = const_cast<mjModel*>(model());
+    for (int i = 0; i < 3; ++i) m->body_pos[3 * wall_body_ + i] = b[i];
+    const Vec3 plug = b + Vec3{0.044, 0, 0.131};
+    mjData* d = data();
+    mjtNum* q = d->qpos + plug_qpos_;
+    q[0] = plug[0], q[1] = plug[1], q[2] = plug[2];
+    q[3] = 1, q[4] = q[5] = q[6] = 0;
+    // Meta-World zeroes only the linear velocity. During the hand reset the plug sat at its XML pose
+    // while the wall was still where the previous episode put it, so it may have been tumbling; zeroing
+    // all six velocities (and the solver's warm start, which those contacts fed) makes the episode a
+    // function of its seed alone.
+    for (int i = 0; i < 6; ++i) d->qvel[plug_dof_ + i] = 0;
+    std::fill(d->qacc_warmstart, d->qacc_warmstart + m->nv, 0.0);
+    goal_ = plug + Vec3{0.15, 0, 0};
+  }
+
+  void object_slots(double s[14]) const override {
+    const Vec3 e = site_pos(end_site_);
+    s[0] = e[0], s[1] = e[1], s[2] = e[2];
+    body_quat_wxyz(plug_body_, s + 3);
+    for (int i = 7; i < 14; ++i) s[i] = 0;
+  }
+
+  bool evaluate_success() const override { return dist3(site_pos(end_site_), goal_) <= 0.07; }
+
+  int wall_body_ = -1, plug_body_ = -1, end_site_ = -1, plug_qpos_ = -1, plug_dof_ = -1;
+};
+
+}  // namespace
+
 std::unique_ptr<Task> create_peg_unplug_side(const TaskInfo& info, Status* status) {
-  *status = Status::error(StatusCode::not_found, "%s: not implemented yet", info.name);
-  return nullptr;
+  return make_task<PegUnplugSideTask>(info, status);
 }
 
-void peg_unplug_side_expert(const double*, double a[kActionDim]) {
-  for (int i = 0; i < kActionDim; ++i) a[i] = 0;
+void peg_unplug_side_expert(const double obs[kObsDim], double a[kActionDim]) {
+  const ExpertView v(obs);
+  const Vec3 e = v.obj1 + Vec3{-0.02, 0, 0.035};
+  Vec3 target;
+  if (xy_dist(v.hand, e) > 0.04) {
+    target = e + Vec3{0, 0, 0.2};
+  } else if (std::fabs(v.hand[2] - 0.15) > 0.02) {
+    target = {e[0], e[1], 0.15};
+  } else {
+    target = v.hand + Vec3{0.01, 0, 0};
+  }
+  const double grab = (xy_dist(v.hand, e) > 0.04 || z_dist(v.hand, e) > 0.15) ? -1.0 : 0.1;
+  move_to(v.hand, target, 25.0, grab, a);
 }
 
 }  // namespace tdgr

@@ -1,15 +1,78 @@
-// PLACEHOLDER: replaced by the real task (scene, placement, observation, success, expert).
+// push-wall-v2: push the puck around a wall to a goal behind it (cw10-tasks.md §3.2).
 #include "runtime/tasks/tasks.hpp"
 
 namespace tdgr {
 
+namespace {
+
+class PushWallTask final : public Task {
+ public:
+  using Task::Task;
+
+ private:
+  Status bind() override {
+    Status s = find(mjOBJ_BODY, "obj", &puck_body_);
+    if (s) s = find(mjOBJ_GEOM, "objGeom", &puck_geom_);
+    if (s) s = find_joint("objjoint", &puck_qpos_, &puck_dof_);
+    return s;
+  }
+
+  void place(Rng& rng) override {
+    // Redraw while puck and goal are closer than 0.15 in the plane.
+    Vec3 puck, goal;
+    do {
+      puck = {rng.uniform(-0.05, 0.05), rng.uniform(0.6, 0.65), 0.015};
+      goal = {rng.uniform(-0.05, 0.05), rng.uniform(0.85, 0.9), rng.uniform(0.01, 0.02)};
+    } while (xy_dist(puck, goal) < 0.15);
+    // The sampled puck z is not used: the puck keeps its current geom height (about 0.02).
+    const double z = geom_pos(puck_geom_)[2];
+    mjtNum* q = data()->qpos + puck_qpos_;
+    q[0] = puck[0];
+    q[1] = puck[1];
+    q[2] = z;
+    q[3] = 1, q[4] = q[5] = q[6] = 0;
+    for (int i = 0; i < 6; ++i) data()->qvel[puck_dof_ + i] = 0;
+    goal_ = {goal[0], goal[1], z};  // the sampled goal z is discarded for the puck's
+  }
+
+  void object_slots(double s[14]) const override {
+    const Vec3 p = geom_pos(puck_geom_);
+    s[0] = p[0], s[1] = p[1], s[2] = p[2];
+    mat_to_quat_xyzw(data()->geom_xmat + 9 * puck_geom_, s + 3);
+    for (int i = 7; i < 14; ++i) s[i] = 0;
+  }
+
+  bool evaluate_success() const override { return dist3(geom_pos(puck_geom_), goal_) <= 0.07; }
+
+  int puck_body_ = -1, puck_geom_ = -1, puck_qpos_ = -1, puck_dof_ = -1;
+};
+
+bool in_closed(double v, double lo, double hi) { return v >= lo && v <= hi; }
+bool in_open(double v, double lo, double hi) { return v > lo && v < hi; }
+
+}  // namespace
+
 std::unique_ptr<Task> create_push_wall(const TaskInfo& info, Status* status) {
-  *status = Status::error(StatusCode::not_found, "%s: not implemented yet", info.name);
-  return nullptr;
+  return make_task<PushWallTask>(info, status);
 }
 
-void push_wall_expert(const double*, double a[kActionDim]) {
-  for (int i = 0; i < kActionDim; ++i) a[i] = 0;
+void push_wall_expert(const double obs[kObsDim], double a[kActionDim]) {
+  const ExpertView v(obs);
+  const Vec3 p = v.obj1 + Vec3{-0.005, 0, 0};
+  Vec3 target;
+  if (xy_dist(v.hand, p) > 0.02) {
+    target = p + Vec3{0, 0, 0.2};
+  } else if (z_dist(v.hand, p) > 0.04) {
+    target = p + Vec3{0, 0, 0.03};
+  } else if (in_closed(p[0], -0.1, 0.3) && in_closed(p[1], 0.65, 0.75)) {
+    target = v.hand + Vec3{-1, 0, 0};  // full speed -x to get around the wall
+  } else if ((in_open(p[0], -0.15, 0.05) || in_open(p[0], 0.15, 0.35)) && in_closed(p[1], 0.695, 0.755)) {
+    target = v.hand + Vec3{0, 1, 0};  // full speed +y past the wall
+  } else {
+    target = v.goal;
+  }
+  const double grab = (xy_dist(v.hand, v.obj1) > 0.02 || z_dist(v.hand, v.obj1) > 0.1) ? 0.0 : 0.6;
+  move_to(v.hand, target, 10.0, grab, a);
 }
 
 }  // namespace tdgr

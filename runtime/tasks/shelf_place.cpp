@@ -1,15 +1,86 @@
-// PLACEHOLDER: replaced by the real task (scene, placement, observation, success, expert).
+// shelf-place-v2: pick up the block and place it on the shelf's upper board (cw10-tasks.md §3.8).
 #include "runtime/tasks/tasks.hpp"
 
 namespace tdgr {
 
+namespace {
+
+constexpr double kGoalAboveShelf = 0.3;  // goal site = shelf origin + (0, 0, 0.3)
+
+class ShelfPlaceTask final : public Task {
+ public:
+  using Task::Task;
+
+ private:
+  Status bind() override {
+    Status s = find(mjOBJ_BODY, "obj", &block_body_);
+    if (s) s = find_joint("objjoint", &block_qpos_, &block_dof_);
+    if (s) s = find(mjOBJ_BODY, "shelf", &shelf_body_);
+    if (s && model()->body_dofnum[shelf_body_] != 0) {
+      s = Status::error(StatusCode::invalid_model, "%s: body 'shelf' must be static", info().scene_file);
+    }
+    return s;
+  }
+
+  void place(Rng& rng) override {
+    // Redraw while block and goal are closer than 0.1 in the plane.
+    Vec3 block, goal;
+    do {
+      block = {rng.uniform(-0.1, 0.1), rng.uniform(0.5, 0.6), rng.uniform(0.019, 0.021)};
+      goal = {rng.uniform(-0.1, 0.1), rng.uniform(0.8, 0.9), rng.uniform(0.299, 0.301)};
+    } while (xy_dist(block, goal) < 0.1);
+    // The shelf is a static fixture: Meta-World moves it by writing model.body_pos, so do the same.
+    // Task::model() is const because tasks must not reshape the model; the shelf position is the one
+    // deliberate exception (the base's mj_forward after place() picks it up).
+    mjModel* m = const_cast<mjModel*>(model());
+    m->body_pos[3 * shelf_body_ + 0] = goal[0];
+    m->body_pos[3 * shelf_body_ + 1] = goal[1];
+    m->body_pos[3 * shelf_body_ + 2] = goal[2] - kGoalAboveShelf;
+    goal_ = goal;  // = shelf origin + (0, 0, 0.3)
+    mjtNum* q = data()->qpos + block_qpos_;
+    q[0] = block[0];
+    q[1] = block[1];
+    q[2] = 0.02;  // resting on the table (the sampled z is not used)
+    q[3] = 1, q[4] = q[5] = q[6] = 0;
+    for (int i = 0; i < 6; ++i) data()->qvel[block_dof_ + i] = 0;
+  }
+
+  void object_slots(double s[14]) const override {
+    const Vec3 p = body_pos(block_body_);
+    s[0] = p[0], s[1] = p[1], s[2] = p[2];
+    mat_to_quat_xyzw(data()->xmat + 9 * block_body_, s + 3);
+    for (int i = 7; i < 14; ++i) s[i] = 0;
+  }
+
+  bool evaluate_success() const override { return dist3(body_pos(block_body_), goal_) <= 0.07; }
+
+  int block_body_ = -1, block_qpos_ = -1, block_dof_ = -1, shelf_body_ = -1;
+};
+
+}  // namespace
+
 std::unique_ptr<Task> create_shelf_place(const TaskInfo& info, Status* status) {
-  *status = Status::error(StatusCode::not_found, "%s: not implemented yet", info.name);
-  return nullptr;
+  return make_task<ShelfPlaceTask>(info, status);
 }
 
-void shelf_place_expert(const double*, double a[kActionDim]) {
-  for (int i = 0; i < kActionDim; ++i) a[i] = 0;
+void shelf_place_expert(const double obs[kObsDim], double a[kActionDim]) {
+  const ExpertView v(obs);
+  const Vec3 k = v.obj1 + Vec3{-0.005, 0, 0.015};  // grasp point
+  const double shelf_x = v.goal[0];
+  Vec3 target;
+  if (xy_dist(v.hand, k) > 0.04) {
+    target = k + Vec3{0, 0, 0.3};
+  } else if (z_dist(v.hand, k) > 0.04) {
+    target = k;
+  } else if (std::fabs(v.hand[0] - shelf_x) > 0.02) {
+    target = {shelf_x, v.hand[1], 0.3};
+  } else if (v.hand[2] < 0.30) {
+    target = v.hand + Vec3{0, 0, 0.3};  // lift
+  } else {
+    target = v.hand + Vec3{0, 0.05, 0};  // into the shelf
+  }
+  const double grab = (xy_dist(v.hand, v.obj1) > 0.04 || z_dist(v.hand, v.obj1) > 0.15) ? -1.0 : 0.7;
+  move_to(v.hand, target, 25.0, grab, a);
 }
 
 }  // namespace tdgr

@@ -1,15 +1,63 @@
-// PLACEHOLDER: replaced by the real task (scene, placement, observation, success, expert).
+// window-close-v2: slide the window pane shut in -x (cw10-tasks.md §3.9).
 #include "runtime/tasks/tasks.hpp"
 
 namespace tdgr {
 
+namespace {
+
+class WindowCloseTask final : public Task {
+ public:
+  using Task::Task;
+
+ private:
+  Status bind() override {
+    Status s = find(mjOBJ_BODY, "window", &frame_body_);
+    if (s) s = find(mjOBJ_SITE, "handleCloseStart", &handle_site_);
+    if (s) s = find_joint("window_slide", &slide_qpos_, &slide_dof_);
+    return s;
+  }
+
+  void place(Rng& rng) override {
+    const Vec3 w{0.0, rng.uniform(0.75, 0.9), 0.2};
+    // The window frame is a static fixture: Meta-World moves it by writing model.body_pos. Task::model()
+    // is const, but the model is this task's own, so writing the fixture's position here is safe. The
+    // base runs forward kinematics afterwards, so the first observation is not stale (§1.3 quirk a).
+    mjModel* m = const_cast<mjModel*>(model());
+    for (int i = 0; i < 3; ++i) m->body_pos[3 * frame_body_ + i] = w[i];
+    data()->qpos[slide_qpos_] = 0.2;  // open
+    data()->qvel[slide_dof_] = 0;
+    goal_ = w;
+  }
+
+  void object_slots(double s[14]) const override {
+    const Vec3 h = site_pos(handle_site_);
+    s[0] = h[0], s[1] = h[1], s[2] = h[2];
+    for (int i = 3; i < 14; ++i) s[i] = 0;  // no quaternion, no second object
+  }
+
+  bool evaluate_success() const override { return std::fabs(site_pos(handle_site_)[0] - goal_[0]) <= 0.05; }
+
+  int frame_body_ = -1, handle_site_ = -1, slide_qpos_ = -1, slide_dof_ = -1;
+};
+
+}  // namespace
+
 std::unique_ptr<Task> create_window_close(const TaskInfo& info, Status* status) {
-  *status = Status::error(StatusCode::not_found, "%s: not implemented yet", info.name);
-  return nullptr;
+  return make_task<WindowCloseTask>(info, status);
 }
 
-void window_close_expert(const double*, double a[kActionDim]) {
-  for (int i = 0; i < kActionDim; ++i) a[i] = 0;
+void window_close_expert(const double obs[kObsDim], double a[kActionDim]) {
+  const ExpertView v(obs);
+  const Vec3 q = v.obj1 + Vec3{0.03, -0.03, -0.08};
+  Vec3 target;
+  if (xy_dist(v.hand, q) > 0.04) {
+    target = q + Vec3{0, 0, 0.25};
+  } else if (z_dist(v.hand, q) > 0.02) {
+    target = q;
+  } else {
+    target = q + Vec3{-0.1, 0, 0};
+  }
+  move_to(v.hand, target, 25.0, 1.0, a);
 }
 
 }  // namespace tdgr

@@ -1,0 +1,72 @@
+// tdgr: the trainer's command line. One subcommand per job; every error is one line and a non-zero exit.
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <exception>
+#include <string>
+#include <vector>
+
+#include "runtime/version.hpp"
+#include "trainer/cli/commands.hpp"
+
+namespace {
+int usage_error(const char* what) {
+  std::fprintf(stderr, "tdgr: error: %s (see tdgr --help)\n", what);
+  return 2;
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"tdgr: continual imitation learning with trajectory-based deep generative replay"};
+  app.set_version_flag("--version", tdgr::version_report("tdgr"));
+  app.require_subcommand(1);
+
+  tdgr::CollectArgs collect;
+  CLI::App* c = app.add_subcommand("collect", "run the scripted experts and write a demonstration dataset");
+  c->add_option("--out", collect.out, "dataset file to write (.tdgrd); required");
+  c->add_option("--tasks", collect.options.tasks, "tasks (default: the ten of CW10)")->delimiter(',');
+  c->add_option("--per-task", collect.options.per_task, "successful trajectories per task")
+      ->check(CLI::Range(1, 100000));
+  c->add_option("--max-steps", collect.options.max_steps, "step limit per episode")->check(CLI::Range(1, 100000));
+  c->add_option("--seed", collect.options.seed, "collection seed");
+  c->add_option("--threads", collect.options.threads, "worker threads")->check(CLI::Range(1, 256));
+  c->add_flag("--raw-actions", collect.raw_actions,
+              "store the experts' unclipped actions (as the reference data) instead of clipped to [-1, 1]");
+
+  std::string info_path;
+  CLI::App* info = app.add_subcommand("data-info", "verify a dataset file and print what it holds");
+  info->add_option("FILE", info_path, "dataset file");
+
+  // CLI11 reports a misspelt subcommand as "a subcommand is required": name the culprit instead.
+  if (argc > 1) {
+    const std::string first = argv[1];
+    const bool known = first == "-h" || first == "--help" || first == "--version" ||
+                       !app.get_subcommands([&](CLI::App* s) { return s->get_name() == first; }).empty();
+    if (!known) {
+      std::string names;
+      for (const CLI::App* s : app.get_subcommands({})) names += (names.empty() ? "" : ", ") + s->get_name();
+      std::fprintf(stderr, "tdgr: error: unknown %s '%s'; subcommands: %s (see tdgr --help)\n",
+                   first[0] == '-' ? "flag" : "subcommand", first.c_str(), names.c_str());
+      return 2;
+    }
+  }
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::Success& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "tdgr: error: %s (see tdgr --help)\n", e.what());
+    return 2;
+  }
+  // Required values are checked here, after CLI11 has reported unknown flags (it checks them last).
+  if (*c && collect.out.empty()) return usage_error("collect: --out FILE is required");
+  if (*info && info_path.empty()) return usage_error("data-info: a dataset FILE is required");
+  try {
+    if (*c) return tdgr::run_collect(collect);
+    if (*info) return tdgr::run_data_info(info_path);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "tdgr: error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
