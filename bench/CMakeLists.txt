@@ -1,3 +1,6 @@
 # Benchmarks print tables; they are built with the project but never run by the test suite.
 add_executable(tdgr_bench_env bench_env.cpp)
 target_link_libraries(tdgr_bench_env PRIVATE tdgr_runtime tdgr_options)
+
+add_executable(tdgr_bench_learner bench_learner.cpp)
+target_link_libraries(tdgr_bench_learner PRIVATE tdgr_trainer tdgr_options)

@@ -4,35 +4,46 @@
   <include file="options.xml"/>
   <include file="table.xml"/>
   <include file="robot.xml"/>
+  <default>
+    <!-- The thermos: contype 0 / conaffinity 1 like the scenery, so it meets the stick and the gripper
+         but not the table (which could not push back on a body with no vertical freedom anyway).
+         Its contacts win by priority and are stiff. A contact's softness scales with 1/mass, and the
+         stick weighs 20 g: when the hand presses it down onto the 1 cm lower arm of the handle (the
+         drag target is at table height), the fixture defaults let it sink through in ~1 episode in 5,
+         the stick's own solref 0.02 / solimp 0.998 let it sink 8 mm, and solref 0.01 / solimp 0.998
+         3 mm. -->
+    <default class="thermos">
+      <geom contype="0" conaffinity="1" priority="1" solref="0.01 1" solimp="0.998 0.998 0.001"
+            rgba="0.25 0.3 0.35 1"/>
+    </default>
+  </default>
   <worldbody>
     <body name="stick" pos="-0.05 0.6 0.02">
       <joint name="stickjoint" type="free"/>
+      <!-- 0.10 x 0.04 x 0.04 box, 20 g, inertia from the geom -->
       <geom name="stickGeom" class="object" type="box" size="0.05 0.02 0.02" mass="0.02" condim="4"
             solref="0.02 1" solimp="0.998 0.998 0.001" rgba="0.6 0.45 0.25 1"/>
       <site name="stick_end" pos="0.05 0 0" size="0.005"/>
     </body>
-    <!-- The thermos slides in x and y only (it cannot lift or tilt). Its geoms are contype 0 /
-         conaffinity 1 like the scenery: they meet the stick and the fingers but not the table, which
-         could not push back on a body without a vertical degree of freedom anyway. -->
     <body name="thermos" pos="0.2 0.6 0">
+      <!-- Two slides, x and y: the thermos cannot lift or tilt. The range +-0.2 is declared but not
+           enforced (limited="false"), as MuJoCo 2.1 (t-DGR's mujoco-py) treats a range without
+           limited="true". MuJoCo 2.2 would enforce it (autolimits) and then goals beyond x ~ 0.445
+           cannot be reached: 98% instead of 100% expert success over 1000 episodes. -->
       <joint name="thermos_slidex" type="slide" axis="1 0 0" limited="false" range="-0.2 0.2" damping="1"
              armature="0.001"/>
       <joint name="thermos_slidey" type="slide" axis="0 1 0" limited="false" range="-0.2 0.2" damping="1"
              armature="0.001"/>
       <inertial pos="0 -0.01 0.15" mass="3.33" diaginertia="0.03 0.03 0.006"/>
-      <geom name="thermos_base" class="fixture" priority="1" solref="0.01 1" solimp="0.998 0.998 0.001" type="cylinder" pos="0 0 0.02" size="0.062 0.02"
-            rgba="0.25 0.3 0.35 1"/>
-      <geom name="thermos_body" class="fixture" priority="1" solref="0.01 1" solimp="0.998 0.998 0.001" type="cylinder" pos="0 0 0.14" size="0.06 0.1"
+      <geom name="thermos_base" class="thermos" type="cylinder" pos="0 0 0.02" size="0.062 0.02"/>
+      <geom name="thermos_body" class="thermos" type="cylinder" pos="0 0 0.14" size="0.06 0.1"
             rgba="0.6 0.65 0.7 1"/>
-      <geom name="thermos_cap" class="fixture" priority="1" solref="0.01 1" solimp="0.998 0.998 0.001" type="cylinder" pos="0 0 0.285" size="0.0475 0.045"
-            rgba="0.25 0.3 0.35 1"/>
-      <!-- handle loop on the -y side, in the plane x = body +- 0.01 -->
-      <geom name="handle_bar" class="fixture" priority="1" solref="0.01 1" solimp="0.998 0.998 0.001" type="box" pos="0 -0.135 0.132" size="0.01 0.005 0.068"
-            rgba="0.25 0.3 0.35 1"/>
-      <geom name="handle_arm_low" class="fixture" priority="1" solref="0.01 1" solimp="0.998 0.998 0.001" type="box" pos="0 -0.09 0.069" size="0.01 0.04 0.005"
-            rgba="0.25 0.3 0.35 1"/>
-      <geom name="handle_arm_up" class="fixture" priority="1" solref="0.01 1" solimp="0.998 0.998 0.001" type="box" pos="0 -0.09 0.195" size="0.01 0.04 0.005"
-            rgba="0.25 0.3 0.35 1"/>
+      <geom name="thermos_cap" class="thermos" type="cylinder" pos="0 0 0.285" size="0.0475 0.045"/>
+      <!-- the handle loop on the -y side, in the plane x = body +- 0.01; its opening spans
+           y = body - 0.13 .. -0.06 (up to the body's surface), z = 0.074 .. 0.19 -->
+      <geom name="handle_bar" class="thermos" type="box" pos="0 -0.135 0.132" size="0.01 0.005 0.068"/>
+      <geom name="handle_arm_low" class="thermos" type="box" pos="0 -0.09 0.069" size="0.01 0.04 0.005"/>
+      <geom name="handle_arm_up" class="thermos" type="box" pos="0 -0.09 0.195" size="0.01 0.04 0.005"/>
       <site name="insertion" pos="0 -0.09 0.132" size="0.01" rgba="0.8 0.2 0.2 0.5"/>
     </body>
     <site name="goal" pos="0.4 0.5 0.02" size="0.02" rgba="0.2 0.8 0.2 0.5"/>

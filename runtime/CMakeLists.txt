@@ -5,6 +5,7 @@ add_library(tdgr_runtime STATIC
   scene.cpp
   task.cpp
   task_registry.cpp
+  mlp.cpp
   ${TDGR_TASK_SOURCES})
 target_include_directories(tdgr_runtime PUBLIC "${PROJECT_SOURCE_DIR}")
 target_compile_definitions(tdgr_runtime

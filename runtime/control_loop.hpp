@@ -4,6 +4,7 @@
 #include <cstdint>
 
 #include "runtime/expert.hpp"
+#include "runtime/mlp.hpp"
 #include "runtime/task.hpp"
 
 namespace tdgr {
@@ -22,6 +23,23 @@ class ExpertController final : public Controller {
 
  private:
   ExpertFn expert_;
+};
+
+// A policy network: learner input (observation and one-hot) -> raw action. The task clips the action.
+// Scratch is owned by the caller and sized by MlpView::scratch_floats().
+class PolicyController final : public Controller {
+ public:
+  PolicyController(const MlpView& view, float* scratch) : view_(view), scratch_(scratch) {}
+  void act(const Task& task, double action[kActionDim]) override {
+    float in[kInputDim], out[kActionDim];
+    task.learner_input(in);
+    mlp_forward(view_, in, out, scratch_);
+    for (int i = 0; i < kActionDim; ++i) action[i] = out[i];
+  }
+
+ private:
+  MlpView view_;
+  float* scratch_;
 };
 
 struct EpisodeResult {

@@ -1,8 +1,21 @@
 # The trainer: data collection, (later) learners, generators, methods and the protocol, and the tdgr CLI.
 add_library(tdgr_trainer STATIC
   atomic_file.cpp
+  json.cpp
   dataset.cpp
   collect.cpp
+  learner.cpp
+  evaluate.cpp
+  stream.cpp
+  samples.cpp
+  train_loop.cpp
+  run_config.cpp
+  metrics.cpp
+  checkpoint.cpp
+  progress.cpp
+  run.cpp
+  methods/basic_methods.cpp
+  cli/train_command.cpp
   cli/collect_command.cpp)
 target_include_directories(tdgr_trainer PUBLIC "${PROJECT_SOURCE_DIR}")
 find_package(Threads REQUIRED)

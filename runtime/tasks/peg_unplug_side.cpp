@@ -1,6 +1,4 @@
 // peg-unplug-side-v2: pull the plug sideways out of the wall socket (cw10-tasks.md §3.10).
-#include <algorithm>
-
 #include "runtime/tasks/tasks.hpp"
 
 namespace tdgr {
@@ -31,12 +29,9 @@ class PegUnplugSideTask final : public Task {
     mjtNum* q = d->qpos + plug_qpos_;
     q[0] = plug[0], q[1] = plug[1], q[2] = plug[2];
     q[3] = 1, q[4] = q[5] = q[6] = 0;
-    // Meta-World zeroes only the linear velocity. During the hand reset the plug sat at its XML pose
-    // while the wall was still where the previous episode put it, so it may have been tumbling; zeroing
-    // all six velocities (and the solver's warm start, which those contacts fed) makes the episode a
-    // function of its seed alone.
+    // Meta-World zeroes only the linear velocity; the plug fell freely without turning during the
+    // hand reset (see the scene), so its angular velocity is zero as well.
     for (int i = 0; i < 6; ++i) d->qvel[plug_dof_ + i] = 0;
-    std::fill(d->qacc_warmstart, d->qacc_warmstart + m->nv, 0.0);
     goal_ = plug + Vec3{0.15, 0, 0};
   }
 

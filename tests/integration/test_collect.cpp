@@ -8,7 +8,7 @@
 
 using namespace tdgr;
 
-TEST_CASE("collect: same seed gives identical bytes on 1 or 2 threads; another seed differs") {
+TEST_CASE("collect: same seed gives identical bytes on 1 or 2 threads and another seed differs") {
   CollectOptions opt;
   opt.tasks = {"push", "handle-press-side"};
   opt.per_task = 4;

@@ -3,6 +3,8 @@
 #include <string>
 
 #include "trainer/collect.hpp"
+#include "trainer/run.hpp"
+#include "trainer/run_config.hpp"
 
 namespace tdgr {
 
@@ -12,7 +14,16 @@ struct CollectArgs {
   bool raw_actions = false;
 };
 
+// tdgr train: preset first, then the flags the user gave (recorded by name in `overrides`).
+struct TrainArgs {
+  std::string preset = "default";
+  RunConfig given;                    // values of the flags; only those named in overrides apply
+  std::vector<std::string> overrides; // flag names the user set
+  RunOptions run;
+};
+
 int run_collect(CollectArgs args);
+int run_train(const TrainArgs& args);
 int run_data_info(const std::string& path);
 
 }  // namespace tdgr

@@ -33,6 +33,27 @@ int main(int argc, char** argv) {
   c->add_flag("--raw-actions", collect.raw_actions,
               "store the experts' unclipped actions (as the reference data) instead of clipped to [-1, 1]");
 
+  tdgr::TrainArgs train;
+  CLI::App* tr = app.add_subcommand("train", "run the continual-learning protocol and write a run directory");
+  std::vector<CLI::Option*> train_flags;
+  tr->add_option("--out", train.run.out_dir, "run directory to write (required)");
+  tr->add_option("--preset", train.preset, "smoke | quick | default | paper");
+  train_flags.push_back(tr->add_option("--benchmark", train.given.benchmark, "cw10 | cw20 | bb10"));
+  train_flags.push_back(tr->add_option("--method", train.given.method, "finetune | multitask | single"));
+  train_flags.push_back(tr->add_option("--seed", train.given.seed, "run seed (learner init, shuffling, evaluation)"));
+  train_flags.push_back(tr->add_option("--threads", train.given.threads, "worker threads"));
+  train_flags.push_back(tr->add_option("--data", train.given.data_path, "demonstrations (default: collect into the run)"));
+  train_flags.push_back(tr->add_option("--demos-per-task", train.given.demos_per_task, "demonstrations to collect per task"));
+  train_flags.push_back(tr->add_option("--epochs", train.given.epochs_per_stage, "learner epochs per stage"));
+  train_flags.push_back(tr->add_option("--multitask-epochs", train.given.multitask_epochs, "epochs of the multitask learner"));
+  train_flags.push_back(tr->add_option("--batch-size", train.given.batch_size, "learner batch size"));
+  train_flags.push_back(tr->add_option("--lr", train.given.lr, "learner learning rate"));
+  train_flags.push_back(tr->add_option("--eval-episodes", train.given.eval_episodes, "evaluation episodes per task"));
+  train_flags.push_back(tr->add_option("--reference", train.given.reference_run,
+                                       "a --method single run directory: the s_ref of forward transfer"));
+  tr->add_flag("--resume", train.run.resume, "continue the run in --out from its newest checkpoint");
+  tr->add_flag("--quiet", train.run.quiet, "no progress line");
+
   std::string info_path;
   CLI::App* info = app.add_subcommand("data-info", "verify a dataset file and print what it holds");
   info->add_option("FILE", info_path, "dataset file");
@@ -61,9 +82,13 @@ int main(int argc, char** argv) {
   // Required values are checked here, after CLI11 has reported unknown flags (it checks them last).
   if (*c && collect.out.empty()) return usage_error("collect: --out FILE is required");
   if (*info && info_path.empty()) return usage_error("data-info: a dataset FILE is required");
+  if (*tr && train.run.out_dir.empty()) return usage_error("train: --out DIR is required");
+  for (CLI::Option* o : train_flags)
+    if (o->count()) train.overrides.push_back(o->get_name());
   try {
     if (*c) return tdgr::run_collect(collect);
     if (*info) return tdgr::run_data_info(info_path);
+    if (*tr) return tdgr::run_train(train);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "tdgr: error: %s\n", e.what());
     return 1;

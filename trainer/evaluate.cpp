@@ -1,0 +1,89 @@
+#include "trainer/evaluate.hpp"
+
+#include <atomic>
+#include <exception>
+#include <stdexcept>
+#include <thread>
+
+#include "runtime/control_loop.hpp"
+#include "runtime/rng.hpp"
+#include "runtime/task_registry.hpp"
+
+namespace tdgr {
+
+std::uint64_t eval_episode_seed(std::uint64_t seed, int task_index, int episode) {
+  const std::uint64_t task_seed = derive_seed(derive_seed(seed, "eval"), std::string(task_entry(task_index).info.name));
+  return derive_seed(task_seed, static_cast<std::uint64_t>(episode));
+}
+
+struct Evaluator::Worker {
+  std::unique_ptr<Task> tasks[kNumTasks];
+  std::vector<float> scratch;
+
+  Task& task(int index) {
+    if (!tasks[index]) {
+      const TaskEntry& e = task_entry(index);
+      Status s;
+      tasks[index] = e.create(e.info, &s);
+      if (!tasks[index]) throw std::runtime_error(s.what());
+    }
+    return *tasks[index];
+  }
+};
+
+Evaluator::Evaluator(int threads) {
+  for (int i = 0; i < std::max(1, threads); ++i) workers_.push_back(std::make_unique<Worker>());
+}
+Evaluator::~Evaluator() = default;
+
+std::vector<TaskEval> Evaluator::evaluate(const MlpView& policy, const std::vector<int>& task_indices,
+                                          const EvalOptions& opt) {
+  struct Item {
+    bool success = false;
+    int steps = 0;
+  };
+  const size_t per_task = static_cast<size_t>(opt.episodes);
+  std::vector<Item> items(task_indices.size() * per_task);
+  std::atomic<size_t> next{0};
+  std::vector<std::exception_ptr> errors(workers_.size());
+  auto run = [&](size_t w) {
+    Worker& worker = *workers_[w];
+    worker.scratch.resize(policy.scratch_floats());
+    PolicyController controller(policy, worker.scratch.data());
+    EpisodeOptions eo;
+    eo.max_steps = opt.max_steps;
+    try {
+      for (size_t i; (i = next.fetch_add(1)) < items.size();) {
+        const int task_index = task_indices[i / per_task];
+        const int episode = static_cast<int>(i % per_task);
+        const EpisodeResult r =
+            run_episode(worker.task(task_index), controller, eval_episode_seed(opt.seed, task_index, episode), eo);
+        items[i] = {r.success, r.steps};
+      }
+    } catch (...) {
+      errors[w] = std::current_exception();
+      next = items.size();
+    }
+  };
+  const size_t threads = std::min(workers_.size(), std::max<size_t>(1, items.size()));
+  std::vector<std::thread> pool;
+  for (size_t w = 1; w < threads; ++w) pool.emplace_back(run, w);
+  run(0);
+  for (auto& t : pool) t.join();
+  for (auto& e : errors)
+    if (e) std::rethrow_exception(e);
+
+  std::vector<TaskEval> out(task_indices.size());
+  for (size_t t = 0; t < task_indices.size(); ++t) {
+    out[t].task_index = task_indices[t];
+    out[t].episodes = opt.episodes;
+    for (size_t e = 0; e < per_task; ++e) {
+      const Item& it = items[t * per_task + e];
+      out[t].successes += it.success;
+      out[t].steps += it.steps;
+    }
+  }
+  return out;
+}
+
+}  // namespace tdgr

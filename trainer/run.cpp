@@ -1,0 +1,271 @@
+#include "trainer/run.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <stdexcept>
+
+#include "runtime/task_registry.hpp"
+#include "trainer/atomic_file.hpp"
+#include "trainer/checkpoint.hpp"
+#include "trainer/collect.hpp"
+#include "trainer/evaluate.hpp"
+#include "trainer/methods/method.hpp"
+#include "trainer/metrics.hpp"
+#include "trainer/progress.hpp"
+
+namespace fs = std::filesystem;
+
+namespace tdgr {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+std::string fnv1a64_hex(const std::string& bytes) {
+  std::uint64_t h = 0xCBF29CE484222325ull;
+  for (unsigned char c : bytes) h = (h ^ c) * 0x100000001B3ull;
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+// Peak resident set (VmHWM) in bytes; 0 where /proc is missing.
+long long peak_rss_bytes() {
+  std::ifstream f("/proc/self/status");
+  std::string line;
+  while (std::getline(f, line))
+    if (line.rfind("VmHWM:", 0) == 0) return std::stoll(line.substr(6)) * 1024;
+  return 0;
+}
+// Restarts the peak so the next stage's high-water mark is its own (Linux: clear_refs 5).
+void reset_peak_rss() {
+  std::ofstream f("/proc/self/clear_refs");
+  if (f) f << "5";
+}
+
+std::string checkpoint_path(const std::string& dir, int stages_done) {
+  char name[64];
+  std::snprintf(name, sizeof name, "stage-%03d.tdgrc", stages_done);
+  return dir + "/checkpoints/" + name;
+}
+
+// The newest checkpoint that loads and verifies; a torn or corrupt newest file falls back to the one before.
+bool newest_checkpoint(const std::string& dir, CheckpointData* out, std::string* path) {
+  std::vector<std::string> files;
+  if (fs::exists(dir + "/checkpoints"))
+    for (const auto& e : fs::directory_iterator(dir + "/checkpoints"))
+      if (e.path().extension() == ".tdgrc") files.push_back(e.path().string());
+  std::sort(files.rbegin(), files.rend());
+  for (const std::string& f : files) {
+    try {
+      *out = load_checkpoint(f);
+      *path = f;
+      return true;
+    } catch (const std::runtime_error& e) {
+      std::fprintf(stderr, "tdgr: warning: skipping %s\n", e.what());
+    }
+  }
+  return false;
+}
+
+Dataset obtain_data(RunConfig& cfg, const std::string& out_dir, ProgressLog& log) {
+  std::string path = cfg.data_path;
+  if (path.empty()) {
+    path = out_dir + "/demos.tdgrd";
+    if (!fs::exists(path)) {
+      log.status("collecting " + std::to_string(cfg.demos_per_task) + " expert demonstrations per task");
+      CollectOptions co;
+      co.per_task = cfg.demos_per_task;
+      co.seed = cfg.data_seed;
+      co.threads = cfg.threads;
+      save_dataset(path, collect_demonstrations(co, nullptr));
+      json::Value f;
+      f.set("file", path);
+      log.record(0, "collect", f);
+    }
+    cfg.data_path = path;
+  }
+  const std::string bytes = read_file(path);
+  const std::string checksum = fnv1a64_hex(bytes);
+  if (!cfg.data_checksum.empty() && cfg.data_checksum != checksum)
+    throw std::runtime_error(path + ": the dataset changed since the run started (checksum " + checksum +
+                             ", config.json has " + cfg.data_checksum + ")");
+  cfg.data_checksum = checksum;
+  return parse_dataset(bytes, path);
+}
+
+}  // namespace
+
+std::vector<double> load_reference_success(const std::string& run_dir) {
+  const json::Value m = json::parse_file(run_dir + "/metrics.json");
+  if (m.at("method").as_string() != "single")
+    throw std::runtime_error(run_dir + "/metrics.json: method: expected a 'single' reference run, found '" +
+                             m.at("method").as_string() + "'");
+  if (!m.at("complete").as_bool()) throw std::runtime_error(run_dir + "/metrics.json: the reference run is not complete");
+  std::vector<double> ref;
+  const json::Value& per = m.at("per_task");
+  for (int i = 0; i < kNumTasks; ++i) ref.push_back(per.at(task_entry(i).info.name).at("final").as_double());
+  return ref;
+}
+
+json::Value run_training(RunConfig cfg, const RunOptions& opt) {
+  if (opt.out_dir.empty()) throw std::runtime_error("--out: a run directory is required");
+  CheckpointData resume_from;
+  std::string resume_path;
+  json::Value saved_metrics;
+  if (opt.resume) {
+    if (!newest_checkpoint(opt.out_dir, &resume_from, &resume_path))
+      throw std::runtime_error(opt.out_dir + ": no checkpoint to resume from");
+    // The run continues with the configuration it started with.
+    cfg = config_from_json(json::parse(resume_from.config_json, resume_path + ": config_json"));
+    saved_metrics = json::parse(resume_from.metrics_json, resume_path + ": metrics_json");
+  } else {
+    validate(cfg);
+    if (fs::exists(opt.out_dir + "/checkpoints") && !fs::is_empty(opt.out_dir + "/checkpoints"))
+      throw std::runtime_error(opt.out_dir + ": already holds a run; use --resume to continue it or another --out");
+    fs::create_directories(opt.out_dir);
+  }
+  fs::create_directories(opt.out_dir + "/checkpoints");
+  ProgressLog log(opt.out_dir + "/progress.jsonl", opt.quiet);
+
+  auto method = make_method(cfg.method);
+  std::vector<double> reference;
+  if (!cfg.reference_run.empty()) reference = load_reference_success(cfg.reference_run);
+  const Dataset data = obtain_data(cfg, opt.out_dir, log);
+  json::write_file(opt.out_dir + "/config.json", to_json(cfg));
+  const std::vector<Stage> stages = method->stream(cfg, data);
+
+  LearnerConfig lc;
+  lc.hidden = cfg.hidden;
+  lc.lr = cfg.lr;
+  Learner learner(lc, derive_seed(cfg.seed, "learner"));
+  Evaluator evaluator(cfg.threads);
+
+  SuccessMatrix matrix;
+  std::vector<long long> stage_rss;
+  double t_learner = 0, t_eval = 0, t_prev_total = 0;
+  int first_stage = 0;
+  if (opt.resume) {
+    for (const ModelState& m : resume_from.models)
+      if (m.name == "learner") restore_model(m, learner.params(), &learner.optimizer(), resume_path);
+    method->load_state(resume_from.models, resume_path);
+    for (const json::Value& row : saved_metrics.at("success_matrix").as_array()) {
+      std::vector<double> r;
+      for (const json::Value& x : row.as_array()) r.push_back(x.is_null() ? kNaN : x.as_double());
+      matrix.push_back(r);
+    }
+    for (const json::Value& x : saved_metrics.at("per_stage_peak_rss_bytes").as_array()) stage_rss.push_back(x.as_int());
+    const json::Value& t = saved_metrics.at("timing_s");
+    t_learner = t.at("learner").as_double();
+    t_eval = t.at("eval").as_double();
+    t_prev_total = t.at("total").as_double();
+    first_stage = static_cast<int>(resume_from.stages_done);
+    json::Value f;
+    f.set("checkpoint", resume_path);
+    log.record(first_stage, "resume", f);
+  }
+
+  auto build_metrics = [&](bool complete) {
+    const ContinualMetrics cm = compute_metrics(stages, matrix, reference, method->single_task());
+    json::Value m;
+    m.set("benchmark", cfg.benchmark);
+    m.set("method", cfg.method);
+    m.set("generator", nullptr);
+    m.set("preset", cfg.preset);
+    m.set("seed", cfg.seed);
+    m.set("complete", complete);
+    std::vector<std::string> tasks, stage_names;
+    for (int i = 0; i < kNumTasks; ++i) tasks.push_back(task_entry(i).info.name);
+    for (const Stage& s : stages) stage_names.push_back(s.name);
+    m.set("tasks", tasks);
+    m.set("stages", stage_names);
+    m.set("stages_done", static_cast<int>(matrix.size()));
+    m.set("episodes_per_task", cfg.eval_episodes);
+    json::Value rows = json::Value::array();
+    for (const auto& r : matrix) rows.push_back(r);
+    m.set("success_matrix", rows);
+    const json::Value summary = metrics_to_json(cm);
+    for (const auto& [k, v] : summary.as_object()) m.set(k, v);
+    m.set("reference_run", cfg.reference_run.empty() ? json::Value() : json::Value(cfg.reference_run));
+    m.set("generator_loss_matrix", nullptr);
+    json::Value timing;
+    timing.set("replay", 0.0);
+    timing.set("learner", t_learner);
+    timing.set("generator", 0.0);
+    timing.set("eval", t_eval);
+    timing.set("total", t_prev_total + log.elapsed_s());
+    m.set("timing_s", timing);
+    long long peak = 0;
+    for (long long r : stage_rss) peak = std::max(peak, r);
+    m.set("peak_rss_bytes", peak);
+    m.set("per_stage_peak_rss_bytes", stage_rss);
+    return m;
+  };
+
+  const int n = static_cast<int>(stages.size());
+  double stage_time_sum = 0;
+  int stages_timed = 0;
+  for (int s = first_stage; s < n; ++s) {
+    if (opt.stop_after_stages > 0 && s >= opt.stop_after_stages) break;
+    reset_peak_rss();
+    const double stage_start = log.elapsed_s();
+    auto eta = [&](double stage_fraction) {
+      const double per_stage = stages_timed ? stage_time_sum / stages_timed
+                                            : (log.elapsed_s() - stage_start) / std::max(1e-3, stage_fraction);
+      return format_duration(per_stage * (n - s) - (log.elapsed_s() - stage_start));
+    };
+    StageContext ctx{cfg, data, stages, s, learner, nullptr};
+    const std::string prefix = "[stage " + std::to_string(s + 1) + "/" + std::to_string(n) + " " + stages[s].name + "] ";
+    ctx.on_epoch = [&](const char* phase, const EpochReport& r) {
+      json::Value f;
+      f.set("epoch", r.epoch);
+      f.set("epochs", r.epochs);
+      f.set("loss", r.mean_loss);
+      log.record(s, phase, f);
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "%s%s epoch %d/%d loss %.5f | run time left ~%s", prefix.c_str(), phase, r.epoch,
+                    r.epochs, r.mean_loss, eta(0.8 * r.epoch / r.epochs).c_str());
+      log.status(buf);
+    };
+    const double t0 = log.elapsed_s();
+    method->learn_stage(ctx);
+    t_learner += log.elapsed_s() - t0;
+
+    log.status(prefix + "evaluating " + std::to_string(cfg.eval_episodes) + " episodes per task | run time left ~" +
+               eta(0.8));
+    const double t1 = log.elapsed_s();
+    EvalOptions eo;
+    eo.episodes = cfg.eval_episodes;
+    eo.max_steps = cfg.eval_max_steps;
+    eo.seed = cfg.seed;
+    std::vector<double> row(kNumTasks, kNaN);
+    for (const TaskEval& te : evaluator.evaluate(learner.view(), method->eval_tasks(stages, s), eo))
+      row[te.task_index] = te.rate();
+    t_eval += log.elapsed_s() - t1;
+    matrix.push_back(row);
+    stage_rss.push_back(peak_rss_bytes());
+    json::Value f;
+    f.set("success", row);
+    log.record(s, "eval", f);
+
+    const json::Value metrics = build_metrics(s + 1 == n);
+    json::write_file(opt.out_dir + "/metrics.json", metrics);
+    CheckpointData ck;
+    ck.config_json = json::dump(to_json(cfg), 0);
+    ck.metrics_json = json::dump(metrics, 0);
+    ck.stages_done = static_cast<std::uint32_t>(s + 1);
+    ck.models.push_back(capture_model("learner", learner.params(), &learner.optimizer()));
+    for (ModelState& m : method->save_state()) ck.models.push_back(std::move(m));
+    save_checkpoint(checkpoint_path(opt.out_dir, s + 1), ck);
+    stage_time_sum += log.elapsed_s() - stage_start;
+    ++stages_timed;
+  }
+  log.finish_status();
+  return build_metrics(static_cast<int>(matrix.size()) == n);
+}
+
+}  // namespace tdgr

@@ -1,0 +1,24 @@
+#pragma once
+// The continual-learning protocol: config -> data -> for each stage: learn -> evaluate -> metrics ->
+// checkpoint. RUN_DIR layout: ../shared/spec/run-format.md.
+#include <string>
+
+#include "trainer/run_config.hpp"
+
+namespace tdgr {
+
+struct RunOptions {
+  std::string out_dir;
+  bool resume = false;  // continue after the newest complete checkpoint in out_dir
+  bool quiet = false;   // no status line on stderr
+  int stop_after_stages = 0;  // > 0: stop (as if killed) once this many stages are done; for tests
+};
+
+// Runs (or resumes) a training run and returns the final metrics.json content. Throws
+// std::runtime_error with one clear line on bad input.
+json::Value run_training(RunConfig cfg, const RunOptions& opt);
+
+// Reads a `--method single` run's per-task success, s_ref for forward transfer.
+std::vector<double> load_reference_success(const std::string& run_dir);
+
+}  // namespace tdgr

@@ -1,0 +1,135 @@
+#include "trainer/run_config.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "runtime/version.hpp"
+
+namespace tdgr {
+
+namespace {
+struct PresetRow {
+  const char* name;
+  int demos_per_task, epochs_per_stage, multitask_epochs, eval_episodes;
+};
+// The one preset table. smoke: seconds, for CI. quick: minutes. default: the laptop CW10 run (multitask
+// reaches ~95% after 10 epochs here; 30 leaves margin). paper: the appendix's values (finetune 250 epochs
+// per task, multitask 500, 100 evaluation episodes).
+constexpr PresetRow kPresets[] = {
+    {"smoke", 4, 1, 1, 2},
+    {"quick", 100, 5, 5, 20},
+    {"default", 100, 30, 30, 100},
+    {"paper", 100, 250, 500, 100},
+};
+}  // namespace
+
+std::vector<std::string> preset_names() {
+  std::vector<std::string> n;
+  for (const auto& p : kPresets) n.push_back(p.name);
+  return n;
+}
+
+const std::vector<std::string>& method_names() {
+  static const std::vector<std::string> names{"finetune", "multitask", "single"};
+  return names;
+}
+
+RunConfig preset_config(const std::string& preset) {
+  for (const auto& p : kPresets) {
+    if (preset != p.name) continue;
+    RunConfig c;
+    c.preset = p.name;
+    c.demos_per_task = p.demos_per_task;
+    c.epochs_per_stage = p.epochs_per_stage;
+    c.multitask_epochs = p.multitask_epochs;
+    c.eval_episodes = p.eval_episodes;
+    return c;
+  }
+  std::string names;
+  for (const auto& n : preset_names()) names += (names.empty() ? "" : ", ") + n;
+  throw std::runtime_error("--preset: unknown preset '" + preset + "'; valid: " + names);
+}
+
+void validate(const RunConfig& c) {
+  auto positive = [](const char* field, long long v) {
+    if (v <= 0) throw std::runtime_error(std::string(field) + ": expected a positive number, found " + std::to_string(v));
+  };
+  if (c.benchmark != "cw10" && c.benchmark != "cw20" && c.benchmark != "bb10")
+    throw std::runtime_error("--benchmark: unknown benchmark '" + c.benchmark + "'; valid: cw10, cw20, bb10");
+  const auto& m = method_names();
+  if (std::find(m.begin(), m.end(), c.method) == m.end())
+    throw std::runtime_error("--method: unknown method '" + c.method + "'; valid: finetune, multitask, single");
+  positive("--batch-size", c.batch_size);
+  positive("--epochs", c.epochs_per_stage);
+  positive("--multitask-epochs", c.multitask_epochs);
+  positive("--eval-episodes", c.eval_episodes);
+  positive("--demos-per-task", c.demos_per_task);
+  positive("--threads", c.threads);
+  positive("eval max_steps", c.eval_max_steps);
+  if (!(c.lr > 0)) throw std::runtime_error("--lr: expected a positive number");
+  if (c.hidden.empty()) throw std::runtime_error("learner.hidden: expected at least one layer");
+  for (int h : c.hidden) positive("learner.hidden", h);
+}
+
+json::Value to_json(const RunConfig& c) {
+  json::Value v;
+  v.set("benchmark", c.benchmark);
+  v.set("method", c.method);
+  v.set("generator", nullptr);
+  v.set("preset", c.preset);
+  v.set("seed", c.seed);
+  v.set("threads", c.threads);
+  json::Value data;
+  data.set("path", c.data_path);
+  data.set("demos_per_task", c.demos_per_task);
+  data.set("collect_seed", c.data_seed);
+  data.set("fnv1a64", c.data_checksum);
+  v.set("data", data);
+  json::Value learner;
+  learner.set("hidden", c.hidden);
+  learner.set("lr", c.lr);
+  learner.set("batch_size", c.batch_size);
+  learner.set("epochs_per_stage", c.epochs_per_stage);
+  learner.set("multitask_epochs", c.multitask_epochs);
+  v.set("learner", learner);
+  json::Value eval;
+  eval.set("episodes", c.eval_episodes);
+  eval.set("max_steps", c.eval_max_steps);
+  v.set("eval", eval);
+  v.set("reference_run", c.reference_run.empty() ? json::Value() : json::Value(c.reference_run));
+  json::Value ver;
+  ver.set("report", version_report("tdgr"));
+  ver.set("tdgr", version());
+  v.set("version", ver);
+  return v;
+}
+
+RunConfig config_from_json(const json::Value& v) {
+  RunConfig c;
+  c.benchmark = v.at("benchmark").as_string();
+  c.method = v.at("method").as_string();
+  c.preset = v.at("preset").as_string();
+  c.seed = v.at("seed").as_uint64();
+  c.threads = static_cast<int>(v.at("threads").as_int());
+  const json::Value& data = v.at("data");
+  c.data_path = data.at("path").as_string();
+  c.demos_per_task = static_cast<int>(data.at("demos_per_task").as_int());
+  c.data_seed = data.at("collect_seed").as_uint64();
+  c.data_checksum = data.at("fnv1a64").as_string();
+  const json::Value& learner = v.at("learner");
+  c.hidden.clear();
+  for (const json::Value& h : learner.at("hidden").as_array()) c.hidden.push_back(static_cast<int>(h.as_int()));
+  c.lr = learner.at("lr").as_double();
+  c.batch_size = static_cast<int>(learner.at("batch_size").as_int());
+  c.epochs_per_stage = static_cast<int>(learner.at("epochs_per_stage").as_int());
+  c.multitask_epochs = static_cast<int>(learner.at("multitask_epochs").as_int());
+  const json::Value& eval = v.at("eval");
+  c.eval_episodes = static_cast<int>(eval.at("episodes").as_int());
+  c.eval_max_steps = static_cast<int>(eval.at("max_steps").as_int());
+  const json::Value& ref = v.at("reference_run");
+  c.reference_run = ref.is_null() ? "" : ref.as_string();
+  validate(c);
+  return c;
+}
+
+}  // namespace tdgr

@@ -1,0 +1,52 @@
+#pragma once
+// The fully resolved configuration of a training run: a preset from the one preset table, then the
+// command line's overrides. Written to RUN_DIR/config.json and stored in every checkpoint.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "trainer/json.hpp"
+
+namespace tdgr {
+
+struct RunConfig {
+  std::string benchmark = "cw10";  // cw10 | cw20 | bb10
+  std::string method = "finetune"; // finetune | multitask | single
+  std::string preset = "default";
+  std::uint64_t seed = 1;
+  int threads = 2;
+
+  // demonstrations
+  std::string data_path;            // empty: collect into RUN_DIR/demos.tdgrd
+  int demos_per_task = 100;
+  std::uint64_t data_seed = 1;      // collection seed: the same data for every run seed, as the paper
+  std::string data_checksum;        // FNV-1a 64 of the dataset file, filled in when the data is known
+
+  // learner (the paper's: 49 -> 512 x 4 -> 4, Adam 1e-4, batch 32)
+  std::vector<int> hidden{512, 512, 512, 512};
+  double lr = 1e-4;
+  int batch_size = 32;
+  int epochs_per_stage = 30;        // finetune, single (and the continual methods' learner)
+  int multitask_epochs = 30;
+
+  // evaluation
+  int eval_episodes = 100;
+  int eval_max_steps = 200;
+
+  // forward transfer's single-task reference: a `--method single` run directory (optional)
+  std::string reference_run;
+};
+
+// The names of the presets, in the order of the table: smoke, quick, default, paper.
+std::vector<std::string> preset_names();
+// The preset's values for everything a preset sets; throws for an unknown name listing the valid ones.
+RunConfig preset_config(const std::string& preset);
+const std::vector<std::string>& method_names();
+
+// Throws std::runtime_error naming the field for any value out of range.
+void validate(const RunConfig& cfg);
+
+json::Value to_json(const RunConfig& cfg);
+RunConfig config_from_json(const json::Value& v);
+
+}  // namespace tdgr

@@ -1,0 +1,22 @@
+#pragma once
+// Learner training pairs: inputs (observation and one-hot, 49 numbers) and target actions.
+#include <vector>
+
+#include "trainer/dataset.hpp"
+#include "trainer/nn/tensor.hpp"
+
+namespace tdgr {
+
+struct SampleSet {
+  nn::Matrix<float> inputs;   // N x 49
+  nn::Matrix<float> targets;  // N x 4
+  Eigen::Index size() const { return inputs.rows(); }
+};
+
+// Every (observation, action) pair of the chosen trajectories, with the one-hot of each task's CW10 index.
+SampleSet make_samples(const Dataset& ds, const std::vector<int>& trajectories);
+
+// Appends b's rows to a.
+void append_samples(SampleSet& a, const SampleSet& b);
+
+}  // namespace tdgr

@@ -1,0 +1,48 @@
+#include "trainer/train_loop.hpp"
+
+#include <numeric>
+#include <stdexcept>
+#include <vector>
+
+#include "runtime/rng.hpp"
+
+namespace tdgr {
+
+double train_epochs(Learner& learner, const SampleSet& data, int epochs, int batch_size, std::uint64_t seed,
+                    const std::function<void(const EpochReport&)>& on_epoch) {
+  if (batch_size <= 0) throw std::runtime_error("batch_size: expected a positive number");
+  const Eigen::Index n = data.size();
+  if (n == 0) throw std::runtime_error("training data is empty");
+  std::vector<Eigen::Index> order(static_cast<size_t>(n));
+  std::iota(order.begin(), order.end(), 0);
+  Rng rng(derive_seed(seed, "train/shuffle"));
+  nn::Matrix<float> xb, yb;
+  EpochReport report;
+  report.epochs = epochs;
+  for (int e = 0; e < epochs; ++e) {
+    for (Eigen::Index i = n - 1; i > 0; --i) {  // Fisher-Yates
+      const auto j = static_cast<Eigen::Index>(rng.next_u64() % static_cast<std::uint64_t>(i + 1));
+      std::swap(order[i], order[j]);
+    }
+    double loss_sum = 0;
+    long batches = 0;
+    for (Eigen::Index start = 0; start < n; start += batch_size) {
+      const Eigen::Index b = std::min<Eigen::Index>(batch_size, n - start);
+      nn::ensure_shape(xb, b, data.inputs.cols());
+      nn::ensure_shape(yb, b, data.targets.cols());
+      for (Eigen::Index r = 0; r < b; ++r) {
+        xb.row(r) = data.inputs.row(order[start + r]);
+        yb.row(r) = data.targets.row(order[start + r]);
+      }
+      loss_sum += learner.train_step(xb, yb);
+      ++batches;
+    }
+    report.epoch = e + 1;
+    report.mean_loss = loss_sum / batches;
+    report.steps += batches;
+    if (on_epoch) on_epoch(report);
+  }
+  return report.mean_loss;
+}
+
+}  // namespace tdgr
