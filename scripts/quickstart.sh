@@ -1,13 +1,16 @@
 #!/usr/bin/env bash
-# Sets up, builds and runs the main job. Today that is: the CLIs, expert demonstrations for the ten
-# CW10 tasks, and the experts driven through the runtime's control loop. Training, evaluation, export
-# and running the exported policy join this script as they land.
+# Sets up, builds and runs the main job: expert demonstrations for the ten CW10 tasks, the experts
+# through the runtime's control loop, then the CW10 protocol (train and evaluate after every stage).
+# TDGR_PRESET (default: default) and TDGR_METHOD (default: finetune) choose the run; TDGR_OUT the folder.
+# Export and running the exported policy in the runtime join this script as they land.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 bash scripts/build.sh release
 bin=build/release
 out="${TDGR_OUT:-runs/quickstart}"
+preset="${TDGR_PRESET:-default}"
+method="${TDGR_METHOD:-finetune}"
 mkdir -p "$out"
 "$bin/trainer/tdgr" --version
 "$bin/trainer/tdgr" --help
@@ -17,3 +20,11 @@ echo "== collect: 100 expert demonstrations per CW10 task"
 "$bin/trainer/tdgr" data-info "$out/cw10.tdgrd"
 echo "== runtime: the experts through the control loop, 100 fresh episodes per task"
 "$bin/runtime/tdgr-run" --tasks cw10 --controller expert --episodes 100
+echo "== train: CW10, $method, preset $preset (resumes if interrupted)"
+run="$out/cw10-$method-$preset"
+if [ -d "$run/checkpoints" ] && [ -n "$(ls -A "$run/checkpoints" 2>/dev/null)" ]; then
+  "$bin/trainer/tdgr" train --resume --out "$run"
+else
+  "$bin/trainer/tdgr" train --benchmark cw10 --method "$method" --preset "$preset" --seed 1 \
+    --data "$out/cw10.tdgrd" --out "$run"
+fi

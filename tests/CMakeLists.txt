@@ -47,3 +47,17 @@ tdgr_cli_error_test(tdgr-data-info-foreign "not-a-dataset.tdgrd: not a tdgr data
 tdgr_cli_error_test(tdgr-run-unknown-task "unknown task 'pussh'" $<TARGET_FILE:tdgr-run> --task pussh)
 tdgr_cli_error_test(tdgr-run-unknown-flag "not expected: --bogus" $<TARGET_FILE:tdgr-run> --task push --bogus)
 tdgr_cli_error_test(tdgr-run-bad-episodes "--episodes" $<TARGET_FILE:tdgr-run> --task push --episodes -3)
+file(WRITE "${TDGR_CLI_TMP}/empty.tdgrd" "")
+tdgr_cli_error_test(tdgr-train-unknown-method "unknown method 'fintune'" $<TARGET_FILE:tdgr> train --method fintune
+                    --out "${TDGR_CLI_TMP}/never")
+tdgr_cli_error_test(tdgr-train-unknown-preset "unknown preset 'fast'" $<TARGET_FILE:tdgr> train --preset fast
+                    --out "${TDGR_CLI_TMP}/never")
+tdgr_cli_error_test(tdgr-train-batch-size "--batch-size: expected a positive number, found 0" $<TARGET_FILE:tdgr> train
+                    --batch-size 0 --out "${TDGR_CLI_TMP}/never")
+tdgr_cli_error_test(tdgr-train-missing-data "missing.tdgrd: cannot open" $<TARGET_FILE:tdgr> train --preset smoke
+                    --data "${TDGR_CLI_TMP}/missing.tdgrd" --out "${TDGR_CLI_TMP}/run-missing-data")
+tdgr_cli_error_test(tdgr-train-empty-data "empty.tdgrd: not a tdgr dataset" $<TARGET_FILE:tdgr> train --preset smoke
+                    --data "${TDGR_CLI_TMP}/empty.tdgrd" --out "${TDGR_CLI_TMP}/run-empty-data")
+tdgr_cli_error_test(tdgr-train-no-out "--out DIR is required" $<TARGET_FILE:tdgr> train)
+tdgr_cli_error_test(tdgr-train-resume-nothing "no checkpoint to resume from" $<TARGET_FILE:tdgr> train --resume
+                    --out "${TDGR_CLI_TMP}/nothing-here")

@@ -125,6 +125,8 @@ json::Value run_training(RunConfig cfg, const RunOptions& opt) {
     saved_metrics = json::parse(resume_from.metrics_json, resume_path + ": metrics_json");
   } else {
     validate(cfg);
+    if (!cfg.data_path.empty()) load_dataset(cfg.data_path);  // a bad file fails before anything is written
+    if (!cfg.reference_run.empty()) load_reference_success(cfg.reference_run);
     if (fs::exists(opt.out_dir + "/checkpoints") && !fs::is_empty(opt.out_dir + "/checkpoints"))
       throw std::runtime_error(opt.out_dir + ": already holds a run; use --resume to continue it or another --out");
     fs::create_directories(opt.out_dir);

@@ -1,0 +1,84 @@
+// A training run stopped after a stage and resumed reaches the same metrics as an uninterrupted run
+// (timings and memory figures aside), and the run directory holds what run-format.md lists.
+#include <doctest/doctest.h>
+
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+
+#include "trainer/collect.hpp"
+#include "trainer/json.hpp"
+#include "trainer/run.hpp"
+
+using namespace tdgr;
+namespace fs = std::filesystem;
+
+namespace {
+std::string tmp_dir(const std::string& name) {
+  const std::string d = std::string(TDGR_TEST_TMP) + "/" + name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+RunConfig tiny_config(const std::string& data) {
+  RunConfig c = preset_config("smoke");
+  c.data_path = data;
+  c.hidden = {32, 32};
+  c.eval_episodes = 1;
+  c.eval_max_steps = 60;
+  c.epochs_per_stage = 2;
+  return c;
+}
+
+// What must agree between two runs: everything but wall time and memory.
+json::Value comparable(json::Value m) {
+  m.set("timing_s", nullptr);
+  m.set("peak_rss_bytes", nullptr);
+  m.set("per_stage_peak_rss_bytes", nullptr);
+  return m;
+}
+}  // namespace
+
+TEST_CASE("train: stop after 4 stages, resume, and match the uninterrupted run") {
+  const std::string dir = tmp_dir("resume");
+  CollectOptions co;
+  co.per_task = 2;
+  save_dataset(dir + "/demos.tdgrd", collect_demonstrations(co, nullptr));
+  const RunConfig cfg = tiny_config(dir + "/demos.tdgrd");
+
+  RunOptions whole{dir + "/whole", false, true, 0};
+  const json::Value a = run_training(cfg, whole);
+  CHECK(a.at("complete").as_bool());
+  CHECK(a.at("success_matrix").size() == 10);
+
+  RunOptions part{dir + "/part", false, true, 4};
+  const json::Value p = run_training(cfg, part);
+  CHECK_FALSE(p.at("complete").as_bool());
+  CHECK(p.at("stages_done").as_int() == 4);
+  CHECK(fs::exists(dir + "/part/checkpoints/stage-004.tdgrc"));
+  // starting again without --resume is refused
+  CHECK_THROWS_WITH_AS(run_training(cfg, part), doctest::Contains("already holds a run"), std::runtime_error);
+
+  RunOptions resume{dir + "/part", true, true, 0};
+  const json::Value b = run_training(RunConfig{}, resume);
+  CHECK(b.at("complete").as_bool());
+  CHECK(json::dump(comparable(a)) == json::dump(comparable(b)));
+  const json::Value on_disk = json::parse_file(dir + "/part/metrics.json");
+  CHECK(json::dump(comparable(on_disk)) == json::dump(comparable(b)));
+  for (const char* f : {"config.json", "progress.jsonl", "metrics.json", "checkpoints/stage-010.tdgrc"})
+    CHECK_MESSAGE(fs::exists(dir + "/part/" + f), f);
+}
+
+TEST_CASE("train: a torn newest checkpoint falls back to the one before") {
+  const std::string dir = tmp_dir("torn");
+  CollectOptions co;
+  co.per_task = 1;
+  save_dataset(dir + "/demos.tdgrd", collect_demonstrations(co, nullptr));
+  RunConfig cfg = tiny_config(dir + "/demos.tdgrd");
+  cfg.epochs_per_stage = 1;
+  run_training(cfg, RunOptions{dir + "/run", false, true, 3});
+  fs::resize_file(dir + "/run/checkpoints/stage-003.tdgrc", 100);  // as if killed mid-write
+  const json::Value m = run_training(RunConfig{}, RunOptions{dir + "/run", true, true, 0});
+  CHECK(m.at("complete").as_bool());
+}
