@@ -101,6 +101,13 @@ class Task {
   Status find(mjtObj type, const char* name, int* id) const;
   Status find_joint(const char* name, int* qpos_adr, int* dof_adr) const;
 
+  // Moves a static fixture (a body without joints) by writing the model's body position, as
+  // Meta-World does; the task owns its model, so this touches no one else. Takes effect at the next
+  // forward kinematics (the base runs one after place()).
+  void move_fixture(int body, const Vec3& pos) {
+    for (int i = 0; i < 3; ++i) scene_->model()->body_pos[3 * body + i] = pos[i];
+  }
+
   Vec3 body_pos(int body) const;
   Vec3 site_pos(int site) const;
   Vec3 geom_pos(int geom) const;

@@ -19,10 +19,7 @@ class FaucetCloseTask final : public Task {
 
   void place(Rng& rng) override {
     const Vec3 b{rng.uniform(-0.1, 0.1), rng.uniform(0.8, 0.85), 0.0};
-    // The faucet base is a static fixture: Meta-World moves it by writing model.body_pos. Task::model()
-    // is const, but the model is this task's own, so writing the fixture's position here is safe.
-    mjModel* m = const_cast<mjModel*>(model());
-    for (int i = 0; i < 3; ++i) m->body_pos[3 * base_body_ + i] = b[i];
+    move_fixture(base_body_, b);
     // The simulator reset already put the hinge at 0; keep it explicit.
     data()->qpos[knob_qpos_] = 0;
     data()->qvel[knob_dof_] = 0;

@@ -24,10 +24,7 @@ class HandlePressSideTask final : public Task {
 
   void place(Rng& rng) override {
     const Vec3 b{rng.uniform(-0.35, -0.25), rng.uniform(0.65, 0.75), rng.uniform(-0.001, 0.001)};
-    // The housing is a static fixture: Meta-World moves it by writing model.body_pos. Task::model() is
-    // const, but the model is this task's own, so writing the fixture's position here is safe.
-    mjModel* m = const_cast<mjModel*>(model());
-    for (int i = 0; i < 3; ++i) m->body_pos[3 * box_body_ + i] = b[i];
+    move_fixture(box_body_, b);
     data()->qpos[handle_qpos_] = -0.001;
     data()->qvel[handle_dof_] = 0;
     goal_ = b + goal_offset_;  // the goalPress site, fixed to the housing

@@ -20,10 +20,7 @@ class PegUnplugSideTask final : public Task {
 
   void place(Rng& rng) override {
     const Vec3 b{rng.uniform(-0.25, -0.15), rng.uniform(0.6, 0.8), rng.uniform(-0.001, 0.001)};
-    // The socket wall is a static fixture: Meta-World moves it by writing model.body_pos. Task::model()
-    // is const, but the model is this task's own, so writing the fixture's position here is safe.
-    mjModel* m = const_cast<mjModel*>(model());
-    for (int i = 0; i < 3; ++i) m->body_pos[3 * wall_body_ + i] = b[i];
+    move_fixture(wall_body_, b);
     const Vec3 plug = b + Vec3{0.044, 0, 0.131};
     mjData* d = data();
     mjtNum* q = d->qpos + plug_qpos_;

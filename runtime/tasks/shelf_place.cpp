@@ -29,13 +29,7 @@ class ShelfPlaceTask final : public Task {
       block = {rng.uniform(-0.1, 0.1), rng.uniform(0.5, 0.6), rng.uniform(0.019, 0.021)};
       goal = {rng.uniform(-0.1, 0.1), rng.uniform(0.8, 0.9), rng.uniform(0.299, 0.301)};
     } while (xy_dist(block, goal) < 0.1);
-    // The shelf is a static fixture: Meta-World moves it by writing model.body_pos, so do the same.
-    // Task::model() is const because tasks must not reshape the model; the shelf position is the one
-    // deliberate exception (the base's mj_forward after place() picks it up).
-    mjModel* m = const_cast<mjModel*>(model());
-    m->body_pos[3 * shelf_body_ + 0] = goal[0];
-    m->body_pos[3 * shelf_body_ + 1] = goal[1];
-    m->body_pos[3 * shelf_body_ + 2] = goal[2] - kGoalAboveShelf;
+    move_fixture(shelf_body_, goal - Vec3{0, 0, kGoalAboveShelf});
     goal_ = goal;  // = shelf origin + (0, 0, 0.3)
     mjtNum* q = data()->qpos + block_qpos_;
     q[0] = block[0];

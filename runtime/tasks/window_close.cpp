@@ -19,11 +19,7 @@ class WindowCloseTask final : public Task {
 
   void place(Rng& rng) override {
     const Vec3 w{0.0, rng.uniform(0.75, 0.9), 0.2};
-    // The window frame is a static fixture: Meta-World moves it by writing model.body_pos. Task::model()
-    // is const, but the model is this task's own, so writing the fixture's position here is safe. The
-    // base runs forward kinematics afterwards, so the first observation is not stale (§1.3 quirk a).
-    mjModel* m = const_cast<mjModel*>(model());
-    for (int i = 0; i < 3; ++i) m->body_pos[3 * frame_body_ + i] = w[i];
+    move_fixture(frame_body_, w);
     data()->qpos[slide_qpos_] = 0.2;  // open
     data()->qvel[slide_dof_] = 0;
     goal_ = w;

@@ -41,3 +41,15 @@ TEST_CASE("push: success fires at 0.05 from the goal and not before") {
   test::forward(*task);
   CHECK(task->success());
 }
+
+TEST_CASE("push: the scripted expert succeeds") {
+  auto task = test::make("push");
+  ExpertController expert(find_task("push")->expert);
+  for (std::uint64_t seed = 0; seed < 5; ++seed) {
+    const EpisodeResult r = run_episode(*task, expert, seed);
+    CHECK(r.success);
+    CHECK(r.faults == 0);
+    CHECK(r.steps > 30);
+    CHECK(r.steps < 100);
+  }
+}
