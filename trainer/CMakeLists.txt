@@ -16,6 +16,7 @@ add_library(tdgr_trainer STATIC
   run.cpp
   methods/basic_methods.cpp
   cli/train_command.cpp
+  cli/report_command.cpp
   cli/collect_command.cpp)
 target_include_directories(tdgr_trainer PUBLIC "${PROJECT_SOURCE_DIR}")
 find_package(Threads REQUIRED)

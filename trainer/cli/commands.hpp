@@ -24,6 +24,7 @@ struct TrainArgs {
 
 int run_collect(CollectArgs args);
 int run_train(const TrainArgs& args);
+int run_report(const std::vector<std::string>& runs, const std::string& reference_run);
 int run_data_info(const std::string& path);
 
 }  // namespace tdgr

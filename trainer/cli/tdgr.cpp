@@ -54,6 +54,12 @@ int main(int argc, char** argv) {
   tr->add_flag("--resume", train.run.resume, "continue the run in --out from its newest checkpoint");
   tr->add_flag("--quiet", train.run.quiet, "no progress line");
 
+  std::vector<std::string> report_runs;
+  std::string report_reference;
+  CLI::App* rep = app.add_subcommand("report", "print the paper's table (SR, FT, F with 90% CIs) for finished runs");
+  rep->add_option("RUN", report_runs, "run directories (seeds of a method are grouped)");
+  rep->add_option("--reference", report_reference, "a --method single run: the s_ref of forward transfer");
+
   std::string info_path;
   CLI::App* info = app.add_subcommand("data-info", "verify a dataset file and print what it holds");
   info->add_option("FILE", info_path, "dataset file");
@@ -82,6 +88,7 @@ int main(int argc, char** argv) {
   // Required values are checked here, after CLI11 has reported unknown flags (it checks them last).
   if (*c && collect.out.empty()) return usage_error("collect: --out FILE is required");
   if (*info && info_path.empty()) return usage_error("data-info: a dataset FILE is required");
+  if (*rep && report_runs.empty()) return usage_error("report: at least one RUN directory is required");
   if (*tr && train.run.out_dir.empty()) return usage_error("train: --out DIR is required");
   for (CLI::Option* o : train_flags)
     if (o->count()) train.overrides.push_back(o->get_name());
@@ -89,6 +96,7 @@ int main(int argc, char** argv) {
     if (*c) return tdgr::run_collect(collect);
     if (*info) return tdgr::run_data_info(info_path);
     if (*tr) return tdgr::run_train(train);
+    if (*rep) return tdgr::run_report(report_runs, report_reference);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "tdgr: error: %s\n", e.what());
     return 1;

@@ -1,0 +1,107 @@
+// tdgr report: the paper's table (average success, forward transfer, forgetting) from finished runs,
+// grouped by benchmark and method, as mean ± half-width of a 90% confidence interval (Student's t)
+// over the seeds; wall time and peak memory beside them. Forward transfer is recomputed from each
+// run's success matrix with the given single-task reference run.
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <stdexcept>
+
+#include "runtime/task_registry.hpp"
+#include "trainer/cli/commands.hpp"
+#include "trainer/metrics.hpp"
+
+namespace tdgr {
+
+namespace {
+
+// Two-sided 90% Student's t quantiles (0.95) for 1..10 degrees of freedom; 1.645 beyond.
+double t90(int dof) {
+  static const double q[] = {6.314, 2.920, 2.353, 2.132, 2.015, 1.943, 1.895, 1.860, 1.833, 1.812};
+  return dof >= 1 && dof <= 10 ? q[dof - 1] : 1.645;
+}
+
+struct Cell {
+  std::vector<double> values;
+  std::string text() const {
+    std::vector<double> v;
+    for (double x : values)
+      if (std::isfinite(x)) v.push_back(100 * x);
+    if (v.empty()) return "-";
+    double mean = 0;
+    for (double x : v) mean += x;
+    mean /= v.size();
+    char buf[48];
+    if (v.size() == 1) {
+      std::snprintf(buf, sizeof buf, "%.1f", mean);
+      return buf;
+    }
+    double var = 0;
+    for (double x : v) var += (x - mean) * (x - mean);
+    const double half = t90(static_cast<int>(v.size()) - 1) * std::sqrt(var / (v.size() - 1) / v.size());
+    std::snprintf(buf, sizeof buf, "%.1f ± %.1f", mean, half);
+    return buf;
+  }
+};
+
+std::vector<Stage> stages_of(const json::Value& m) {
+  std::vector<Stage> stages;
+  const auto& names = m.at("stages").as_array();
+  for (size_t i = 0; i < names.size(); ++i) {
+    const TaskEntry* e = find_task(names[i].as_string());
+    Stage s;
+    s.name = names[i].as_string();
+    s.own_task = (e && m.at("benchmark").as_string() != "bb10") ? e->info.index : -1;
+    s.pass = static_cast<int>(i / kNumTasks);
+    stages.push_back(s);
+  }
+  return stages;
+}
+
+}  // namespace
+
+int run_report(const std::vector<std::string>& runs, const std::string& reference_run) {
+  const std::vector<double> reference = reference_run.empty() ? std::vector<double>{} : load_reference_success(reference_run);
+  struct Row {
+    Cell sr, ft, f;
+    std::vector<double> wall, rss;
+    int seeds = 0;
+  };
+  std::map<std::string, Row> rows;
+  std::vector<std::string> order;
+  for (const std::string& dir : runs) {
+    const json::Value m = json::parse_file(dir + "/metrics.json");
+    if (!m.at("complete").as_bool()) throw std::runtime_error(dir + "/metrics.json: the run is not complete");
+    SuccessMatrix matrix;
+    for (const json::Value& row : m.at("success_matrix").as_array()) {
+      std::vector<double> r;
+      for (const json::Value& x : row.as_array()) r.push_back(x.is_null() ? NAN : x.as_double());
+      matrix.push_back(r);
+    }
+    const std::string method = m.at("method").as_string();
+    const ContinualMetrics cm = compute_metrics(stages_of(m), matrix, reference, method == "single");
+    const std::string key = m.at("benchmark").as_string() + " " + method;
+    if (!rows.count(key)) order.push_back(key);
+    Row& r = rows[key];
+    r.sr.values.push_back(cm.average_success);
+    r.ft.values.push_back(cm.forward_transfer);
+    r.f.values.push_back(cm.forgetting);
+    r.wall.push_back(m.at("timing_s").at("total").as_double());
+    r.rss.push_back(m.at("peak_rss_bytes").as_double());
+    ++r.seeds;
+  }
+  std::printf("| benchmark method | seeds | success %% | forward transfer %% | forgetting %% | wall time | peak RSS |\n");
+  std::printf("|---|---|---|---|---|---|---|\n");
+  for (const std::string& key : order) {
+    const Row& r = rows[key];
+    double wall = 0, rss = 0;
+    for (double w : r.wall) wall += w / r.wall.size();
+    for (double x : r.rss) rss = std::max(rss, x);
+    std::printf("| %s | %d | %s | %s | %s | %.0f s | %.0f MiB |\n", key.c_str(), r.seeds, r.sr.text().c_str(),
+                r.ft.text().c_str(), r.f.text().c_str(), wall, rss / (1 << 20));
+  }
+  if (reference.empty()) std::printf("(forward transfer needs --reference RUN_DIR of a `--method single` run)\n");
+  return 0;
+}
+
+}  // namespace tdgr
