@@ -4,3 +4,6 @@ target_link_libraries(tdgr_bench_env PRIVATE tdgr_runtime tdgr_options)
 
 add_executable(tdgr_bench_learner bench_learner.cpp)
 target_link_libraries(tdgr_bench_learner PRIVATE tdgr_trainer tdgr_options)
+
+add_executable(tdgr_bench_unet bench_unet.cpp)
+target_link_libraries(tdgr_bench_unet PRIVATE tdgr_trainer tdgr_options)

@@ -17,7 +17,12 @@ add_library(tdgr_trainer STATIC
   methods/basic_methods.cpp
   cli/train_command.cpp
   cli/report_command.cpp
-  cli/collect_command.cpp)
+  cli/collect_command.cpp
+  diffusion/gaussian_diffusion.cpp
+  diffusion/mlp_denoiser.cpp
+  toy.cpp
+  cli/toy_command.cpp
+  diffusion/temporal_unet.cpp)
 target_include_directories(tdgr_trainer PUBLIC "${PROJECT_SOURCE_DIR}")
 find_package(Threads REQUIRED)
 target_link_libraries(tdgr_trainer PUBLIC tdgr_runtime tdgr_schema Threads::Threads PRIVATE tdgr_options)

@@ -2,7 +2,17 @@
 // The behavioural-cloning learner of the paper: an MLP 49 -> 512 x 4 -> 4 with ReLU and a linear output
 // (815,620 parameters), trained with MSE and Adam. Its single-input forward for evaluation and export is
 // the runtime's mlp_forward on these very tensors (view()).
+//
+// Training runs on the learner's own kernels (learner.cpp): activations are kept feature-major for the
+// forward products, bias and ReLU are applied in the products' epilogues, and Adam updates a group of
+// weight rows as soon as their gradient is computed, from a small scratch (so train_step leaves
+// Param::grad untouched; compute_gradients() fills it). Buffers are allocated at construction and when
+// the batch first grows, never in a steady state. With threads > 1 the work is split between persistent
+// threads by output elements only (rows of a forward product and of dW and Adam, column blocks of dx,
+// ranges of a bias): no sum is ever split, and every element gets the same arithmetic in the same order
+// whatever the thread count, so results are bit-identical for any number of threads and on every run.
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "runtime/mlp.hpp"
@@ -17,11 +27,25 @@ struct LearnerConfig {
   std::vector<int> hidden{512, 512, 512, 512};
   int output_dim = 4;
   double lr = 1e-4;
+  // Threads that train_step and predict run on: the caller's and threads - 1 workers, created once.
+  int threads = 1;
+  // With threads > 1: run each step on all threads or on the caller's alone, whichever has been faster
+  // in recent steps (one step in 16 tries the other). The results are bit-identical either way; this only
+  // keeps a loaded machine, where a worker waits for a core, from making the step slower than one thread.
+  bool adaptive_threads = false;
+};
+
+// Accumulated wall time of the steps' parts on the calling thread (enable_timing): the forward with the
+// loss, and the backward with the Adam updates fused into it.
+struct LearnerTiming {
+  double forward_s = 0, backward_s = 0;
+  long long steps = 0;
 };
 
 class Learner {
  public:
   Learner(const LearnerConfig& cfg, std::uint64_t seed);
+  ~Learner();
   Learner(const Learner&) = delete;
   Learner& operator=(const Learner&) = delete;
 
@@ -30,6 +54,8 @@ class Learner {
 
   // One Adam step on a batch (rows are samples); returns the batch's mean squared error.
   float train_step(const nn::Matrix<float>& x, const nn::Matrix<float>& target);
+  // The same batch's loss and gradients, written to params()[i]->grad, with no update.
+  float compute_gradients(const nn::Matrix<float>& x, const nn::Matrix<float>& target);
   // Batched forward (rows are samples), for labelling generated states and for losses.
   void predict(const nn::Matrix<float>& x, nn::Matrix<float>& y);
 
@@ -39,16 +65,17 @@ class Learner {
   long long num_params();
   const LearnerConfig& config() const { return cfg_; }
 
+  void enable_timing(bool on);
+  LearnerTiming timing() const;
+
  private:
-  void forward(const nn::Matrix<float>& x);
+  class Engine;
+  float step(const nn::Matrix<float>& x, const nn::Matrix<float>& target, bool update);
 
   LearnerConfig cfg_;
   std::vector<nn::Linear<float>> layers_;
-  nn::ReLU relu_;
   nn::Adam<float> adam_;
-  // Buffers reused across steps: pre-activations z[l], activations h[l] (h[0] is a copy-free input).
-  std::vector<nn::Matrix<float>> z_, h_, dh_;
-  nn::Matrix<float> dz_;
+  std::unique_ptr<Engine> engine_;
 };
 
 }  // namespace tdgr

@@ -5,6 +5,7 @@
 #include "trainer/collect.hpp"
 #include "trainer/run.hpp"
 #include "trainer/run_config.hpp"
+#include "trainer/toy.hpp"
 
 namespace tdgr {
 
@@ -26,5 +27,12 @@ int run_collect(CollectArgs args);
 int run_train(const TrainArgs& args);
 int run_report(const std::vector<std::string>& runs, const std::string& reference_run);
 int run_data_info(const std::string& path);
+
+// tdgr toy: the paper's figure 1 into DIR/toy.svg and DIR/toy.json.
+struct ToyArgs {
+  std::string out;
+  ToyOptions options;
+};
+int run_toy(const ToyArgs& args);
 
 }  // namespace tdgr

@@ -64,6 +64,13 @@ int main(int argc, char** argv) {
   CLI::App* info = app.add_subcommand("data-info", "verify a dataset file and print what it holds");
   info->add_option("FILE", info_path, "dataset file");
 
+  tdgr::ToyArgs toy;
+  CLI::App* ty = app.add_subcommand("toy", "the paper's figure 1: CRIL vs DGR vs t-DGR replay of a 2-D path");
+  ty->add_option("--out", toy.out, "directory for toy.svg and toy.json (required)");
+  ty->add_option("--seed", toy.options.seed, "experiment seed");
+  ty->add_option("--threads", toy.options.threads, "sampling threads (results do not depend on it)")
+      ->check(CLI::Range(1, 256));
+
   // CLI11 reports a misspelt subcommand as "a subcommand is required": name the culprit instead.
   if (argc > 1) {
     const std::string first = argv[1];
@@ -90,12 +97,14 @@ int main(int argc, char** argv) {
   if (*info && info_path.empty()) return usage_error("data-info: a dataset FILE is required");
   if (*rep && report_runs.empty()) return usage_error("report: at least one RUN directory is required");
   if (*tr && train.run.out_dir.empty()) return usage_error("train: --out DIR is required");
+  if (*ty && toy.out.empty()) return usage_error("toy: --out DIR is required");
   for (CLI::Option* o : train_flags)
     if (o->count()) train.overrides.push_back(o->get_name());
   try {
     if (*c) return tdgr::run_collect(collect);
     if (*info) return tdgr::run_data_info(info_path);
     if (*tr) return tdgr::run_train(train);
+    if (*ty) return tdgr::run_toy(toy);
     if (*rep) return tdgr::run_report(report_runs, report_reference);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "tdgr: error: %s\n", e.what());

@@ -27,13 +27,14 @@ class Linear {
   void forward(const Matrix<T>& x, Matrix<T>& y) const {
     ensure_shape(y, x.rows(), out_);
     y.noalias() = x * weight.value.transpose();
-    y.rowwise() += bias.value.row(0);
+    for (Eigen::Index r = 0; r < y.rows(); ++r) y.row(r) += bias.value.row(0);
   }
 
   // Accumulates dW, db; writes dx (skipped when dx is null, e.g. for the first layer).
   void backward(const Matrix<T>& x, const Matrix<T>& dy, Matrix<T>* dx) {
     weight.grad.noalias() += dy.transpose() * x;
-    bias.grad.row(0) += dy.colwise().sum();
+    // Row by row into the bias gradient: no temporary for the column sums.
+    for (Eigen::Index r = 0; r < dy.rows(); ++r) bias.grad.row(0) += dy.row(r);
     if (dx) {
       ensure_shape(*dx, x.rows(), in_);
       dx->noalias() = dy * weight.value;
