@@ -3,9 +3,9 @@
 // of one denoiser evaluation at batch 64 (one step of the 1000-step sampler), for the default, the
 // small CPU and the paper configurations. Beside them, the PyTorch peer (shared/bench/torch_unet_peer.py
 // through torch_peer.sh: Debian's torch 1.13 with OpenBLAS) measured on this machine with --threads 1
-// --sample-batch 64 (2025-12-13; its attention norm is GroupNorm(1) rather than the reference's
-// channel LayerNorm, same cost). The platform notes' two-thread peer figures: paper 2.3 steps/s and
-// 319 windows/s, dim 32 x1,2,4 29.6 steps/s and 7,369 windows/s.
+// --sample-batch 64, best of two runs on 2025-12-13 (its attention norm is GroupNorm(1) rather than the
+// reference's channel LayerNorm, at the same cost). The platform notes' two-thread peer figures: paper
+// 2.3 steps/s and 319 windows/s; dim 32 x1,2,4: 29.6 steps/s and 7,369 windows/s.
 //
 //   tdgr_bench_unet [--json] [--only default|small|paper] [--dim D --mults 1,2,4 [--attention] [--no-traj]]
 // --dim/--mults bench one custom configuration instead (to size the default).
@@ -158,7 +158,8 @@ int main(int argc, char** argv) {
     else if (a == "--no-traj") custom_cfg.traj_time = false;
     else {
       std::fprintf(stderr,
-                   "usage: %s [--json] [--only default|small|paper] [--dim D --mults a,b,c [--attention] [--no-traj]]\n",
+                   "usage: %s [--json] [--only default|small|paper]"
+                   " [--dim D --mults a,b,c [--attention] [--no-traj]]\n",
                    argv[0]);
       return 2;
     }
@@ -175,7 +176,7 @@ int main(int argc, char** argv) {
     };
     const Preset presets[] = {{"default", TemporalUnetConfig::default_config(), 10.9, 1462},
                               {"small", TemporalUnetConfig::cpu_small(), 31.2, 3910},
-                              {"paper", TemporalUnetConfig::paper(), 1.1, 90}};
+                              {"paper", TemporalUnetConfig::paper(), 1.1, 142}};
     for (const Preset& p : presets) {
       if (!only.empty() && only != p.name) continue;
       Result r = run(p.name, p.cfg, min_s);
@@ -190,7 +191,8 @@ int main(int argc, char** argv) {
     for (size_t i = 0; i < results.size(); ++i) {
       const Result& r = results[i];
       std::printf("%s{\"name\": \"%s\", \"layout\": \"%s\", \"params\": %lld, \"train_steps_per_s\": %.2f, "
-                  "\"denoise_windows_per_s\": %.1f, \"train_steps_per_cpu_s\": %.2f, \"denoise_windows_per_cpu_s\": %.1f, "
+                  "\"denoise_windows_per_s\": %.1f, \"train_steps_per_cpu_s\": %.2f, "
+                  "\"denoise_windows_per_cpu_s\": %.1f, "
                   "\"peer_train_steps_per_s\": %.1f, "
                   "\"peer_denoise_windows_per_s\": %.0f}",
                   i ? ", " : "", r.name.c_str(), r.layout.c_str(), r.params, r.train_steps_per_s,

@@ -61,3 +61,9 @@ tdgr_cli_error_test(tdgr-train-empty-data "empty.tdgrd: not a tdgr dataset" $<TA
 tdgr_cli_error_test(tdgr-train-no-out "--out DIR is required" $<TARGET_FILE:tdgr> train)
 tdgr_cli_error_test(tdgr-train-resume-nothing "no checkpoint to resume from" $<TARGET_FILE:tdgr> train --resume
                     --out "${TDGR_CLI_TMP}/nothing-here")
+
+# CTest splits test names at ';' (doctest_discover_tests passes a list), and a doctest filter that
+# matches nothing passes: a TEST_CASE name with ';' would silently run nothing. Refuse them.
+add_test(NAME meta/no-semicolon-in-test-names
+         COMMAND bash -c "! grep -rnE 'TEST_CASE\\(\"[^\"]*;' '${CMAKE_CURRENT_SOURCE_DIR}'")
+set_tests_properties(meta/no-semicolon-in-test-names PROPERTIES LABELS unit)

@@ -152,6 +152,13 @@ TEST_CASE("learner threads: threads=2 and threads=1 are bit-identical (losses, w
   check_identical(one, train(config(3), data, 1 * 4));
 }
 
+TEST_CASE("learner threads: adaptive threads (steps on 1 or 2 threads) change no bit") {
+  LearnerConfig adaptive = config(2);
+  adaptive.adaptive_threads = true;
+  const auto data = batches(config(1), {32, 32, 7, 32, 32, 32, 32, 32}, 8);
+  check_identical(train(config(1), data, 6), train(adaptive, data, 6));  // 48 steps: both ways are taken
+}
+
 TEST_CASE("learner threads: batches of 7, 1 and mixed sizes train identically on 1 and 2 threads") {
   const auto data = batches(config(1), {7, 1, 32, 33, 7, 1, 32}, 3);
   check_identical(train(config(1), data, 3), train(config(2), data, 3));

@@ -73,8 +73,11 @@ TemporalUnetConfig tiny_config() {
   return c;
 }
 
-// Every parameter tensor of the whole net, a few elements of each (evenly spread), against central
-// differences. Returns the worst relative error (test::grad_error) over all of them.
+// Every parameter tensor of the whole net, a few elements of each (evenly spread), against a
+// fourth-order central difference (h = 1e-5). Returns the worst relative error (test::grad_error) over
+// all of them. Fourth order because GroupNorm over a handful of values (2 channels x length 2 in the
+// small nets) is curved enough that the plain central difference's O(h^2) truncation error reaches
+// ~1e-5 on a few elements.
 double check_unet_gradients(const TemporalUnetConfig& cfg, std::uint64_t seed, double tol) {
   Rng rng(seed);
   TemporalUnet<double> net(cfg, seed);
@@ -101,12 +104,14 @@ double check_unet_gradients(const TemporalUnetConfig& cfg, std::uint64_t seed, d
     for (Eigen::Index i = 0; i < n; i += stride) {
       double& v = p->value.data()[i];
       const double old = v;
-      v = old + h;
-      const double plus = loss();
-      v = old - h;
-      const double minus = loss();
+      auto at = [&](double offset) {
+        v = old + offset;
+        return loss();
+      };
+      const double d1 = at(h) - at(-h), d2 = at(2 * h) - at(-2 * h);
       v = old;
-      const double err = test::grad_error(p->grad.data()[i], (plus - minus) / (2 * h));
+      const double numeric = (8 * d1 - d2) / (12 * h);  // fourth-order central difference
+      const double err = test::grad_error(p->grad.data()[i], numeric);
       if (err > worst) {
         worst = err;
         worst_name = p->name;
@@ -241,11 +246,11 @@ TEST_CASE("unet: CLB layout conversion is the transpose of the sequence layout")
 
 TEST_CASE("unet: gradcheck of linear attention") {
   Rng rng(11);
-  SUBCASE("Diffuser's 4 heads x 32, 8 channels, length 5") {
+  SUBCASE("Diffuser's 4 heads x 32, 8 channels, length 5, batch 17 (16 SIMD lanes + 1)") {
     nn::LinearAttention<double> attn(8, "attn");
     attn.init(rng);
     randomise_norms(attn.params(), rng);
-    const MatD x = test::random_matrix(3, 8 * 5, rng, -2, 2);
+    const MatD x = test::random_matrix(17, 8 * 5, rng, -2, 2);
     MatD y;
     attn.forward(x, y);
     const MatD r = test::random_matrix(y.rows(), y.cols(), rng);
@@ -340,7 +345,7 @@ TEST_CASE("unet: linear attention forward against a direct evaluation") {
 // ---------------------------------------------------------------- the whole net
 
 TEST_CASE("unet: gradcheck of every parameter tensor (t-DGR, attention, H 8, dim 8, mults 1,2)") {
-  check_unet_gradients(tiny_config(), 21, 1e-5);
+  check_unet_gradients(tiny_config(), 21, 1e-6);
 }
 
 TEST_CASE("unet: gradcheck of every parameter tensor (DGR, no attention, 3 levels, identity skips)") {
@@ -350,7 +355,7 @@ TEST_CASE("unet: gradcheck of every parameter tensor (DGR, no attention, 3 level
   c.dim_mults = {1, 1, 2};
   c.attention = false;
   c.traj_time = false;
-  check_unet_gradients(c, 22, 1e-5);
+  check_unet_gradients(c, 22, 1e-6);
 }
 
 TEST_CASE("unet: parameter counts of the reference's configurations") {
@@ -450,27 +455,30 @@ TEST_CASE("unet: shapes, Denoiser interface and input checks") {
   CHECK(net.cond_dim() == 3);
   CHECK(net.uses_traj_time());
   Rng rng(4);
-  const Batch b = make_batch(c, 4, rng);
+  const Batch b = make_batch(c, 18, rng);  // 16 SIMD lanes in the attention + a tail of 2
   MatD eps;
   net.forward(b.input(), eps);
-  CHECK(eps.rows() == 4);
+  CHECK(eps.rows() == 18);
   CHECK(eps.cols() == 40);
   CHECK(eps.allFinite());
-  // One sample alone gives the same eps as inside the batch (nothing mixes across the batch).
-  Batch one = b;
-  one.x = b.x.topRows(1);
-  one.cond = b.cond.topRows(1);
-  one.t.resize(1);
-  one.traj_t.resize(1);
-  MatD eps1;
-  net.forward(one.input(), eps1);
-  CHECK((eps1 - eps.topRows(1)).cwiseAbs().maxCoeff() < 1e-12);
+  // A sample alone gives the same eps as inside the batch (nothing mixes across the batch).
+  for (int i : {0, 17}) {
+    Batch one;
+    one.x = b.x.row(i);
+    one.cond = b.cond.row(i);
+    one.t = {b.t[i]};
+    one.traj_t = {b.traj_t[i]};
+    MatD eps1;
+    net.forward(one.input(), eps1);
+    CHECK((eps1 - eps.row(i)).cwiseAbs().maxCoeff() < 1e-12);
+  }
+  net.forward(b.input(), eps);  // back to the batch of 18
 
   CHECK_THROWS_AS(net.forward(b.input(false), eps), std::invalid_argument);  // traj_t missing
   Batch bad = b;
   bad.x = MatD::Zero(4, 39);
   CHECK_THROWS_AS(net.forward(bad.input(), eps), std::invalid_argument);
-  CHECK_THROWS_AS(net.backward(MatD::Zero(3, 40)), std::invalid_argument);
+  CHECK_THROWS_AS(net.backward(MatD::Zero(3, 40)), std::invalid_argument);  // the last forward had 18
   TemporalUnetConfig odd = c;
   odd.horizon = 7;
   CHECK_THROWS_AS(TemporalUnet<double>(odd, 1), std::invalid_argument);
@@ -515,7 +523,7 @@ TEST_CASE("unet: eps depends on the trajectory time and the conditioning") {
   CHECK(other == base);
 }
 
-TEST_CASE("unet: initialisation is deterministic by seed; clone() is a deep copy") {
+TEST_CASE("unet: initialisation is deterministic by seed and clone() is a deep copy") {
   TemporalUnetConfig c = tiny_config();
   TemporalUnet<double> a(c, 42), b(c, 42), d(c, 43);
   const auto pa = a.params(), pb = b.params(), pd = d.params();
@@ -551,7 +559,7 @@ TEST_CASE("unet: initialisation is deterministic by seed; clone() is a deep copy
   CHECK(ya != yc);
 }
 
-TEST_CASE("unet: float and double agree; repeated steps reuse the same result") {
+TEST_CASE("unet: float and double agree and repeated steps reuse the same result") {
   TemporalUnetConfig c = tiny_config();
   TemporalUnet<double> nd(c, 9);
   TemporalUnet<float> nf(c, 9);

@@ -203,7 +203,8 @@ class Conv1d {
         }
         const auto dy = dY.middleCols(lo * B, (hi - lo) * B);
         dw.noalias() = dy * X.middleCols((lo - p_ + j) * B, (hi - lo) * B).transpose();
-        if (dX) dX->middleCols((lo - p_ + j) * B, (hi - lo) * B).noalias() += wt_.middleRows(j * out_, out_).transpose() * dy;
+        if (dX)
+          dX->middleCols((lo - p_ + j) * B, (hi - lo) * B).noalias() += wt_.middleRows(j * out_, out_).transpose() * dy;
       }
       for (Eigen::Index o = 0; o < out_; ++o) {
         T* g = weight.grad.row(o).data();
