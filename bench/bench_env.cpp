@@ -13,9 +13,7 @@
 
 namespace {
 using Clock = std::chrono::steady_clock;
-mjtNum now_us() {
-  return std::chrono::duration<mjtNum, std::micro>(Clock::now().time_since_epoch()).count();
-}
+mjtNum now_us() { return std::chrono::duration<mjtNum, std::micro>(Clock::now().time_since_epoch()).count(); }
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -55,8 +53,8 @@ int main(int argc, char** argv) {
     std::printf("%-18s %10.0f %11.2f %11.2f %9.1f%% %9.2f\n", e.info.name, steps / env_us * 1e6,
                 env_us / steps, mj_us / steps, 100.0 * (env_us - mj_us) / env_us, reset_us / episodes / 1e3);
   }
-  std::printf("%-18s %10.0f %11.2f %11.2f %9.1f%%\n", "all", all_steps / all_env_us * 1e6, all_env_us / all_steps,
-              all_mj_us / all_steps, 100.0 * (all_env_us - all_mj_us) / all_env_us);
+  std::printf("%-18s %10.0f %11.2f %11.2f %9.1f%%\n", "all", all_steps / all_env_us * 1e6,
+              all_env_us / all_steps, all_mj_us / all_steps, 100.0 * (all_env_us - all_mj_us) / all_env_us);
   std::printf("(mj_step us = time inside the 5 mj_step calls of one env step; overhead = the rest)\n");
   return 0;
 }

@@ -163,22 +163,26 @@ int main(int argc, char** argv) {
     for (const Run& r : runs) {
       const tdgr::LearnerTiming tm = r.learner->timing();
       const double st = median(r.step), gr = median(r.grad);
-      std::printf("{\"threads\": %d, \"adaptive\": %s, \"train_steps_per_s\": %.1f, \"forward_batch32_us\": %.1f, "
-                  "\"forward_batch1_us\": %.2f, \"gflops\": %.1f, \"gemm_peak_gflops\": %.1f, "
-                  "\"forward_us\": %.1f, \"backward_adam_us\": %.1f, \"gradient_step_us\": %.1f, "
-                  "\"adam_fused_us\": %.1f, \"adam_separate_us\": %.1f, \"heap_calls_per_step\": %.3f}\n",
-                  r.threads, r.adaptive ? "true" : "false", 1.0 / st, median(r.fwd32) * 1e6, f1 * 1e6, step_flops / st / 1e9, peak,
-                  tm.forward_s / tm.steps * 1e6, tm.backward_s / tm.steps * 1e6, gr * 1e6, (st - gr) * 1e6,
-                  median(r.adam) * 1e6, double(r.heap_calls) / double(r.steps));
+      std::printf(
+          "{\"threads\": %d, \"adaptive\": %s, \"train_steps_per_s\": %.1f, \"forward_batch32_us\": %.1f, "
+          "\"forward_batch1_us\": %.2f, \"gflops\": %.1f, \"gemm_peak_gflops\": %.1f, "
+          "\"forward_us\": %.1f, \"backward_adam_us\": %.1f, \"gradient_step_us\": %.1f, "
+          "\"adam_fused_us\": %.1f, \"adam_separate_us\": %.1f, \"heap_calls_per_step\": %.3f}\n",
+          r.threads, r.adaptive ? "true" : "false", 1.0 / st, median(r.fwd32) * 1e6, f1 * 1e6,
+          step_flops / st / 1e9, peak, tm.forward_s / tm.steps * 1e6, tm.backward_s / tm.steps * 1e6,
+          gr * 1e6, (st - gr) * 1e6, median(r.adam) * 1e6, double(r.heap_calls) / double(r.steps));
     }
     return 0;
   }
   std::printf("learner 49-512x4-4 (%.0f parameters), float32, batch %d\n", params, batch);
-  std::printf("per step: %.1f MFLOP (forward %.1f, backward %.1f); Adam moves %.1f MB (7 x 4 B per parameter)\n",
-              step_flops / 1e6, fwd_flops / 1e6, bwd_flops / 1e6, adam_bytes / 1e6);
+  std::printf(
+      "per step: %.1f MFLOP (forward %.1f, backward %.1f); Adam moves %.1f MB (7 x 4 B per parameter)\n",
+      step_flops / 1e6, fwd_flops / 1e6, bwd_flops / 1e6, adam_bytes / 1e6);
   std::printf("%-44s", "measure");
   for (const Run& r : runs) {
-    const std::string name = std::to_string(r.threads) + (r.adaptive ? " adaptive" : r.threads == 1 ? " thread" : " threads");
+    const std::string name = std::to_string(r.threads) + (r.adaptive       ? " adaptive"
+                                                          : r.threads == 1 ? " thread"
+                                                                           : " threads");
     std::printf(" %12s", name.c_str());
   }
   std::printf("\n");
@@ -200,8 +204,10 @@ int main(int argc, char** argv) {
   row("  gradient-only step, no Adam (us)", " %12.1f", [&](const Run& r) { return median(r.grad) * 1e6; });
   row("  Adam in the step (us, step - gradient-only)", " %12.1f",
       [&](const Run& r) { return (median(r.step) - median(r.grad)) * 1e6; });
-  row("  Adam::step() on its own, 1 thread (us)", " %12.1f", [&](const Run& r) { return median(r.adam) * 1e6; });
-  row("  Adam::step() on its own (GB/s)", " %12.1f", [&](const Run& r) { return adam_bytes / median(r.adam) / 1e9; });
+  row("  Adam::step() on its own, 1 thread (us)", " %12.1f",
+      [&](const Run& r) { return median(r.adam) * 1e6; });
+  row("  Adam::step() on its own (GB/s)", " %12.1f",
+      [&](const Run& r) { return adam_bytes / median(r.adam) / 1e9; });
   row("forward batch 32 (us)", " %12.1f", [&](const Run& r) { return median(r.fwd32) * 1e6; });
   row("forward batch 1, runtime mlp_forward (us)", " %12.2f", [&](const Run&) { return f1 * 1e6; });
   row("train step GFLOP/s", " %12.1f", [&](const Run& r) { return step_flops / median(r.step) / 1e9; });

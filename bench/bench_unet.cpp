@@ -73,7 +73,7 @@ struct Result {
   long long params = 0;
   double train_steps_per_s = 0, windows_per_s = 0;          // wall clock
   double train_steps_per_cpu_s = 0, windows_per_cpu_s = 0;  // thread CPU time
-  double peer_steps_per_s = 0, peer_windows_per_s = 0;  // 0: no peer number
+  double peer_steps_per_s = 0, peer_windows_per_s = 0;      // 0: no peer number
 };
 
 std::string layout_of(const TemporalUnetConfig& c) {
@@ -150,12 +150,18 @@ int main(int argc, char** argv) {
   TemporalUnetConfig custom_cfg = TemporalUnetConfig::cpu_small();  // attention off unless --attention
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--json") json = true;
-    else if (a == "--only" && i + 1 < argc) only = argv[++i];
-    else if (a == "--dim" && i + 1 < argc) custom = true, custom_cfg.dim = std::atoi(argv[++i]);
-    else if (a == "--mults" && i + 1 < argc) custom = true, custom_cfg.dim_mults = parse_ints(argv[++i]);
-    else if (a == "--attention") custom_cfg.attention = true;
-    else if (a == "--no-traj") custom_cfg.traj_time = false;
+    if (a == "--json")
+      json = true;
+    else if (a == "--only" && i + 1 < argc)
+      only = argv[++i];
+    else if (a == "--dim" && i + 1 < argc)
+      custom = true, custom_cfg.dim = std::atoi(argv[++i]);
+    else if (a == "--mults" && i + 1 < argc)
+      custom = true, custom_cfg.dim_mults = parse_ints(argv[++i]);
+    else if (a == "--attention")
+      custom_cfg.attention = true;
+    else if (a == "--no-traj")
+      custom_cfg.traj_time = false;
     else {
       std::fprintf(stderr,
                    "usage: %s [--json] [--only default|small|paper]"
@@ -190,21 +196,23 @@ int main(int argc, char** argv) {
     std::printf("{\"threads\": 1, \"train_batch\": 32, \"denoise_batch\": 64, \"configs\": [");
     for (size_t i = 0; i < results.size(); ++i) {
       const Result& r = results[i];
-      std::printf("%s{\"name\": \"%s\", \"layout\": \"%s\", \"params\": %lld, \"train_steps_per_s\": %.2f, "
-                  "\"denoise_windows_per_s\": %.1f, \"train_steps_per_cpu_s\": %.2f, "
-                  "\"denoise_windows_per_cpu_s\": %.1f, "
-                  "\"peer_train_steps_per_s\": %.1f, "
-                  "\"peer_denoise_windows_per_s\": %.0f}",
-                  i ? ", " : "", r.name.c_str(), r.layout.c_str(), r.params, r.train_steps_per_s,
-                  r.windows_per_s, r.train_steps_per_cpu_s, r.windows_per_cpu_s, r.peer_steps_per_s,
-                  r.peer_windows_per_s);
+      std::printf(
+          "%s{\"name\": \"%s\", \"layout\": \"%s\", \"params\": %lld, \"train_steps_per_s\": %.2f, "
+          "\"denoise_windows_per_s\": %.1f, \"train_steps_per_cpu_s\": %.2f, "
+          "\"denoise_windows_per_cpu_s\": %.1f, "
+          "\"peer_train_steps_per_s\": %.1f, "
+          "\"peer_denoise_windows_per_s\": %.0f}",
+          i ? ", " : "", r.name.c_str(), r.layout.c_str(), r.params, r.train_steps_per_s, r.windows_per_s,
+          r.train_steps_per_cpu_s, r.windows_per_cpu_s, r.peer_steps_per_s, r.peer_windows_per_s);
     }
     std::printf("]}\n");
     return 0;
   }
-  std::printf("temporal U-net denoiser, float32, one thread; train = batch 32 (L1 eps loss, Adam), "
-              "denoise = one evaluation at batch 64\n");
-  std::printf("peer = PyTorch 1.13 torch_unet_peer.py, one thread, measured on this machine (see the source)\n");
+  std::printf(
+      "temporal U-net denoiser, float32, one thread; train = batch 32 (L1 eps loss, Adam), "
+      "denoise = one evaluation at batch 64\n");
+  std::printf(
+      "peer = PyTorch 1.13 torch_unet_peer.py, one thread, measured on this machine (see the source)\n");
   std::printf("(wall = wall clock; cpu = this thread's CPU time, steadier when the machine is shared)\n");
   std::printf("%-8s %-28s %10s %10s %10s %10s %10s %10s %10s\n", "config", "layout", "params", "train/s",
               "(cpu)", "windows/s", "(cpu)", "peer tr/s", "peer win/s");

@@ -44,8 +44,8 @@ class PolicyController final : public Controller {
 
 struct EpisodeResult {
   bool success = false;
-  int steps = 0;               // steps taken; the successful step is the last one when stop_at_success
-  std::uint32_t faults = 0;    // Fault bits seen during the episode (reset included)
+  int steps = 0;             // steps taken; the successful step is the last one when stop_at_success
+  std::uint32_t faults = 0;  // Fault bits seen during the episode (reset included)
 };
 
 struct EpisodeOptions {

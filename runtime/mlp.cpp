@@ -26,9 +26,14 @@ void mlp_forward(const MlpView& view, const float* input, float* output, float* 
     out.noalias() = w * ConstVector(x, l.in);
     out += ConstVector(l.bias, l.out);
     switch (l.activation) {
-      case Activation::relu: out = out.cwiseMax(0.0f); break;
-      case Activation::tanh: out = out.array().tanh(); break;
-      case Activation::none: break;
+      case Activation::relu:
+        out = out.cwiseMax(0.0f);
+        break;
+      case Activation::tanh:
+        out = out.array().tanh();
+        break;
+      case Activation::none:
+        break;
     }
     x = y;
   }

@@ -33,7 +33,8 @@ Status Scene::load(const char* file) {
   if (FILE* f = std::fopen(path, "rb")) {
     std::fclose(f);
   } else {
-    return Status::error(StatusCode::not_found, "%s: cannot open the scene file (set TDGR_MODELS_DIR?)", path);
+    return Status::error(StatusCode::not_found, "%s: cannot open the scene file (set TDGR_MODELS_DIR?)",
+                         path);
   }
   char error[1000] = {0};
   mjModel* m = mj_loadXML(path, nullptr, error, sizeof error);

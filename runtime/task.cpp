@@ -13,13 +13,20 @@ constexpr double kGripperNorm = 0.1;  // fingertip distance that reads as 1.0
 
 const char* fault_name(std::uint32_t bit) {
   switch (bit) {
-    case kFaultNonFiniteAction: return "non-finite action";
-    case kFaultBadQacc: return "MuJoCo bad acceleration (BADQACC)";
-    case kFaultContactFull: return "MuJoCo contact buffer full";
-    case kFaultConstraintFull: return "MuJoCo constraint buffer full";
-    case kFaultBadState: return "MuJoCo bad state or other warning";
-    case kFaultFrozen: return "episode frozen by an earlier fault";
-    default: return "unknown fault";
+    case kFaultNonFiniteAction:
+      return "non-finite action";
+    case kFaultBadQacc:
+      return "MuJoCo bad acceleration (BADQACC)";
+    case kFaultContactFull:
+      return "MuJoCo contact buffer full";
+    case kFaultConstraintFull:
+      return "MuJoCo constraint buffer full";
+    case kFaultBadState:
+      return "MuJoCo bad state or other warning";
+    case kFaultFrozen:
+      return "episode frozen by an earlier fault";
+    default:
+      return "unknown fault";
   }
 }
 
@@ -58,13 +65,14 @@ Status bind_task(Task& task) {
   if (s) s = task.find(mjOBJ_BODY, "mocap", &mocap_body);
   if (s) {
     task.mocap_id_ = m->body_mocapid[mocap_body];
-    if (task.mocap_id_ < 0) s = Status::error(StatusCode::invalid_model, "%s: body 'mocap' is not a mocap body",
-                                              task.info_.scene_file);
+    if (task.mocap_id_ < 0)
+      s = Status::error(StatusCode::invalid_model, "%s: body 'mocap' is not a mocap body",
+                        task.info_.scene_file);
   }
   if (s) s = task.find(mjOBJ_SITE, "rightEndEffector", &task.right_tip_);
   if (s) s = task.find(mjOBJ_SITE, "leftEndEffector", &task.left_tip_);
-  if (s && m->nu < 2) s = Status::error(StatusCode::invalid_model, "%s: expected two gripper actuators",
-                                        task.info_.scene_file);
+  if (s && m->nu < 2)
+    s = Status::error(StatusCode::invalid_model, "%s: expected two gripper actuators", task.info_.scene_file);
   if (s) s = task.bind();
   return s;
 }
@@ -115,11 +123,20 @@ std::uint32_t Task::read_warnings() {
     if (d->warning[i].number == warnings_seen_[i]) continue;
     warnings_seen_[i] = d->warning[i].number;
     switch (i) {
-      case mjWARN_BADQACC: faults |= kFaultBadQacc; break;
-      case mjWARN_CONTACTFULL: faults |= kFaultContactFull; break;
-      case mjWARN_CNSTRFULL: faults |= kFaultConstraintFull; break;
-      case mjWARN_VGEOMFULL: break;  // rendering only
-      default: faults |= kFaultBadState; break;
+      case mjWARN_BADQACC:
+        faults |= kFaultBadQacc;
+        break;
+      case mjWARN_CONTACTFULL:
+        faults |= kFaultContactFull;
+        break;
+      case mjWARN_CNSTRFULL:
+        faults |= kFaultConstraintFull;
+        break;
+      case mjWARN_VGEOMFULL:
+        break;  // rendering only
+      default:
+        faults |= kFaultBadState;
+        break;
     }
   }
   return faults;

@@ -12,12 +12,12 @@
 
 namespace tdgr {
 
-constexpr int kFrameDim = 18;   // hand(3), gripper(1), object 1 pos+quat(7), object 2 pos+quat(7)
-constexpr int kObsDim = 39;     // current frame, previous frame, goal(3)
-constexpr int kActionDim = 4;   // dx, dy, dz (mocap metres / 0.01), grip effort
+constexpr int kFrameDim = 18;  // hand(3), gripper(1), object 1 pos+quat(7), object 2 pos+quat(7)
+constexpr int kObsDim = 39;    // current frame, previous frame, goal(3)
+constexpr int kActionDim = 4;  // dx, dy, dz (mocap metres / 0.01), grip effort
 constexpr int kNumTasks = 10;
 constexpr int kInputDim = kObsDim + kNumTasks;  // learner input: observation and task one-hot
-constexpr int kSubsteps = 5;    // mj_step calls per env step (0.0125 s)
+constexpr int kSubsteps = 5;                    // mj_step calls per env step (0.0125 s)
 constexpr double kActionScale = 0.01;
 constexpr int kHandResetIterations = 50;
 
@@ -37,18 +37,18 @@ const char* fault_name(std::uint32_t bit);
 
 // The static facts of a task (spec §3).
 struct TaskInfo {
-  const char* name;         // Meta-World name without "-v2"
-  int index;                // position in CW10 order = one-hot index
-  const char* scene_file;   // under models/
+  const char* name;        // Meta-World name without "-v2"
+  int index;               // position in CW10 order = one-hot index
+  const char* scene_file;  // under models/
   Vec3 hand_init;
-  Vec3 hand_low;            // mocap clip box
+  Vec3 hand_low;  // mocap clip box
   Vec3 hand_high;
-  double gain_hint;         // the scripted expert's p (10 or 25), for documentation and tests
+  double gain_hint;  // the scripted expert's p (10 or 25), for documentation and tests
 };
 
 struct StepResult {
-  bool success = false;        // the task's success test after this step
-  std::uint32_t faults = 0;    // Fault bits raised by this step
+  bool success = false;      // the task's success test after this step
+  std::uint32_t faults = 0;  // Fault bits raised by this step
 };
 
 class Task {
@@ -86,7 +86,6 @@ class Task {
   mjData* data() const { return scene_->data(); }
 
  protected:
-
   friend Status bind_task(Task& task);
   // Resolve the names this task needs in the scene; called once after construction.
   virtual Status bind() = 0;

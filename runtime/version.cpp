@@ -1,8 +1,8 @@
 #include "runtime/version.hpp"
 
-#include <Eigen/Core>
 #include <flatbuffers/base.h>
 #include <mujoco/mujoco.h>
+#include <Eigen/Core>
 
 #include <cstdio>
 

@@ -11,7 +11,8 @@ namespace {
 flatbuffers::Offset<fb::Tensor> write_tensor(flatbuffers::FlatBufferBuilder& b, const TensorData& t) {
   auto name = b.CreateString(t.name);
   auto data = b.CreateVector(t.data);
-  return fb::CreateTensor(b, name, static_cast<std::uint32_t>(t.rows), static_cast<std::uint32_t>(t.cols), data);
+  return fb::CreateTensor(b, name, static_cast<std::uint32_t>(t.rows), static_cast<std::uint32_t>(t.cols),
+                          data);
 }
 
 flatbuffers::Offset<flatbuffers::Vector<flatbuffers::Offset<fb::Tensor>>> write_tensors(
@@ -31,8 +32,9 @@ std::vector<TensorData> read_tensors(const flatbuffers::Vector<flatbuffers::Offs
     d.rows = static_cast<int>(t->rows());
     d.cols = static_cast<int>(t->cols());
     if (size_t(t->rows()) * t->cols() != t->data()->size())
-      throw std::runtime_error(path + ": " + field + " '" + d.name + "': expected " + std::to_string(t->rows()) + "x" +
-                               std::to_string(t->cols()) + " numbers, found " + std::to_string(t->data()->size()));
+      throw std::runtime_error(path + ": " + field + " '" + d.name + "': expected " +
+                               std::to_string(t->rows()) + "x" + std::to_string(t->cols()) +
+                               " numbers, found " + std::to_string(t->data()->size()));
     d.data.assign(t->data()->begin(), t->data()->end());
     out.push_back(std::move(d));
   }
@@ -50,8 +52,9 @@ TensorData tensor_of(const std::string& name, const nn::Matrix<float>& m) {
 
 void copy_into(const TensorData& t, nn::Matrix<float>& m, const std::string& source) {
   if (t.rows != m.rows() || t.cols != m.cols())
-    throw std::runtime_error(source + ": tensor '" + t.name + "': expected " + std::to_string(m.rows()) + "x" +
-                             std::to_string(m.cols()) + ", found " + std::to_string(t.rows) + "x" + std::to_string(t.cols));
+    throw std::runtime_error(source + ": tensor '" + t.name + "': expected " + std::to_string(m.rows()) +
+                             "x" + std::to_string(m.cols()) + ", found " + std::to_string(t.rows) + "x" +
+                             std::to_string(t.cols));
   std::copy(t.data.begin(), t.data.end(), m.data());
 }
 }  // namespace
@@ -74,7 +77,8 @@ void save_checkpoint(const std::string& path, const CheckpointData& c) {
   auto config = b.CreateString(c.config_json);
   auto metrics = b.CreateString(c.metrics_json);
   auto mv = b.CreateVector(models);
-  fb::FinishCheckpointBuffer(b, fb::CreateCheckpoint(b, kCheckpointSchemaVersion, config, c.stages_done, metrics, mv));
+  fb::FinishCheckpointBuffer(
+      b, fb::CreateCheckpoint(b, kCheckpointSchemaVersion, config, c.stages_done, metrics, mv));
   write_file_atomic(path, std::string_view(reinterpret_cast<const char*>(b.GetBufferPointer()), b.GetSize()));
 }
 
@@ -138,7 +142,8 @@ void restore_model(const ModelState& s, const nn::ParamList<float>& params, nn::
     copy_into(s.params[i], params[i]->value, where);
   }
   if (adam) {
-    if (!s.has_optimizer || s.first_moments.size() != params.size() || s.second_moments.size() != params.size())
+    if (!s.has_optimizer || s.first_moments.size() != params.size() ||
+        s.second_moments.size() != params.size())
       throw std::runtime_error(where + ": expected the optimiser state of every tensor");
     adam->set_steps(s.optimizer_steps);
     for (size_t i = 0; i < params.size(); ++i) {

@@ -14,10 +14,10 @@ struct CollectOptions {
   std::vector<std::string> tasks;  // empty: all ten, in CW10 order
   int per_task = 100;              // successful trajectories kept per task
   int max_steps = 200;
-  int max_attempts_per_task = 0;   // 0: 10 x per_task
-  bool clip_actions = true;        // store what the env executes; false stores the expert's raw output
+  int max_attempts_per_task = 0;  // 0: 10 x per_task
+  bool clip_actions = true;       // store what the env executes; false stores the expert's raw output
   std::uint64_t seed = 1;
-  int threads = 2;                 // tasks are spread over threads; the result does not depend on it
+  int threads = 2;  // tasks are spread over threads; the result does not depend on it
 };
 
 struct CollectSummary {

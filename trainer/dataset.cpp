@@ -4,9 +4,9 @@
 #include <stdexcept>
 
 #include "runtime/task.hpp"
+#include "runtime/version.hpp"
 #include "schema/dataset_generated.h"
 #include "trainer/atomic_file.hpp"
-#include "runtime/version.hpp"
 
 namespace tdgr {
 
@@ -48,7 +48,9 @@ std::string serialize_dataset(const Dataset& ds) {
   return std::string(reinterpret_cast<const char*>(b.GetBufferPointer()), b.GetSize());
 }
 
-void save_dataset(const std::string& path, const Dataset& ds) { write_file_atomic(path, serialize_dataset(ds)); }
+void save_dataset(const std::string& path, const Dataset& ds) {
+  write_file_atomic(path, serialize_dataset(ds));
+}
 
 namespace {
 [[noreturn]] void fail(const std::string& path, const std::string& what) {

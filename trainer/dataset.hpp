@@ -13,7 +13,7 @@ struct Trajectory {
   int task_index = 0;
   std::uint64_t seed = 0;
   std::uint32_t attempt = 0;
-  int length = 0;                        // (observation, action) pairs
+  int length = 0;  // (observation, action) pairs
   bool success = false;
   std::vector<float> observations;       // length x 39
   std::vector<float> actions;            // length x 4

@@ -12,7 +12,8 @@
 namespace tdgr {
 
 std::uint64_t eval_episode_seed(std::uint64_t seed, int task_index, int episode) {
-  const std::uint64_t task_seed = derive_seed(derive_seed(seed, "eval"), std::string(task_entry(task_index).info.name));
+  const std::uint64_t task_seed =
+      derive_seed(derive_seed(seed, "eval"), std::string(task_entry(task_index).info.name));
   return derive_seed(task_seed, static_cast<std::uint64_t>(episode));
 }
 
@@ -56,8 +57,8 @@ std::vector<TaskEval> Evaluator::evaluate(const MlpView& policy, const std::vect
       for (size_t i; (i = next.fetch_add(1)) < items.size();) {
         const int task_index = task_indices[i / per_task];
         const int episode = static_cast<int>(i % per_task);
-        const EpisodeResult r =
-            run_episode(worker.task(task_index), controller, eval_episode_seed(opt.seed, task_index, episode), eo);
+        const EpisodeResult r = run_episode(worker.task(task_index), controller,
+                                            eval_episode_seed(opt.seed, task_index, episode), eo);
         items[i] = {r.success, r.steps};
       }
     } catch (...) {

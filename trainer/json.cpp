@@ -66,26 +66,38 @@ std::string child_path(const std::string& parent, std::size_t index) {
 
 const char* type_name(Type type) noexcept {
   switch (type) {
-    case Type::Null: return "null";
-    case Type::Bool: return "a boolean";
-    case Type::Number: return "a number";
-    case Type::String: return "a string";
-    case Type::Array: return "an array";
-    case Type::Object: return "an object";
+    case Type::Null:
+      return "null";
+    case Type::Bool:
+      return "a boolean";
+    case Type::Number:
+      return "a number";
+    case Type::String:
+      return "a string";
+    case Type::Array:
+      return "an array";
+    case Type::Object:
+      return "an object";
   }
   return "an unknown type";
 }
 
 Type Value::type() const noexcept {
   switch (data_.index()) {
-    case 0: return Type::Null;
-    case 1: return Type::Bool;
+    case 0:
+      return Type::Null;
+    case 1:
+      return Type::Bool;
     case 2:
     case 3:
-    case 4: return Type::Number;
-    case 5: return Type::String;
-    case 6: return Type::Array;
-    default: return Type::Object;
+    case 4:
+      return Type::Number;
+    case 5:
+      return Type::String;
+    case 6:
+      return Type::Array;
+    default:
+      return Type::Object;
   }
 }
 
@@ -187,7 +199,9 @@ const Value& Value::at(std::string_view key) const {
   throw std::runtime_error(msg);
 }
 
-Value& Value::at(std::string_view key) { return const_cast<Value&>(static_cast<const Value&>(*this).at(key)); }
+Value& Value::at(std::string_view key) {
+  return const_cast<Value&>(static_cast<const Value&>(*this).at(key));
+}
 
 const Value& Value::at(std::size_t index) const {
   const Array& a = as_array();
@@ -196,9 +210,7 @@ const Value& Value::at(std::size_t index) const {
                            std::to_string(a.size()) + " elements)");
 }
 
-Value& Value::at(std::size_t index) {
-  return const_cast<Value&>(static_cast<const Value&>(*this).at(index));
-}
+Value& Value::at(std::size_t index) { return const_cast<Value&>(static_cast<const Value&>(*this).at(index)); }
 
 std::size_t Value::size() const {
   if (auto* a = std::get_if<Array>(&data_)) return a->size();
@@ -321,14 +333,36 @@ void dump_string(std::string& out, std::string_view s) {
   while (i < s.size()) {
     const unsigned char c = static_cast<unsigned char>(s[i]);
     switch (c) {
-      case '"': out += "\\\""; ++i; continue;
-      case '\\': out += "\\\\"; ++i; continue;
-      case '\b': out += "\\b"; ++i; continue;
-      case '\f': out += "\\f"; ++i; continue;
-      case '\n': out += "\\n"; ++i; continue;
-      case '\r': out += "\\r"; ++i; continue;
-      case '\t': out += "\\t"; ++i; continue;
-      default: break;
+      case '"':
+        out += "\\\"";
+        ++i;
+        continue;
+      case '\\':
+        out += "\\\\";
+        ++i;
+        continue;
+      case '\b':
+        out += "\\b";
+        ++i;
+        continue;
+      case '\f':
+        out += "\\f";
+        ++i;
+        continue;
+      case '\n':
+        out += "\\n";
+        ++i;
+        continue;
+      case '\r':
+        out += "\\r";
+        ++i;
+        continue;
+      case '\t':
+        out += "\\t";
+        ++i;
+        continue;
+      default:
+        break;
     }
     if (c < 0x20) {
       char buf[8];
@@ -357,12 +391,24 @@ void newline(std::string& out, int indent, int level) {
 void dump_value(std::string& out, const Value& v, int indent, int level) {
   const Value::Data& d = Access::data(v);
   switch (d.index()) {
-    case 0: out += "null"; return;
-    case 1: out += std::get<bool>(d) ? "true" : "false"; return;
-    case 2: out += std::to_string(std::get<std::int64_t>(d)); return;
-    case 3: out += std::to_string(std::get<std::uint64_t>(d)); return;
-    case 4: out += format_double(std::get<double>(d)); return;
-    case 5: dump_string(out, std::get<std::string>(d)); return;
+    case 0:
+      out += "null";
+      return;
+    case 1:
+      out += std::get<bool>(d) ? "true" : "false";
+      return;
+    case 2:
+      out += std::to_string(std::get<std::int64_t>(d));
+      return;
+    case 3:
+      out += std::to_string(std::get<std::uint64_t>(d));
+      return;
+    case 4:
+      out += format_double(std::get<double>(d));
+      return;
+    case 5:
+      dump_string(out, std::get<std::string>(d));
+      return;
     case 6: {
       const Array& a = std::get<Array>(d);
       if (a.empty()) {
@@ -476,13 +522,20 @@ class Parser {
     skip_whitespace();
     if (at_end()) fail(pos_, std::string("expected ") + expected + ", found end of input");
     switch (peek()) {
-      case '{': return parse_object(depth + 1);
-      case '[': return parse_array(depth + 1);
-      case '"': return Value(parse_string());
-      case 't': return parse_literal("true", Value(true));
-      case 'f': return parse_literal("false", Value(false));
-      case 'n': return parse_literal("null", Value());
-      default: break;
+      case '{':
+        return parse_object(depth + 1);
+      case '[':
+        return parse_array(depth + 1);
+      case '"':
+        return Value(parse_string());
+      case 't':
+        return parse_literal("true", Value(true));
+      case 'f':
+        return parse_literal("false", Value(false));
+      case 'n':
+        return parse_literal("null", Value());
+      default:
+        break;
     }
     if (peek() == '-' || (peek() >= '0' && peek() <= '9')) return parse_number();
     fail(pos_, std::string("expected ") + expected + ", found " + found());
@@ -497,7 +550,8 @@ class Parser {
   }
 
   void check_depth(int depth) const {
-    if (depth > kMaxDepth) fail(pos_, "arrays and objects nested deeper than " + std::to_string(kMaxDepth) + " levels");
+    if (depth > kMaxDepth)
+      fail(pos_, "arrays and objects nested deeper than " + std::to_string(kMaxDepth) + " levels");
   }
 
   Value parse_array(int depth) {
@@ -537,7 +591,8 @@ class Parser {
     const char* expected_key = "a string key or '}'";
     for (;;) {
       skip_whitespace();
-      if (at_end() || peek() != '"') fail(pos_, std::string("expected ") + expected_key + ", found " + found());
+      if (at_end() || peek() != '"')
+        fail(pos_, std::string("expected ") + expected_key + ", found " + found());
       const std::size_t key_pos = pos_;
       std::string key = parse_string();
       bool duplicate = false;
@@ -594,7 +649,8 @@ class Parser {
     std::string out;
     for (;;) {
       if (at_end()) {
-        fail(pos_, "expected '\"' to close the string that begins at " + position(open) + ", found end of input");
+        fail(pos_,
+             "expected '\"' to close the string that begins at " + position(open) + ", found end of input");
       }
       const unsigned char c = static_cast<unsigned char>(peek());
       if (c == '"') {
@@ -605,7 +661,8 @@ class Parser {
         parse_escape(out, open);
       } else if (c < 0x20) {
         char buf[80];
-        std::snprintf(buf, sizeof buf, "control character 0x%02X must be escaped in a string", static_cast<unsigned>(c));
+        std::snprintf(buf, sizeof buf, "control character 0x%02X must be escaped in a string",
+                      static_cast<unsigned>(c));
         fail(pos_, buf);
       } else if (c < 0x80) {
         const std::size_t start = pos_;
@@ -627,24 +684,44 @@ class Parser {
   void parse_escape(std::string& out, std::size_t open) {
     const std::size_t escape = pos_;
     if (escape + 1 >= text_.size()) {
-      fail(escape + 1, "expected '\"' to close the string that begins at " + position(open) + ", found end of input");
+      fail(escape + 1,
+           "expected '\"' to close the string that begins at " + position(open) + ", found end of input");
     }
     const char e = text_[escape + 1];
     pos_ = escape + 2;
     switch (e) {
-      case '"': out += '"'; return;
-      case '\\': out += '\\'; return;
-      case '/': out += '/'; return;
-      case 'b': out += '\b'; return;
-      case 'f': out += '\f'; return;
-      case 'n': out += '\n'; return;
-      case 'r': out += '\r'; return;
-      case 't': out += '\t'; return;
-      case 'u': break;
+      case '"':
+        out += '"';
+        return;
+      case '\\':
+        out += '\\';
+        return;
+      case '/':
+        out += '/';
+        return;
+      case 'b':
+        out += '\b';
+        return;
+      case 'f':
+        out += '\f';
+        return;
+      case 'n':
+        out += '\n';
+        return;
+      case 'r':
+        out += '\r';
+        return;
+      case 't':
+        out += '\t';
+        return;
+      case 'u':
+        break;
       default: {
         const unsigned char u = static_cast<unsigned char>(e);
-        const std::string shown = u >= 0x21 && u < 0x7F ? "'\\" + std::string(1, e) + "'" : "'\\' then " + describe(escape + 1);
-        fail(escape, "invalid escape " + shown + " in a string (valid: \\\" \\\\ \\/ \\b \\f \\n \\r \\t \\uXXXX)");
+        const std::string shown =
+            u >= 0x21 && u < 0x7F ? "'\\" + std::string(1, e) + "'" : "'\\' then " + describe(escape + 1);
+        fail(escape,
+             "invalid escape " + shown + " in a string (valid: \\\" \\\\ \\/ \\b \\f \\n \\r \\t \\uXXXX)");
       }
     }
     std::uint32_t cp = read_u_escape(escape);
@@ -656,7 +733,8 @@ class Parser {
     if (cp >= 0xD800 && cp <= 0xDBFF) {
       const std::size_t second = pos_;
       std::uint32_t low = 0;
-      if (second + 1 < text_.size() && text_[second] == '\\' && text_[second + 1] == 'u') low = read_u_escape(second);
+      if (second + 1 < text_.size() && text_[second] == '\\' && text_[second + 1] == 'u')
+        low = read_u_escape(second);
       if (low < 0xDC00 || low > 0xDFFF) {
         fail(escape, std::string("unpaired UTF-16 high surrogate '\\u") + hex +
                          "' in a string (expected a '\\uDC00'..'\\uDFFF' escape right after it)");
@@ -691,8 +769,10 @@ class Parser {
       if (!digit_at(pos_)) fail(pos_, "expected a digit after the decimal point, found " + found());
       bool leading = magnitude == 0;
       while (digit_at(pos_)) {
-        if (leading && text_[pos_] == '0') --magnitude;
-        else leading = false;
+        if (leading && text_[pos_] == '0')
+          --magnitude;
+        else
+          leading = false;
         ++pos_;
       }
     }
@@ -721,8 +801,9 @@ class Parser {
     double d = 0.0;
     const std::from_chars_result r = std::from_chars(first, last, d);
     if (r.ec == std::errc::result_out_of_range) {
-      if (magnitude > 0) fail(start, "number " + std::string(first, std::min<std::size_t>(last - first, 40)) +
-                                         (last - first > 40 ? "..." : "") + " is out of the range of a double");
+      if (magnitude > 0)
+        fail(start, "number " + std::string(first, std::min<std::size_t>(last - first, 40)) +
+                        (last - first > 40 ? "..." : "") + " is out of the range of a double");
       d = negative ? -0.0 : 0.0;  // underflow
     } else if (r.ec != std::errc() || r.ptr != last) {
       fail(start, "invalid number");

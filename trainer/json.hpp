@@ -46,11 +46,10 @@ class Value {
   Value(std::nullptr_t) noexcept {}
   Value(bool b) noexcept : data_(b) {}
   // Any integer type but bool and the character types (Value('x') does not compile).
-  template <class T,
-            std::enable_if_t<std::is_integral_v<T> && !std::is_same_v<T, bool> && !std::is_same_v<T, char> &&
-                                 !std::is_same_v<T, wchar_t> && !std::is_same_v<T, char16_t> &&
-                                 !std::is_same_v<T, char32_t>,
-                             int> = 0>
+  template <class T, std::enable_if_t<std::is_integral_v<T> && !std::is_same_v<T, bool> &&
+                                          !std::is_same_v<T, char> && !std::is_same_v<T, wchar_t> &&
+                                          !std::is_same_v<T, char16_t> && !std::is_same_v<T, char32_t>,
+                                      int> = 0>
   Value(T n) noexcept {
     if constexpr (std::is_signed_v<T>) {
       data_ = static_cast<std::int64_t>(n);
@@ -69,10 +68,9 @@ class Value {
   Value(Array a) noexcept : data_(std::move(a)) {}
   Value(Object o) noexcept : data_(std::move(o)) {}
   // A std::vector of anything a Value can be made from (floats, ints, strings, ...) becomes an array.
-  template <class T,
-            std::enable_if_t<!std::is_same_v<T, Value> && !std::is_same_v<T, Member> &&
-                                 std::is_constructible_v<Value, const T&>,
-                             int> = 0>
+  template <class T, std::enable_if_t<!std::is_same_v<T, Value> && !std::is_same_v<T, Member> &&
+                                          std::is_constructible_v<Value, const T&>,
+                                      int> = 0>
   Value(const std::vector<T>& v) : data_(Array(v.begin(), v.end())) {}
 
   // Value::array({1, 2.5, "x"}), Value::object({{"name", "push"}, {"seed", 7}}).
@@ -130,8 +128,9 @@ class Value {
   friend bool operator==(const Value& a, const Value& b) noexcept;
   friend bool operator!=(const Value& a, const Value& b) noexcept { return !(a == b); }
 
- // The representation (used by dump()): integers that fit are int64, larger ones uint64.
-  using Data = std::variant<std::monostate, bool, std::int64_t, std::uint64_t, double, std::string, Array, Object>;
+  // The representation (used by dump()): integers that fit are int64, larger ones uint64.
+  using Data =
+      std::variant<std::monostate, bool, std::int64_t, std::uint64_t, double, std::string, Array, Object>;
 
  private:
   friend struct Access;

@@ -32,16 +32,16 @@ namespace {
 
 using Packet = Eigen::internal::packet_traits<float>::type;
 constexpr int kW = static_cast<int>(sizeof(Packet) / sizeof(float));  // floats per packet
-constexpr int kNV = 2;                                                 // packets per tile row
-constexpr int kBlock = kNV * kW;                                       // columns of a dx / dW block
-#if defined(EIGEN_VECTORIZE_AVX512) || defined(__aarch64__)                 // 32 vector registers
+constexpr int kNV = 2;                                                // packets per tile row
+constexpr int kBlock = kNV * kW;                                      // columns of a dx / dW block
+#if defined(EIGEN_VECTORIZE_AVX512) || defined(__aarch64__)           // 32 vector registers
 constexpr int kFwdRows = 12;
 constexpr int kBwdRows = 8;
 #else
 constexpr int kFwdRows = 6;
 constexpr int kBwdRows = 6;
 #endif
-constexpr int kGroupRows = 64;     // rows of weight gradient computed before their Adam update
+constexpr int kGroupRows = 64;      // rows of weight gradient computed before their Adam update
 constexpr int kRowUnit = 4;         // forward rows are shared between threads in units of this many
 constexpr int kInitialBatch = 32;   // buffers are sized for this batch at construction
 constexpr int kPredictChunk = 256;  // predict() runs larger batches in chunks of this many rows
@@ -65,8 +65,8 @@ inline void with_rows(int n, F&& f) {
 // The tile functions below are kept out of line and tile() inlined into them, so that the accumulators
 // are allocated to registers the same way wherever the tiles are called from.
 template <int R, int NV, bool Partial = false>
-EIGEN_ALWAYS_INLINE void tile(const float* a, Index ar, Index ak, const float* b, Index ldb, int K, Packet (&acc)[R][NV],
-                              int last = kW) {
+EIGEN_ALWAYS_INLINE void tile(const float* a, Index ar, Index ak, const float* b, Index ldb, int K,
+                              Packet (&acc)[R][NV], int last = kW) {
   using namespace Eigen::internal;
   for (int r = 0; r < R; ++r)
     for (int v = 0; v < NV; ++v) acc[r][v] = pset1<Packet>(0.0f);
@@ -111,8 +111,8 @@ struct LayerRef {
 // A gradient packet at offset off of a tensor with n valid floats there (n <= kW): with Adam, the
 // update of the parameter and its moments; without, the gradient itself.
 template <bool Adam>
-inline void apply_gradient(const nn::AdamKernel<float>* adam, const Packet& g, Index off, int n, float* p, float* m,
-                           float* v, float* gout) {
+inline void apply_gradient(const nn::AdamKernel<float>* adam, const Packet& g, Index off, int n, float* p,
+                           float* m, float* v, float* gout) {
   if constexpr (Adam) {
     if (n == kW)
       adam->apply(g, p + off, m + off, v + off);
@@ -125,7 +125,8 @@ inline void apply_gradient(const nn::AdamKernel<float>* adam, const Packet& g, I
 
 // Rows [o, o + R) of zT = act(W x + bias), samples [b0, b0 + NV kW); x feature-major with stride ld.
 template <int R, int NV>
-EIGEN_DONT_INLINE void forward_tile(const LayerRef& L, const float* xT, Index ld, float* zT, int o, int b0, bool relu) {
+EIGEN_DONT_INLINE void forward_tile(const LayerRef& L, const float* xT, Index ld, float* zT, int o, int b0,
+                                    bool relu) {
   using namespace Eigen::internal;
   Packet acc[R][NV];
   tile<R, NV>(L.w + Index(o) * L.in, L.in, 1, xT + b0, ld, L.in, acc);
@@ -144,14 +145,15 @@ inline void forward_rows(const LayerRef& L, const float* xT, Index ld, float* zT
                          bool relu) {
   int o = o0;
   for (; o + kFwdRows <= o1; o += kFwdRows) forward_tile<kFwdRows, NV>(L, xT, ld, zT, o, b0, relu);
-  with_rows<kFwdRows - 1>(o1 - o, [&](auto rows) { forward_tile<decltype(rows)::value, NV>(L, xT, ld, zT, o, b0, relu); });
+  with_rows<kFwdRows - 1>(
+      o1 - o, [&](auto rows) { forward_tile<decltype(rows)::value, NV>(L, xT, ld, zT, o, b0, relu); });
 }
 
 // dzp[b][i] = (h[b][i] > 0) * sum_o dz[b][o] W[o][i] for samples [b, b + R) and the columns of one
 // block starting at i0 (NV packets, `last` valid floats in the last one).
 template <int R, int NV, bool Partial>
-EIGEN_DONT_INLINE void dx_tile(const LayerRef& L, const float* dz, Index ldz, const float* h, Index ldh, float* dzp,
-                               int b, int i0, int last) {
+EIGEN_DONT_INLINE void dx_tile(const LayerRef& L, const float* dz, Index ldz, const float* h, Index ldh,
+                               float* dzp, int b, int i0, int last) {
   using namespace Eigen::internal;
   Packet acc[R][NV];
   tile<R, NV, Partial>(dz + Index(b) * ldz, ldz, 1, L.w + i0, L.in, L.out, acc, last);
@@ -164,10 +166,11 @@ EIGEN_DONT_INLINE void dx_tile(const LayerRef& L, const float* dz, Index ldz, co
 }
 
 template <int NV, bool Partial>
-inline void dx_block(const LayerRef& L, int B, const float* dz, Index ldz, const float* h, Index ldh, float* dzp,
-                     int i0, int last) {
+inline void dx_block(const LayerRef& L, int B, const float* dz, Index ldz, const float* h, Index ldh,
+                     float* dzp, int i0, int last) {
   int b = 0;
-  for (; b + kBwdRows <= B; b += kBwdRows) dx_tile<kBwdRows, NV, Partial>(L, dz, ldz, h, ldh, dzp, b, i0, last);
+  for (; b + kBwdRows <= B; b += kBwdRows)
+    dx_tile<kBwdRows, NV, Partial>(L, dz, ldz, h, ldh, dzp, b, i0, last);
   with_rows<kBwdRows - 1>(B - b, [&](auto rows) {
     dx_tile<decltype(rows)::value, NV, Partial>(L, dz, ldz, h, ldh, dzp, b, i0, last);
   });
@@ -175,8 +178,8 @@ inline void dx_block(const LayerRef& L, int B, const float* dz, Index ldz, const
 
 // Weight gradient rows [o, o + R), the NV packets of columns from i0, into out (row stride ldo).
 template <int R, int NV>
-EIGEN_DONT_INLINE void dw_tile(int B, const float* dz, Index ldz, const float* h, Index ldh, int o, int i0, float* out,
-                               Index ldo) {
+EIGEN_DONT_INLINE void dw_tile(int B, const float* dz, Index ldz, const float* h, Index ldh, int o, int i0,
+                               float* out, Index ldo) {
   Packet acc[R][NV];
   tile<R, NV>(dz + o, 1, ldz, h + i0, ldh, B, acc);
   for (int r = 0; r < R; ++r)
@@ -188,8 +191,8 @@ EIGEN_DONT_INLINE void dw_tile(int B, const float* dz, Index ldz, const float* h
 // along the group's rows, long runs that the hardware prefetchers follow. (Applying Adam in the product's
 // epilogue was slower: its dependent loads wait on L3 in between the multiply-adds.)
 template <bool Adam>
-void dw_update(const LayerRef& L, int B, const float* dz, Index ldz, const float* h, Index ldh, int o0, int o1, int c0,
-               int c1, float* scratch, const nn::AdamKernel<float>* adam) {
+void dw_update(const LayerRef& L, int B, const float* dz, Index ldz, const float* h, Index ldh, int o0,
+               int o1, int c0, int c1, float* scratch, const nn::AdamKernel<float>* adam) {
   const Index lds = round_up(c1 - c0, kBlock);
   for (int g = o0; g < o1; g += kGroupRows) {
     const int g1 = std::min(o1, g + kGroupRows);
@@ -201,9 +204,11 @@ void dw_update(const LayerRef& L, int B, const float* dz, Index ldz, const float
         if (rows == kBwdRows && full)
           dw_tile<kBwdRows, kNV>(B, dz, ldz, h, ldh, o, i0, out, lds);
         else if (full)
-          with_rows<kBwdRows - 1>(rows, [&](auto r) { dw_tile<decltype(r)::value, kNV>(B, dz, ldz, h, ldh, o, i0, out, lds); });
+          with_rows<kBwdRows - 1>(
+              rows, [&](auto r) { dw_tile<decltype(r)::value, kNV>(B, dz, ldz, h, ldh, o, i0, out, lds); });
         else
-          with_rows<kBwdRows>(rows, [&](auto r) { dw_tile<decltype(r)::value, 1>(B, dz, ldz, h, ldh, o, i0, out, lds); });
+          with_rows<kBwdRows>(
+              rows, [&](auto r) { dw_tile<decltype(r)::value, 1>(B, dz, ldz, h, ldh, o, i0, out, lds); });
       }
     }
     for (int o = g; o < g1; ++o) {
@@ -359,7 +364,8 @@ class Learner::Engine {
 
   std::vector<LayerRef>& refs() { return refs_; }
 
-  float train(const nn::Matrix<float>& x, const nn::Matrix<float>& target, const nn::AdamKernel<float>* adam) {
+  float train(const nn::Matrix<float>& x, const nn::Matrix<float>& target,
+              const nn::AdamKernel<float>* adam) {
     const int B = static_cast<int>(x.rows());
     reserve(B);
     B_ = B;
@@ -642,7 +648,8 @@ Learner::Learner(const LearnerConfig& cfg, std::uint64_t seed) : cfg_(cfg) {
   if (static_cast<int>(cfg.hidden.size()) + 1 > kMaxMlpLayers)
     throw std::runtime_error("learner: at most " + std::to_string(kMaxMlpLayers - 1) + " hidden layers");
   if (cfg.threads < 1 || cfg.threads > 64) throw std::runtime_error("learner: threads must be in 1..64");
-  if (cfg.input_dim < 1 || cfg.output_dim < 1) throw std::runtime_error("learner: dimensions must be positive");
+  if (cfg.input_dim < 1 || cfg.output_dim < 1)
+    throw std::runtime_error("learner: dimensions must be positive");
   int in = cfg.input_dim;
   for (size_t i = 0; i <= cfg.hidden.size(); ++i) {
     const int out = i < cfg.hidden.size() ? cfg.hidden[i] : cfg.output_dim;
@@ -675,7 +682,8 @@ void Learner::enable_timing(bool on) { engine_->enable_timing(on); }
 LearnerTiming Learner::timing() const { return engine_->timing(); }
 
 float Learner::step(const nn::Matrix<float>& x, const nn::Matrix<float>& target, bool update) {
-  if (x.rows() < 1 || x.cols() != cfg_.input_dim || target.rows() != x.rows() || target.cols() != cfg_.output_dim)
+  if (x.rows() < 1 || x.cols() != cfg_.input_dim || target.rows() != x.rows() ||
+      target.cols() != cfg_.output_dim)
     throw std::runtime_error("learner: a batch needs rows x " + std::to_string(cfg_.input_dim) +
                              " inputs and as many rows x " + std::to_string(cfg_.output_dim) + " targets");
   // Pointers are taken on every step: a checkpoint restore may have replaced any of these tensors.

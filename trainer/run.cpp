@@ -105,7 +105,8 @@ std::vector<double> load_reference_success(const std::string& run_dir) {
   if (m.at("method").as_string() != "single")
     throw std::runtime_error(run_dir + "/metrics.json: method: expected a 'single' reference run, found '" +
                              m.at("method").as_string() + "'");
-  if (!m.at("complete").as_bool()) throw std::runtime_error(run_dir + "/metrics.json: the reference run is not complete");
+  if (!m.at("complete").as_bool())
+    throw std::runtime_error(run_dir + "/metrics.json: the reference run is not complete");
   std::vector<double> ref;
   const json::Value& per = m.at("per_task");
   for (int i = 0; i < kNumTasks; ++i) ref.push_back(per.at(task_entry(i).info.name).at("final").as_double());
@@ -128,7 +129,8 @@ json::Value run_training(RunConfig cfg, const RunOptions& opt) {
     if (!cfg.data_path.empty()) load_dataset(cfg.data_path);  // a bad file fails before anything is written
     if (!cfg.reference_run.empty()) load_reference_success(cfg.reference_run);
     if (fs::exists(opt.out_dir + "/checkpoints") && !fs::is_empty(opt.out_dir + "/checkpoints"))
-      throw std::runtime_error(opt.out_dir + ": already holds a run; use --resume to continue it or another --out");
+      throw std::runtime_error(opt.out_dir +
+                               ": already holds a run; use --resume to continue it or another --out");
     fs::create_directories(opt.out_dir);
   }
   fs::create_directories(opt.out_dir + "/checkpoints");
@@ -160,7 +162,8 @@ json::Value run_training(RunConfig cfg, const RunOptions& opt) {
       for (const json::Value& x : row.as_array()) r.push_back(x.is_null() ? kNaN : x.as_double());
       matrix.push_back(r);
     }
-    for (const json::Value& x : saved_metrics.at("per_stage_peak_rss_bytes").as_array()) stage_rss.push_back(x.as_int());
+    for (const json::Value& x : saved_metrics.at("per_stage_peak_rss_bytes").as_array())
+      stage_rss.push_back(x.as_int());
     const json::Value& t = saved_metrics.at("timing_s");
     t_learner = t.at("learner").as_double();
     t_eval = t.at("eval").as_double();
@@ -216,12 +219,14 @@ json::Value run_training(RunConfig cfg, const RunOptions& opt) {
     reset_peak_rss();
     const double stage_start = log.elapsed_s();
     auto eta = [&](double stage_fraction) {
-      const double per_stage = stages_timed ? stage_time_sum / stages_timed
-                                            : (log.elapsed_s() - stage_start) / std::max(1e-3, stage_fraction);
+      const double per_stage = stages_timed
+                                   ? stage_time_sum / stages_timed
+                                   : (log.elapsed_s() - stage_start) / std::max(1e-3, stage_fraction);
       return format_duration(per_stage * (n - s) - (log.elapsed_s() - stage_start));
     };
     StageContext ctx{cfg, data, stages, s, learner, nullptr};
-    const std::string prefix = "[stage " + std::to_string(s + 1) + "/" + std::to_string(n) + " " + stages[s].name + "] ";
+    const std::string prefix =
+        "[stage " + std::to_string(s + 1) + "/" + std::to_string(n) + " " + stages[s].name + "] ";
     ctx.on_epoch = [&](const char* phase, const EpochReport& r) {
       json::Value f;
       f.set("epoch", r.epoch);
@@ -229,16 +234,16 @@ json::Value run_training(RunConfig cfg, const RunOptions& opt) {
       f.set("loss", r.mean_loss);
       log.record(s, phase, f);
       char buf[160];
-      std::snprintf(buf, sizeof buf, "%s%s epoch %d/%d loss %.5f | run time left ~%s", prefix.c_str(), phase, r.epoch,
-                    r.epochs, r.mean_loss, eta(0.8 * r.epoch / r.epochs).c_str());
+      std::snprintf(buf, sizeof buf, "%s%s epoch %d/%d loss %.5f | run time left ~%s", prefix.c_str(), phase,
+                    r.epoch, r.epochs, r.mean_loss, eta(0.8 * r.epoch / r.epochs).c_str());
       log.status(buf);
     };
     const double t0 = log.elapsed_s();
     method->learn_stage(ctx);
     t_learner += log.elapsed_s() - t0;
 
-    log.status(prefix + "evaluating " + std::to_string(cfg.eval_episodes) + " episodes per task | run time left ~" +
-               eta(0.8));
+    log.status(prefix + "evaluating " + std::to_string(cfg.eval_episodes) +
+               " episodes per task | run time left ~" + eta(0.8));
     const double t1 = log.elapsed_s();
     EvalOptions eo;
     eo.episodes = cfg.eval_episodes;

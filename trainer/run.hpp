@@ -9,8 +9,8 @@ namespace tdgr {
 
 struct RunOptions {
   std::string out_dir;
-  bool resume = false;  // continue after the newest complete checkpoint in out_dir
-  bool quiet = false;   // no status line on stderr
+  bool resume = false;        // continue after the newest complete checkpoint in out_dir
+  bool quiet = false;         // no status line on stderr
   int stop_after_stages = 0;  // > 0: stop (as if killed) once this many stages are done; for tests
 };
 

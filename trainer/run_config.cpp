@@ -52,13 +52,16 @@ RunConfig preset_config(const std::string& preset) {
 
 void validate(const RunConfig& c) {
   auto positive = [](const char* field, long long v) {
-    if (v <= 0) throw std::runtime_error(std::string(field) + ": expected a positive number, found " + std::to_string(v));
+    if (v <= 0)
+      throw std::runtime_error(std::string(field) + ": expected a positive number, found " +
+                               std::to_string(v));
   };
   if (c.benchmark != "cw10" && c.benchmark != "cw20" && c.benchmark != "bb10")
     throw std::runtime_error("--benchmark: unknown benchmark '" + c.benchmark + "'; valid: cw10, cw20, bb10");
   const auto& m = method_names();
   if (std::find(m.begin(), m.end(), c.method) == m.end())
-    throw std::runtime_error("--method: unknown method '" + c.method + "'; valid: finetune, multitask, single");
+    throw std::runtime_error("--method: unknown method '" + c.method +
+                             "'; valid: finetune, multitask, single");
   positive("--batch-size", c.batch_size);
   positive("--epochs", c.epochs_per_stage);
   positive("--multitask-epochs", c.multitask_epochs);
@@ -118,7 +121,8 @@ RunConfig config_from_json(const json::Value& v) {
   c.data_checksum = data.at("fnv1a64").as_string();
   const json::Value& learner = v.at("learner");
   c.hidden.clear();
-  for (const json::Value& h : learner.at("hidden").as_array()) c.hidden.push_back(static_cast<int>(h.as_int()));
+  for (const json::Value& h : learner.at("hidden").as_array())
+    c.hidden.push_back(static_cast<int>(h.as_int()));
   c.lr = learner.at("lr").as_double();
   c.batch_size = static_cast<int>(learner.at("batch_size").as_int());
   c.epochs_per_stage = static_cast<int>(learner.at("epochs_per_stage").as_int());

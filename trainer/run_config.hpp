@@ -10,23 +10,23 @@
 namespace tdgr {
 
 struct RunConfig {
-  std::string benchmark = "cw10";  // cw10 | cw20 | bb10
-  std::string method = "finetune"; // finetune | multitask | single
+  std::string benchmark = "cw10";   // cw10 | cw20 | bb10
+  std::string method = "finetune";  // finetune | multitask | single
   std::string preset = "default";
   std::uint64_t seed = 1;
   int threads = 2;
 
   // demonstrations
-  std::string data_path;            // empty: collect into RUN_DIR/demos.tdgrd
+  std::string data_path;  // empty: collect into RUN_DIR/demos.tdgrd
   int demos_per_task = 100;
-  std::uint64_t data_seed = 1;      // collection seed: the same data for every run seed, as the paper
-  std::string data_checksum;        // FNV-1a 64 of the dataset file, filled in when the data is known
+  std::uint64_t data_seed = 1;  // collection seed: the same data for every run seed, as the paper
+  std::string data_checksum;    // FNV-1a 64 of the dataset file, filled in when the data is known
 
   // learner (the paper's: 49 -> 512 x 4 -> 4, Adam 1e-4, batch 32)
   std::vector<int> hidden{512, 512, 512, 512};
   double lr = 1e-4;
   int batch_size = 32;
-  int epochs_per_stage = 30;        // finetune, single (and the continual methods' learner)
+  int epochs_per_stage = 30;  // finetune, single (and the continual methods' learner)
   int multitask_epochs = 30;
 
   // evaluation

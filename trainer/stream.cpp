@@ -52,7 +52,8 @@ std::vector<Stage> make_stream(const std::string& benchmark, const Dataset& ds) 
         } else if (k == kNumTasks - 1) {
           bucket = j < n / 2 ? k - 1 : k;
         } else {
-          const int first = static_cast<int>(std::lround(0.33 * n)), second = static_cast<int>(std::lround(0.66 * n));
+          const int first = static_cast<int>(std::lround(0.33 * n)),
+                    second = static_cast<int>(std::lround(0.66 * n));
           bucket = j < first ? k - 1 : (j < second ? k : k + 1);
         }
         stages[bucket].trajectories.push_back(per[k][j]);

@@ -31,7 +31,8 @@ using Path = std::vector<Point>;
 Path true_path(int n) {
   const std::vector<Point> w = {{-0.8, 0.8}, {0.8, 0.7}, {-0.8, 0.5}, {0.8, 0.1}, {-0.8, -0.5}};
   std::vector<double> cum = {0};
-  for (size_t i = 1; i < w.size(); ++i) cum.push_back(cum.back() + std::hypot(w[i][0] - w[i - 1][0], w[i][1] - w[i - 1][1]));
+  for (size_t i = 1; i < w.size(); ++i)
+    cum.push_back(cum.back() + std::hypot(w[i][0] - w[i - 1][0], w[i][1] - w[i - 1][1]));
   auto at = [&](double s) -> Point {
     size_t k = 1;
     while (k + 1 < w.size() && s > cum[k]) ++k;
@@ -147,7 +148,8 @@ void train_generator(diffusion::GaussianDiffusion& diff, diffusion::MlpDenoiser<
   std::vector<double> tt(B);
   for (int s = 0; s < steps; ++s) {
     for (int b = 0; b < B; ++b) {
-      const Eigen::Index i = static_cast<Eigen::Index>(batch_rng.uniform() * static_cast<double>(data.rows()));
+      const Eigen::Index i =
+          static_cast<Eigen::Index>(batch_rng.uniform() * static_cast<double>(data.rows()));
       x.row(b) = data.row(i);
       if (net.uses_traj_time()) tt[static_cast<size_t>(b)] = traj[static_cast<size_t>(i)];
     }
@@ -227,7 +229,8 @@ ToyResult run_toy_experiment(const ToyOptions& opt, const std::function<void(con
   auto say = [&](const std::string& s) {
     if (!log) return;
     char buf[32];
-    std::snprintf(buf, sizeof buf, "[%6.1f s] ", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    std::snprintf(buf, sizeof buf, "[%6.1f s] ",
+                  std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     log(buf + s);
   };
   const int N = opt.timesteps, M = opt.demos, R = opt.replays;
@@ -239,11 +242,12 @@ ToyResult run_toy_experiment(const ToyOptions& opt, const std::function<void(con
   diffusion::NormalStream demo_noise(derive_seed(opt.seed, "demos"));
   std::vector<Path> demos(static_cast<size_t>(M + R));
   for (Path& d : demos)
-    for (const Point& p : res.truth) d.push_back({p[0] + opt.noise * demo_noise.next(), p[1] + opt.noise * demo_noise.next()});
+    for (const Point& p : res.truth)
+      d.push_back({p[0] + opt.noise * demo_noise.next(), p[1] + opt.noise * demo_noise.next()});
   for (int i = 0; i < std::min(M, 12); ++i) res.demos_shown.push_back(demos[static_cast<size_t>(i)]);
 
-  MatF states(static_cast<Eigen::Index>(M) * N, 2), starts(M, 2), cur(static_cast<Eigen::Index>(M) * (N - 1), 2),
-      next(static_cast<Eigen::Index>(M) * (N - 1), 2);
+  MatF states(static_cast<Eigen::Index>(M) * N, 2), starts(M, 2),
+      cur(static_cast<Eigen::Index>(M) * (N - 1), 2), next(static_cast<Eigen::Index>(M) * (N - 1), 2);
   std::vector<double> state_t;
   for (int i = 0; i < M; ++i)
     for (int t = 0; t < N; ++t) {
@@ -344,9 +348,11 @@ ToyResult run_toy_experiment(const ToyOptions& opt, const std::function<void(con
   const double rad = opt.radius;
   res.methods.push_back(summarise("cril", "autoregressive (CRIL)", cril, res.truth, true, rad, false));
   res.methods.push_back(summarise("dgr", "i.i.d. states (DGR)", dgr_rep, res.truth, false, rad, false));
-  res.methods.push_back(summarise("tdgr", "timestep-conditioned (t-DGR)", tdgr_rep, res.truth, true, rad, false));
+  res.methods.push_back(
+      summarise("tdgr", "timestep-conditioned (t-DGR)", tdgr_rep, res.truth, true, rad, false));
   res.methods.push_back(summarise("data_iid", "real states, i.i.d.", iid_rep, res.truth, false, rad, true));
-  res.methods.push_back(summarise("data_demo", "a held-out demonstration", demo_rep, res.truth, true, rad, true));
+  res.methods.push_back(
+      summarise("data_demo", "a held-out demonstration", demo_rep, res.truth, true, rad, true));
   res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return res;
 }
@@ -391,10 +397,12 @@ json::Value ToyResult::to_json(const ToyOptions& opt) const {
   }
   json::Value v = json::Value::object({{"experiment", "toy"}});
   v.set("config", std::move(cfg));
-  v.set("metrics_definition",
-        "per replay of N points, mean (sd) over replays: path_distance = mean distance of generated points to "
-        "the true path polyline; time_distance = mean |g_t - p(t)|; uncovered = share of true timesteps with no "
-        "generated point within coverage_radius; longest_gap = longest run of uncovered timesteps");
+  v.set(
+      "metrics_definition",
+      "per replay of N points, mean (sd) over replays: path_distance = mean distance of generated points to "
+      "the true path polyline; time_distance = mean |g_t - p(t)|; uncovered = share of true timesteps with "
+      "no "
+      "generated point within coverage_radius; longest_gap = longest run of uncovered timesteps");
   v.set("true_path", points(truth));
   v.set("methods", std::move(methods));
   v.set("seconds", seconds);
@@ -425,21 +433,26 @@ std::string toy_svg(const ToyResult& r, const ToyOptions& opt) {
     auto X = [&](double v) { return x0 + 10 + (v - lo) / (hi - lo) * inner; };
     auto Y = [&](double v) { return y0 + 10 + (hi - v) / (hi - lo) * inner; };
     const double px_per_unit = inner / (hi - lo);
-    add("<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" fill=\"#fafafa\" stroke=\"#999\"/>\n", x0, y0,
-        panel, panel);
-    add("<text x=\"%.1f\" y=\"%.1f\" font-size=\"15\" font-weight=\"bold\" text-anchor=\"middle\" fill=\"%s\">%s</text>\n",
+    add("<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" fill=\"#fafafa\" stroke=\"#999\"/>\n", x0,
+        y0, panel, panel);
+    add("<text x=\"%.1f\" y=\"%.1f\" font-size=\"15\" font-weight=\"bold\" text-anchor=\"middle\" "
+        "fill=\"%s\">%s</text>\n",
         x0 + panel / 2, y0 - 30, colours[k], m.label.c_str());
     if (m.time_dist >= 0)
-      add("<text x=\"%.1f\" y=\"%.1f\" font-size=\"11.5\" text-anchor=\"middle\" fill=\"#333\">path dist %.3f, "
+      add("<text x=\"%.1f\" y=\"%.1f\" font-size=\"11.5\" text-anchor=\"middle\" fill=\"#333\">path dist "
+          "%.3f, "
           "time dist %.3f, uncovered %.0f%%</text>\n",
           x0 + panel / 2, y0 - 12, m.path_dist, m.time_dist, 100 * m.uncovered);
     else
-      add("<text x=\"%.1f\" y=\"%.1f\" font-size=\"11.5\" text-anchor=\"middle\" fill=\"#333\">path dist %.3f, "
+      add("<text x=\"%.1f\" y=\"%.1f\" font-size=\"11.5\" text-anchor=\"middle\" fill=\"#333\">path dist "
+          "%.3f, "
           "uncovered %.0f%% (longest gap %.1f)</text>\n",
           x0 + panel / 2, y0 - 12, m.path_dist, 100 * m.uncovered, m.longest_gap);
     // demonstrations: faint dots
     for (const auto& d : r.demos_shown)
-      for (const Point& p : d) add("<circle cx=\"%.1f\" cy=\"%.1f\" r=\"1.1\" fill=\"#c8c8c8\" stroke=\"none\"/>\n", X(p[0]), Y(p[1]));
+      for (const Point& p : d)
+        add("<circle cx=\"%.1f\" cy=\"%.1f\" r=\"1.1\" fill=\"#c8c8c8\" stroke=\"none\"/>\n", X(p[0]),
+            Y(p[1]));
     // the true path, dark (start) to light (end)
     const size_t n = r.truth.size();
     for (size_t i = 0; i + 1 < n; ++i) {
@@ -453,7 +466,8 @@ std::string toy_svg(const ToyResult& r, const ToyOptions& opt) {
       bool covered = false;
       for (const Point& q : m.shown) covered = covered || dist(p, q) <= opt.radius;
       if (!covered)
-        add("<circle cx=\"%.1f\" cy=\"%.1f\" r=\"%.1f\" fill=\"none\" stroke=\"#ff7f0e\" stroke-width=\"1.3\" "
+        add("<circle cx=\"%.1f\" cy=\"%.1f\" r=\"%.1f\" fill=\"none\" stroke=\"#ff7f0e\" "
+            "stroke-width=\"1.3\" "
             "stroke-dasharray=\"2.5,2\"/>\n",
             X(p[0]), Y(p[1]), opt.radius * px_per_unit);
     }
@@ -462,7 +476,8 @@ std::string toy_svg(const ToyResult& r, const ToyOptions& opt) {
       s += "<polyline fill=\"none\" stroke=\"";
       s += colours[k];
       s += "\" stroke-width=\"1.4\" stroke-opacity=\"0.8\" points=\"";
-      for (const Point& p : m.shown) add("%.1f,%.1f ", X(std::clamp(p[0], -1.05, 1.05)), Y(std::clamp(p[1], -1.05, 1.05)));
+      for (const Point& p : m.shown)
+        add("%.1f,%.1f ", X(std::clamp(p[0], -1.05, 1.05)), Y(std::clamp(p[1], -1.05, 1.05)));
       s += "\"/>\n";
     }
     for (const Point& p : m.shown)
@@ -472,25 +487,28 @@ std::string toy_svg(const ToyResult& r, const ToyOptions& opt) {
   // legend
   const double ly = title_h + panel + 26;
   double lx = margin + 10;
-  add("<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"rgb(25,25,25)\" stroke-width=\"4\"/>", lx, ly,
-      lx + 14, ly);
-  add("<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"rgb(120,120,120)\" stroke-width=\"4\"/>", lx + 14,
-      ly, lx + 28, ly);
-  add("<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"rgb(215,215,215)\" stroke-width=\"4\"/>\n",
+  add("<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"rgb(25,25,25)\" stroke-width=\"4\"/>",
+      lx, ly, lx + 14, ly);
+  add("<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"rgb(120,120,120)\" "
+      "stroke-width=\"4\"/>",
+      lx + 14, ly, lx + 28, ly);
+  add("<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"rgb(215,215,215)\" "
+      "stroke-width=\"4\"/>\n",
       lx + 28, ly, lx + 42, ly);
-  add("<text x=\"%.1f\" y=\"%.1f\" font-size=\"12\">ground truth path (dark = start, light = end)</text>\n", lx + 50,
-      ly + 4);
+  add("<text x=\"%.1f\" y=\"%.1f\" font-size=\"12\">ground truth path (dark = start, light = end)</text>\n",
+      lx + 50, ly + 4);
   lx += 320;
   add("<circle cx=\"%.1f\" cy=\"%.1f\" r=\"2\" fill=\"#c8c8c8\" stroke=\"none\"/><circle cx=\"%.1f\" "
       "cy=\"%.1f\" r=\"2\" fill=\"#c8c8c8\" stroke=\"none\"/>\n",
       lx, ly, lx + 8, ly - 2);
-  add("<text x=\"%.1f\" y=\"%.1f\" font-size=\"12\">noisy demonstrations (%zu of %d shown)</text>\n", lx + 18, ly + 4,
-      r.demos_shown.size(), opt.demos);
+  add("<text x=\"%.1f\" y=\"%.1f\" font-size=\"12\">noisy demonstrations (%zu of %d shown)</text>\n", lx + 18,
+      ly + 4, r.demos_shown.size(), opt.demos);
   lx += 270;
   add("<circle cx=\"%.1f\" cy=\"%.1f\" r=\"%.1f\" fill=\"none\" stroke=\"#ff7f0e\" stroke-width=\"1.3\" "
       "stroke-dasharray=\"2.5,2\"/>\n",
       lx, ly, opt.radius * inner / (hi - lo));
-  add("<text x=\"%.1f\" y=\"%.1f\" font-size=\"12\">true timestep not covered (no generated point within r = %.3g)"
+  add("<text x=\"%.1f\" y=\"%.1f\" font-size=\"12\">true timestep not covered (no generated point within r = "
+      "%.3g)"
       "</text>\n",
       lx + 14, ly + 4, opt.radius);
   const double ly2 = ly + 26;
@@ -503,7 +521,8 @@ std::string toy_svg(const ToyResult& r, const ToyOptions& opt) {
     add("<text x=\"%.1f\" y=\"%.1f\" font-size=\"11.5\">%s</text>\n", lx + 8, ly2 + 4, what[k]);
     lx += k == 0 ? 420 : 300;
   }
-  add("<text x=\"%.1f\" y=\"%.1f\" font-size=\"10\" fill=\"#666\">%d timesteps, %d demonstrations, noise sd %.3g; "
+  add("<text x=\"%.1f\" y=\"%.1f\" font-size=\"10\" fill=\"#666\">%d timesteps, %d demonstrations, noise sd "
+      "%.3g; "
       "metrics averaged over %d replays, the first one drawn; seed %llu</text>\n",
       margin, height - 8, opt.timesteps, opt.demos, opt.noise, opt.replays,
       static_cast<unsigned long long>(opt.seed));

@@ -29,18 +29,18 @@ namespace tdgr {
 
 struct ToyOptions {
   std::uint64_t seed = 0;
-  int threads = 1;          // sampling threads (results do not depend on it)
-  int timesteps = 81;       // N, path length
-  int demos = 100;          // noisy demonstrations
-  double noise = 0.025;     // demonstration noise sd per coordinate
-  double radius = 0.06;     // coverage radius r: 2.4 noise sd (a state drawn at the right timestep
-                            // lands within r with probability 0.94), 0.6 of the straight step length 0.1
-  int replays = 5;          // replays per method for the metrics (the picture shows the first)
+  int threads = 1;             // sampling threads (results do not depend on it)
+  int timesteps = 81;          // N, path length
+  int demos = 100;             // noisy demonstrations
+  double noise = 0.025;        // demonstration noise sd per coordinate
+  double radius = 0.06;        // coverage radius r: 2.4 noise sd (a state drawn at the right timestep
+                               // lands within r with probability 0.94), 0.6 of the straight step length 0.1
+  int replays = 5;             // replays per method for the metrics (the picture shows the first)
   int diffusion_steps = 3000;  // training steps of the DGR and t-DGR generators (batch 256)
   int start_steps = 1500;      // training steps of the CRIL start-state generator
   int dynamics_steps = 3000;   // training steps of the CRIL dynamics model (batch 256)
   int diffusion_T = 1000;
-  bool l2 = false;          // L2 instead of the reference's L1 diffusion loss
+  bool l2 = false;  // L2 instead of the reference's L1 diffusion loss
 };
 
 struct ToyMethodResult {
@@ -49,14 +49,14 @@ struct ToyMethodResult {
   double time_dist = -1, time_dist_sd = 0;  // -1: not time-indexed
   double uncovered = 0, uncovered_sd = 0;
   double longest_gap = 0;
-  bool reference = false;                   // real data, not a generator
-  std::vector<std::array<double, 2>> shown; // replay 0, for the picture
+  bool reference = false;                    // real data, not a generator
+  std::vector<std::array<double, 2>> shown;  // replay 0, for the picture
 };
 
 struct ToyResult {
-  std::vector<std::array<double, 2>> truth;                  // p(t), t = 0 .. N-1
-  std::vector<std::vector<std::array<double, 2>>> demos_shown; // a few demonstrations, for the picture
-  std::vector<ToyMethodResult> methods;                      // CRIL, DGR, t-DGR, then the references
+  std::vector<std::array<double, 2>> truth;                     // p(t), t = 0 .. N-1
+  std::vector<std::vector<std::array<double, 2>>> demos_shown;  // a few demonstrations, for the picture
+  std::vector<ToyMethodResult> methods;                         // CRIL, DGR, t-DGR, then the references
   double seconds = 0;
   json::Value to_json(const ToyOptions& opt) const;
 };

@@ -10,10 +10,10 @@
 namespace tdgr {
 
 struct EpochReport {
-  int epoch = 0;        // 1-based
+  int epoch = 0;  // 1-based
   int epochs = 0;
   double mean_loss = 0;
-  long steps = 0;       // optimiser steps so far in this call
+  long steps = 0;  // optimiser steps so far in this call
 };
 
 // Returns the mean loss of the last epoch. on_epoch is called after every epoch.

@@ -30,8 +30,8 @@ int run_tasks(const Options& opt) {
     }
     const tdgr::TaskEntry* e = tdgr::find_task(name);
     if (!e) {
-      std::fprintf(stderr, "tdgr-run: error: --task: unknown task '%s'; valid tasks: %s, or cw10\n", name.c_str(),
-                   tdgr::task_names().c_str());
+      std::fprintf(stderr, "tdgr-run: error: --task: unknown task '%s'; valid tasks: %s, or cw10\n",
+                   name.c_str(), tdgr::task_names().c_str());
       return 2;
     }
     entries.push_back(e);

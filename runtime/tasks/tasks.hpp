@@ -7,8 +7,8 @@
 
 namespace tdgr {
 
-#define TDGR_DECLARE_TASK(id)                                                  \
-  std::unique_ptr<Task> create_##id(const TaskInfo& info, Status* status);     \
+#define TDGR_DECLARE_TASK(id)                                              \
+  std::unique_ptr<Task> create_##id(const TaskInfo& info, Status* status); \
   void id##_expert(const double obs[kObsDim], double action[kActionDim]);
 
 TDGR_DECLARE_TASK(hammer)

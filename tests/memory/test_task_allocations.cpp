@@ -60,6 +60,7 @@ TEST_CASE("reset and step allocate nothing, for every task") {
     // The scene's sized MuJoCo stack must hold what the steps used.
     CHECK(task->data()->maxuse_stack < task->data()->nstack);
     MESSAGE(name << ": maxuse_stack " << task->data()->maxuse_stack << " of " << task->data()->nstack
-                        << ", maxuse_con " << task->data()->maxuse_con << ", maxuse_efc " << task->data()->maxuse_efc);
+                 << ", maxuse_con " << task->data()->maxuse_con << ", maxuse_efc "
+                 << task->data()->maxuse_efc);
   }
 }

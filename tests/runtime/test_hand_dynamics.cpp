@@ -8,9 +8,9 @@ using namespace tdgr;
 
 namespace {
 struct Response {
-  double sag;            // mocap z - hand z at rest after reset
-  double moved[10];      // hand x displacement after k+1 steps of a = (+1, 0, 0, 0)
-  double lag;            // mocap x - hand x after 20 full-speed steps
+  double sag;        // mocap z - hand z at rest after reset
+  double moved[10];  // hand x displacement after k+1 steps of a = (+1, 0, 0, 0)
+  double lag;        // mocap x - hand x after 20 full-speed steps
 };
 
 Response measure(Task& task) {

@@ -7,8 +7,9 @@
 using namespace tdgr;
 
 TEST_CASE("registry: the CW10 order, -v2 names, and unknown names") {
-  const char* cw10[] = {"hammer", "push-wall", "faucet-close", "push-back", "stick-pull", "handle-press-side",
-                        "push", "shelf-place", "window-close", "peg-unplug-side"};
+  const char* cw10[] = {"hammer",       "push-wall",         "faucet-close", "push-back",
+                        "stick-pull",   "handle-press-side", "push",         "shelf-place",
+                        "window-close", "peg-unplug-side"};
   REQUIRE(task_count() == 10);
   for (int i = 0; i < 10; ++i) {
     CHECK(std::string(task_entry(i).info.name) == cw10[i]);

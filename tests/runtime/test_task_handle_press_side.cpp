@@ -28,7 +28,7 @@ TEST_CASE("handle-press-side: reset ranges, observation layout and goal") {
                        task->data()->site_xpos[3 * test::site_id(*task, "goalPress") + 1],
                        task->data()->site_xpos[3 * test::site_id(*task, "goalPress") + 2]};
     CHECK(dist3(site, goal) < 1e-12);
-    for (int i = 7; i < 18; ++i) CHECK(o[i] == 0.0);  // zero quaternion, no second object
+    for (int i = 7; i < 18; ++i) CHECK(o[i] == 0.0);        // zero quaternion, no second object
     for (int i = 0; i < 18; ++i) CHECK(o[18 + i] == o[i]);  // previous frame = current at reset
   }
 }
@@ -46,7 +46,6 @@ TEST_CASE("handle-press-side: success fires within 0.02 of the press goal and no
   d->qpos[q] = -0.0775;
   test::forward(*task);
   CHECK(task->success());
-
 }
 
 TEST_CASE("handle-press-side: the expert presses the lever down") {

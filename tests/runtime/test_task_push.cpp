@@ -21,7 +21,7 @@ TEST_CASE("push: observation layout, reset ranges and goal") {
     // upright puck: scipy-order quaternion is the identity (0, 0, 0, 1)
     CHECK(o[7] == doctest::Approx(0).epsilon(1e-6));
     CHECK(o[10] == doctest::Approx(1).epsilon(1e-6));
-    for (int i = 11; i < 18; ++i) CHECK(o[i] == 0.0);  // no second object
+    for (int i = 11; i < 18; ++i) CHECK(o[i] == 0.0);       // no second object
     for (int i = 0; i < 18; ++i) CHECK(o[18 + i] == o[i]);  // previous frame = current at reset
   }
 }

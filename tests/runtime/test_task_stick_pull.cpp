@@ -43,8 +43,8 @@ void pose(Task& t, double dx, double dy, const Vec3& end_offset) {
   mjData* d = t.data();
   const Vec3 g = t.goal();
   const double ix = g[0] + dx, iy = g[1] + dy;
-  d->qpos[test::joint_qpos(t, "thermos_slidex")] = ix - 0.2;          // body x = 0.2 + q
-  d->qpos[test::joint_qpos(t, "thermos_slidey")] = iy + 0.09 - 0.6;   // insertion y = body y - 0.09
+  d->qpos[test::joint_qpos(t, "thermos_slidex")] = ix - 0.2;         // body x = 0.2 + q
+  d->qpos[test::joint_qpos(t, "thermos_slidey")] = iy + 0.09 - 0.6;  // insertion y = body y - 0.09
   const int q = test::joint_qpos(t, "stickjoint");
   d->qpos[q + 0] = ix + end_offset[0] - 0.05;  // stick_end is 0.05 ahead of the stick's centre
   d->qpos[q + 1] = iy + end_offset[1];

@@ -32,7 +32,8 @@ TEST_CASE("experts: success and episode length against the reference, 100 episod
     const double mean = successes ? double(length_sum) / successes : 0.0;
     const ExpertReference* ref = find_expert_reference(name);
     REQUIRE(ref);
-    MESSAGE(name << ": success " << rate << ", mean length " << mean << " (t-DGR " << ref->tdgr_mean_length << ")");
+    MESSAGE(name << ": success " << rate << ", mean length " << mean << " (t-DGR " << ref->tdgr_mean_length
+                 << ")");
     CHECK(rate >= 0.95);
     CHECK(mean >= 0.7 * ref->tdgr_mean_length);
     CHECK(mean <= 1.3 * ref->tdgr_mean_length);

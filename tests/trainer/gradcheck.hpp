@@ -29,8 +29,8 @@ inline double grad_error(double analytic, double numeric) {
 // Checks the analytic gradient `analytic` of `loss` w.r.t. every element of `values` (the
 // tensor is perturbed in place). Up to max_checks elements, spread evenly, are tested.
 inline void check_gradient(const std::string& what, MatD& values, const MatD& analytic,
-                           const std::function<double()>& loss, double tol = 1e-6, Eigen::Index max_checks = 200,
-                           double h = 1e-5) {
+                           const std::function<double()>& loss, double tol = 1e-6,
+                           Eigen::Index max_checks = 200, double h = 1e-5) {
   REQUIRE(values.rows() == analytic.rows());
   REQUIRE(values.cols() == analytic.cols());
   const Eigen::Index n = values.size();

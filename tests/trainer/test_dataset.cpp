@@ -79,7 +79,8 @@ TEST_CASE("dataset: truncated, foreign and inconsistent files give one clear err
 
   Dataset wrong = small_dataset();
   wrong.trajectories[1].actions.pop_back();
-  CHECK(error_of(serialize_dataset(wrong)) == "f.tdgrd: trajectories[1].actions: expected 12 numbers, found 11");
+  CHECK(error_of(serialize_dataset(wrong)) ==
+        "f.tdgrd: trajectories[1].actions: expected 12 numbers, found 11");
   wrong = small_dataset();
   wrong.trajectories[0].task_index = 1;
   CHECK(error_of(serialize_dataset(wrong)).find("trajectories[0].task_index") != std::string::npos);

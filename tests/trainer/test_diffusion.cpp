@@ -117,13 +117,14 @@ void check_mixture(const MatF& x, const char* what, const Tolerance& tol) {
   for (size_t k = 0; k < 4; ++k)
     for (double r : {s.sx[k] / kModes[k].sx, s.sy[k] / kModes[k].sy})
       worst_std = std::fabs(std::log(r)) > std::fabs(std::log(worst_std)) ? r : worst_std;
-  MESSAGE(std::string(what) << ": off-mode " << s.off << ", masses " << s.mass[0] << " " << s.mass[1] << " " << s.mass[2] << " "
-               << s.mass[3] << " (true 0.4 0.3 0.2 0.1), worst std ratio " << worst_std);
+  MESSAGE(std::string(what) << ": off-mode " << s.off << ", masses " << s.mass[0] << " " << s.mass[1] << " "
+                            << s.mass[2] << " " << s.mass[3] << " (true 0.4 0.3 0.2 0.1), worst std ratio "
+                            << worst_std);
   INFO(std::string(what) << ": off-mode share " << s.off);
   CHECK(s.off < tol.off);
   for (size_t k = 0; k < 4; ++k) {
-    INFO("mode " << k << ": mass " << s.mass[k] << " mean (" << s.mx[k] << ", " << s.my[k] << ") std (" << s.sx[k]
-                 << ", " << s.sy[k] << ") cov_xy " << s.cxy[k]);
+    INFO("mode " << k << ": mass " << s.mass[k] << " mean (" << s.mx[k] << ", " << s.my[k] << ") std ("
+                 << s.sx[k] << ", " << s.sy[k] << ") cov_xy " << s.cxy[k]);
     CHECK(std::fabs(s.mass[k] - kModes[k].w) < tol.mass);
     CHECK(std::fabs(s.mx[k] - kModes[k].mx) < tol.mean);
     CHECK(std::fabs(s.my[k] - kModes[k].my) < tol.mean);
@@ -462,9 +463,9 @@ TEST_CASE("diffusion: a 2-D Gaussian mixture is learnt (T = 1000 cosine, DDPM-10
   o.seed = 8;
   const MatF ddpm = d.sample(net, 400, nullptr, nullptr, o).x;
   const double m_ddim = mmd2(truth, ddim), m_ddpm = mmd2(truth, ddpm);
-  MESSAGE("mixture: train " << t_train << " s, total " << seconds_since(t0) << " s; MMD^2 true/true " << null_mmd
-                            << ", true/equal-weights " << wrong_mmd << ", DDIM-50 " << m_ddim << ", DDPM-1000 "
-                            << m_ddpm << " (threshold " << threshold << ")");
+  MESSAGE("mixture: train " << t_train << " s, total " << seconds_since(t0) << " s; MMD^2 true/true "
+                            << null_mmd << ", true/equal-weights " << wrong_mmd << ", DDIM-50 " << m_ddim
+                            << ", DDPM-1000 " << m_ddpm << " (threshold " << threshold << ")");
   check_mixture(ddpm, "DDPM 1000 steps", Tolerance{0.03, 0.05, 0.045, 0.65, 1.7});
   check_mixture(ddim, "DDIM 50 steps", Tolerance{0.05, 0.05, 0.045, 0.55, 2.0});
   CHECK(m_ddim < threshold);

@@ -41,7 +41,9 @@ std::string error_of(F&& f) {
   return "(no error)";
 }
 
-bool starts_with(const std::string& s, const std::string& prefix) { return s.compare(0, prefix.size(), prefix) == 0; }
+bool starts_with(const std::string& s, const std::string& prefix) {
+  return s.compare(0, prefix.size(), prefix) == 0;
+}
 
 std::uint64_t bits(double d) {
   std::uint64_t u;
@@ -139,8 +141,16 @@ TEST_CASE("json: doubles print in the shortest form that reads back identically"
 
 TEST_CASE("json: integers round-trip exactly and print without a decimal point") {
   const std::int64_t two53 = std::int64_t{1} << 53;
-  const std::int64_t ints[] = {0, 1, -1, 42, two53, two53 + 1, -two53, -two53 - 1,
-                               std::numeric_limits<std::int64_t>::max(), std::numeric_limits<std::int64_t>::min()};
+  const std::int64_t ints[] = {0,
+                               1,
+                               -1,
+                               42,
+                               two53,
+                               two53 + 1,
+                               -two53,
+                               -two53 - 1,
+                               std::numeric_limits<std::int64_t>::max(),
+                               std::numeric_limits<std::int64_t>::min()};
   for (std::int64_t i : ints) {
     CAPTURE(i);
     const std::string text = dump(Value(i));
@@ -178,7 +188,8 @@ TEST_CASE("json: integers round-trip exactly and print without a decimal point")
 
 TEST_CASE("json: strings escape and unescape, UTF-8 passes through") {
   CHECK(dump(Value("a\"b\\c\n\t\r\b\f\x01\x1f/")) == R"("a\"b\\c\n\t\r\b\f\u0001\u001f/")");
-  CHECK(dump(Value("h\xC3\xA9llo \xE2\x9C\x93 \xF0\x9F\x98\x80")) == "\"h\xC3\xA9llo \xE2\x9C\x93 \xF0\x9F\x98\x80\"");
+  CHECK(dump(Value("h\xC3\xA9llo \xE2\x9C\x93 \xF0\x9F\x98\x80")) ==
+        "\"h\xC3\xA9llo \xE2\x9C\x93 \xF0\x9F\x98\x80\"");
   CHECK(dump(Value("bad \xFF byte")) == R"("bad \ufffd byte")");
 
   const Value s = parse(R"("\u00e9\u2713\uD83D\uDE00 \"\\\/\b\f\n\r\t")", "t");
@@ -221,9 +232,11 @@ TEST_CASE("json: parse errors give line:column and what was expected") {
   CHECK(parse_error("") == "config.json:1:1: expected a JSON value, found end of input");
   CHECK(parse_error("   \n  ") == "config.json:2:3: expected a JSON value, found end of input");
   // Truncated documents.
-  CHECK(parse_error(R"({"a": 1)") == "config.json:1:8: expected ',' or '}' after an object member, found end of input");
+  CHECK(parse_error(R"({"a": 1)") ==
+        "config.json:1:8: expected ',' or '}' after an object member, found end of input");
   CHECK(parse_error(R"({"a": )") == "config.json:1:7: expected a value after ':', found end of input");
-  CHECK(parse_error("[1, 2") == "config.json:1:6: expected ',' or ']' after an array element, found end of input");
+  CHECK(parse_error("[1, 2") ==
+        "config.json:1:6: expected ',' or ']' after an array element, found end of input");
   CHECK(parse_error(R"({"ab)") ==
         "config.json:1:5: expected '\"' to close the string that begins at 1:2, found end of input");
   CHECK(parse_error("\"ab\\") ==
@@ -233,20 +246,25 @@ TEST_CASE("json: parse errors give line:column and what was expected") {
   CHECK(parse_error("{\n  \"a\" 1}") == "config.json:2:7: expected ':' after an object key, found '1'");
   // Trailing commas.
   CHECK(parse_error("[1, 2,]") == "config.json:1:7: expected a value after ',' in an array, found ']'");
-  CHECK(parse_error(R"({"a": 1,})") == "config.json:1:9: expected a string key after ',' in an object, found '}'");
+  CHECK(parse_error(R"({"a": 1,})") ==
+        "config.json:1:9: expected a string key after ',' in an object, found '}'");
   CHECK(parse_error("{,}") == "config.json:1:2: expected a string key or '}', found ','");
   CHECK(parse_error("[,]") == "config.json:1:2: expected a value or ']', found ','");
   // Bad escapes and strings.
   CHECK(starts_with(parse_error(R"(["ok", "a\qb"])"), "config.json:1:10: invalid escape '\\q' in a string"));
   CHECK(parse_error(R"("\u12G4")") == "config.json:1:6: expected 4 hex digits after '\\u', found 'G'");
-  CHECK(parse_error("\"line\nbreak\"") == "config.json:1:6: control character 0x0A must be escaped in a string");
+  CHECK(parse_error("\"line\nbreak\"") ==
+        "config.json:1:6: control character 0x0A must be escaped in a string");
   CHECK(parse_error("\"\xFF\"") == "config.json:1:2: invalid UTF-8 (byte 0xFF) in a string");
   CHECK(parse_error("\"\xC0\xAF\"") == "config.json:1:2: invalid UTF-8 (byte 0xC0) in a string");  // overlong
-  CHECK(parse_error("\"\xED\xA0\x80\"") == "config.json:1:2: invalid UTF-8 (byte 0xED) in a string");  // surrogate
+  CHECK(parse_error("\"\xED\xA0\x80\"") ==
+        "config.json:1:2: invalid UTF-8 (byte 0xED) in a string");  // surrogate
   CHECK(parse_error("'single'") == "config.json:1:1: expected a JSON value, found '''");
   // Lone surrogates.
-  CHECK(starts_with(parse_error(R"("x\ud800")"), "config.json:1:3: unpaired UTF-16 high surrogate '\\uD800'"));
-  CHECK(starts_with(parse_error(R"("\ud800\u0041")"), "config.json:1:2: unpaired UTF-16 high surrogate '\\uD800'"));
+  CHECK(
+      starts_with(parse_error(R"("x\ud800")"), "config.json:1:3: unpaired UTF-16 high surrogate '\\uD800'"));
+  CHECK(starts_with(parse_error(R"("\ud800\u0041")"),
+                    "config.json:1:2: unpaired UTF-16 high surrogate '\\uD800'"));
   CHECK(starts_with(parse_error(R"("\ud800\n")"), "config.json:1:2: unpaired UTF-16 high surrogate"));
   CHECK(parse_error(R"("\uDC00")") == "config.json:1:2: unpaired UTF-16 low surrogate '\\uDC00' in a string");
   // Numbers.
@@ -256,7 +274,8 @@ TEST_CASE("json: parse errors give line:column and what was expected") {
   CHECK(parse_error(".5") == "config.json:1:1: expected a JSON value, found '.'");
   CHECK(parse_error("-") == "config.json:1:2: expected a digit in a number, found end of input");
   CHECK(parse_error("+1") == "config.json:1:1: expected a JSON value, found '+'");
-  CHECK(parse_error("1e+") == "config.json:1:4: expected a digit in the exponent of a number, found end of input");
+  CHECK(parse_error("1e+") ==
+        "config.json:1:4: expected a digit in the exponent of a number, found end of input");
   CHECK(parse_error("[1e400]") == "config.json:1:2: number 1e400 is out of the range of a double");
   CHECK(parse_error("NaN") == "config.json:1:1: expected a JSON value, found 'N'");
   CHECK(parse_error("[Infinity]") == "config.json:1:2: expected a value or ']', found 'I'");
@@ -267,11 +286,13 @@ TEST_CASE("json: parse errors give line:column and what was expected") {
   CHECK(parse_error("1 2") == "config.json:1:3: expected the end of input after the JSON value, found '2'");
   CHECK(parse_error("truex") == "config.json:1:5: expected the end of input after the JSON value, found 'x'");
   CHECK(parse_error("{\"a\": 1, \"a\": 2}") == "config.json:1:10: duplicate key \"a\" in an object");
-  CHECK(parse_error("{} // comment") == "config.json:1:4: expected the end of input after the JSON value, found '/'");
+  CHECK(parse_error("{} // comment") ==
+        "config.json:1:4: expected the end of input after the JSON value, found '/'");
   CHECK(parse_error(std::string("[1]\0", 4)) ==
         "config.json:1:4: expected the end of input after the JSON value, found byte 0x00");
   // Columns count characters, not bytes.
-  CHECK(parse_error("[\"\xC3\xA9\xC3\xA9\", x]") == "config.json:1:8: expected a value after ',' in an array, found 'x'");
+  CHECK(parse_error("[\"\xC3\xA9\xC3\xA9\", x]") ==
+        "config.json:1:8: expected a value after ',' in an array, found 'x'");
 
   // Duplicate keys in big objects (the hashed path).
   std::string big = "{";
@@ -294,7 +315,8 @@ TEST_CASE("json: nesting depth is limited") {
 }
 
 TEST_CASE("json: garbage and mutated documents throw, never crash") {
-  const std::string doc = dump(parse(R"({"a": [1, -2.5e-3, true, null, "x\u00e9\ud83d\ude00"], "b": {"c": ""}})", "t"), 0);
+  const std::string doc =
+      dump(parse(R"({"a": [1, -2.5e-3, true, null, "x\u00e9\ud83d\ude00"], "b": {"c": ""}})", "t"), 0);
   std::mt19937 rng(7);
   int parsed = 0, rejected = 0;
   for (int i = 0; i < 4000; ++i) {
@@ -306,11 +328,15 @@ TEST_CASE("json: garbage and mutated documents throw, never crash") {
         case 0:
           if (at < text.size()) text[at] = static_cast<char>(rng() % 256);
           break;
-        case 1: text.insert(at, 1, "{}[]\",:\\u0e-+."[rng() % 14]); break;
+        case 1:
+          text.insert(at, 1, "{}[]\",:\\u0e-+."[rng() % 14]);
+          break;
         case 2:
           if (at < text.size()) text.erase(at, 1);
           break;
-        default: text.resize(at); break;
+        default:
+          text.resize(at);
+          break;
       }
     }
     try {
@@ -338,23 +364,29 @@ TEST_CASE("json: accessor errors name the source and the key path") {
         "config.json: key \"learner.lr\": expected an integer in the int64 range, found 0.5");
   CHECK(error_of([&] { config.at("learner").at("steps").as_uint64(); }) ==
         "config.json: key \"learner.steps\": expected a non-negative integer below 2^64, found -3");
-  CHECK(error_of([&] { config.at("learner").at("epochs"); }) == "config.json: missing key \"learner.epochs\"");
+  CHECK(error_of([&] { config.at("learner").at("epochs"); }) ==
+        "config.json: missing key \"learner.epochs\"");
   CHECK(error_of([&] { config.at("model"); }) == "config.json: missing key \"model\"");
   CHECK(error_of([&] { config.at("tasks").at(1).as_string(); }) ==
         "config.json: element \"tasks[1]\": expected a string, found a number");
   CHECK(error_of([&] { config.at("tasks").at(5); }) ==
         "config.json: key \"tasks\": index 5 is out of range (the array has 2 elements)");
-  CHECK(error_of([&] { config.at("tasks").at("x"); }) == "config.json: key \"tasks\": expected an object, found an array");
-  CHECK(error_of([&] { config.at("on").as_string(); }) == "config.json: key \"on\": expected a string, found a boolean");
-  CHECK(error_of([&] { config.at("learner").as_bool(); }) == "config.json: key \"learner\": expected a boolean, found an object");
+  CHECK(error_of([&] { config.at("tasks").at("x"); }) ==
+        "config.json: key \"tasks\": expected an object, found an array");
+  CHECK(error_of([&] { config.at("on").as_string(); }) ==
+        "config.json: key \"on\": expected a string, found a boolean");
+  CHECK(error_of([&] { config.at("learner").as_bool(); }) ==
+        "config.json: key \"learner\": expected a boolean, found an object");
   CHECK(error_of([&] { config.as_array(); }) == "config.json: expected an array, found an object");
   CHECK(error_of([&] { config.at("on").size(); }) ==
         "config.json: key \"on\": expected an array or an object, found a boolean");
   CHECK(error_of([&] { Value(3).as_string(); }) == "JSON value: expected a string, found a number");
   CHECK(error_of([&] { Value().at("k"); }) == "JSON value: expected an object, found null");
   CHECK(error_of([&] { Value::object().at("k"); }) == "missing key \"k\"");
-  CHECK(error_of([&] { parse("1e30", "t").as_int(); }) == "t: expected an integer in the int64 range, found 1e+30");
-  CHECK(error_of([&] { parse("2.5", "t").as_uint64(); }) == "t: expected a non-negative integer below 2^64, found 2.5");
+  CHECK(error_of([&] { parse("1e30", "t").as_int(); }) ==
+        "t: expected an integer in the int64 range, found 1e+30");
+  CHECK(error_of([&] { parse("2.5", "t").as_uint64(); }) ==
+        "t: expected a non-negative integer below 2^64, found 2.5");
   CHECK(error_of([&] { parse("18446744073709551615", "t").as_int(); }) ==
         "t: expected an integer in the int64 range, found 18446744073709551615");
 

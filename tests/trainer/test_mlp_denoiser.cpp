@@ -69,7 +69,8 @@ TEST_CASE("MlpDenoiser: reference sizes and parameter count") {
   const long long time_mlp = (32 * 128 + 128) + (128 * 32 + 32);
   const std::vector<int> sizes = {81, 128, 256, 512, 1024, 1024, 512, 256, 128, 39};
   long long mlp = 0;
-  for (size_t i = 0; i + 1 < sizes.size(); ++i) mlp += static_cast<long long>(sizes[i]) * sizes[i + 1] + sizes[i + 1];
+  for (size_t i = 0; i + 1 < sizes.size(); ++i)
+    mlp += static_cast<long long>(sizes[i]) * sizes[i + 1] + sizes[i + 1];
   CHECK(nn::count_params(net.params()) == time_mlp + mlp);
   cfg.traj_time = true;
   MlpDenoiser<float> with_traj(cfg);

@@ -207,7 +207,8 @@ TEST_CASE("unet: CLB layers match nn::Conv1d, nn::ConvTranspose1d, nn::GroupNorm
     for (int L : {1, 2, 4, 5}) {
       nn::ConvTranspose1d<double> ref(4, 3, g.k, "t", g.s, g.p);
       diffusion::unet_detail::ConvTranspose1d<double> mine(4, 3, g.k, "t", g.s, g.p);
-      compare_layers("ConvTranspose1d k" + std::to_string(g.k) + " s" + std::to_string(g.s), mine, ref, 4, L, rng);
+      compare_layers("ConvTranspose1d k" + std::to_string(g.k) + " s" + std::to_string(g.s), mine, ref, 4, L,
+                     rng);
     }
   for (int groups : {1, 2, 8})
     for (int L : {1, 2, 5}) {
@@ -312,7 +313,8 @@ TEST_CASE("unet: linear attention forward against a direct evaluation") {
       const double mean = xs.col(l).mean();
       const double var = (xs.col(l).array() - mean).square().mean();
       for (int c = 0; c < C; ++c)
-        n(c, l) = (xs(c, l) - mean) / std::sqrt(var + 1e-5) * attn.norm_g.value(0, c) + attn.norm_b.value(0, c);
+        n(c, l) =
+            (xs(c, l) - mean) / std::sqrt(var + 1e-5) * attn.norm_g.value(0, c) + attn.norm_b.value(0, c);
     }
     const MatD qkv = attn.to_qkv.value * n;  // (3 * heads * dh) x L
     MatD o(heads * dh, L);
@@ -338,7 +340,8 @@ TEST_CASE("unet: linear attention forward against a direct evaluation") {
     const MatD out = attn.out_weight.value * o;
     for (int c = 0; c < C; ++c)
       for (int l = 0; l < L; ++l)
-        CHECK(y(b, c * L + l) == doctest::Approx(xs(c, l) + out(c, l) + attn.out_bias.value(0, c)).epsilon(1e-12));
+        CHECK(y(b, c * L + l) ==
+              doctest::Approx(xs(c, l) + out(c, l) + attn.out_bias.value(0, c)).epsilon(1e-12));
   }
 }
 
@@ -432,14 +435,14 @@ TEST_CASE("unet: parameter names follow the reference's state dict") {
   CHECK(names[8] == "downs.0.0.blocks.0.block.0.weight");
   CHECK(names.back() == "final_conv.1.bias");
   const std::set<std::string> all(names.begin(), names.end());
-  for (const char* n : {"downs.0.0.blocks.1.block.2.weight", "downs.0.0.diffusion_time_mlp.1.bias",
-                        "downs.0.0.traj_time_mlp.1.weight", "downs.1.0.residual_conv.weight",
-                        "downs.0.2.fn.norm.g", "downs.0.2.fn.fn.to_qkv.weight", "downs.0.2.fn.fn.to_out.bias",
-                        "downs.0.3.conv.weight", "mid_block1.blocks.0.block.0.bias", "mid_attn.fn.norm.b",
-                        "mid_block2.traj_time_mlp.1.bias", "ups.0.0.residual_conv.bias", "ups.0.3.conv.weight",
-                        "final_conv.0.block.2.bias"})
+  for (const char* n :
+       {"downs.0.0.blocks.1.block.2.weight", "downs.0.0.diffusion_time_mlp.1.bias",
+        "downs.0.0.traj_time_mlp.1.weight", "downs.1.0.residual_conv.weight", "downs.0.2.fn.norm.g",
+        "downs.0.2.fn.fn.to_qkv.weight", "downs.0.2.fn.fn.to_out.bias", "downs.0.3.conv.weight",
+        "mid_block1.blocks.0.block.0.bias", "mid_attn.fn.norm.b", "mid_block2.traj_time_mlp.1.bias",
+        "ups.0.0.residual_conv.bias", "ups.0.3.conv.weight", "final_conv.0.block.2.bias"})
     CHECK_MESSAGE(all.count(n) == 1, std::string(n));
-  CHECK(all.count("downs.1.3.conv.weight") == 0);  // no downsample on the last level
+  CHECK(all.count("downs.1.3.conv.weight") == 0);           // no downsample on the last level
   CHECK(all.count("downs.0.0.residual_conv.weight") == 0);  // 5 + 3 input channels = dim 8: identity
   CHECK(all.count("downs.1.1.residual_conv.weight") == 0);  // identity skip
   TemporalUnet<double> dgr(c.with_traj_time(false), 1);

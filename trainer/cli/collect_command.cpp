@@ -12,7 +12,8 @@ namespace tdgr {
 int run_collect(CollectArgs args) {
   args.options.clip_actions = !args.raw_actions;
   for (const std::string& name : args.options.tasks)
-    if (!find_task(name)) throw std::runtime_error("--tasks: unknown task '" + name + "'; valid tasks: " + task_names());
+    if (!find_task(name))
+      throw std::runtime_error("--tasks: unknown task '" + name + "'; valid tasks: " + task_names());
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<CollectSummary> summaries;
   std::fprintf(stderr, "collecting %d successful expert trajectories per task on %d threads\n",
@@ -33,9 +34,9 @@ int run_collect(CollectArgs args) {
     const ExpertReference* ref = find_expert_reference(s.task);
     char range[32] = "";
     if (ref) std::snprintf(range, sizeof range, "(%d-%d)", ref->tdgr_min_length, ref->tdgr_max_length);
-    std::printf("%-18s %8.3f %7d %9.1f %5d %5d | %10.1f %9s %6.2f\n", s.task.c_str(), rate, s.attempts - s.kept,
-                s.mean_length, s.min_length, s.max_length, ref ? ref->tdgr_mean_length : 0.0, range,
-                ref ? s.mean_length / ref->tdgr_mean_length : 0.0);
+    std::printf("%-18s %8.3f %7d %9.1f %5d %5d | %10.1f %9s %6.2f\n", s.task.c_str(), rate,
+                s.attempts - s.kept, s.mean_length, s.min_length, s.max_length,
+                ref ? ref->tdgr_mean_length : 0.0, range, ref ? s.mean_length / ref->tdgr_mean_length : 0.0);
   }
   std::printf("%-18s %8.3f\n", "average", summaries.empty() ? 0.0 : success_sum / summaries.size());
   std::printf("wrote %s: %zu trajectories, actions %s, %.1f s\n", args.out.c_str(), ds.trajectories.size(),
@@ -45,15 +46,16 @@ int run_collect(CollectArgs args) {
 
 int run_data_info(const std::string& path) {
   const Dataset ds = load_dataset(path);
-  std::printf("%s: verified; %zu trajectories, %zu tasks, max_steps %u, actions %s, seed %llu\n", path.c_str(),
-              ds.trajectories.size(), ds.tasks.size(), ds.max_steps, ds.actions_clipped ? "clipped" : "raw",
-              static_cast<unsigned long long>(ds.seed));
+  std::printf("%s: verified; %zu trajectories, %zu tasks, max_steps %u, actions %s, seed %llu\n",
+              path.c_str(), ds.trajectories.size(), ds.tasks.size(), ds.max_steps,
+              ds.actions_clipped ? "clipped" : "raw", static_cast<unsigned long long>(ds.seed));
   for (size_t i = 0; i < ds.tasks.size(); ++i) {
     int n = 0;
     long steps = 0;
     for (const Trajectory& t : ds.trajectories)
       if (t.task_index == static_cast<int>(i)) ++n, steps += t.length;
-    std::printf("  %-18s %5d trajectories, mean length %.1f\n", ds.tasks[i].c_str(), n, n ? double(steps) / n : 0.0);
+    std::printf("  %-18s %5d trajectories, mean length %.1f\n", ds.tasks[i].c_str(), n,
+                n ? double(steps) / n : 0.0);
   }
   return 0;
 }

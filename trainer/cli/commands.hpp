@@ -18,8 +18,8 @@ struct CollectArgs {
 // tdgr train: preset first, then the flags the user gave (recorded by name in `overrides`).
 struct TrainArgs {
   std::string preset = "default";
-  RunConfig given;                    // values of the flags; only those named in overrides apply
-  std::vector<std::string> overrides; // flag names the user set
+  RunConfig given;                     // values of the flags; only those named in overrides apply
+  std::vector<std::string> overrides;  // flag names the user set
   RunOptions run;
 };
 

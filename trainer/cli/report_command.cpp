@@ -61,7 +61,8 @@ std::vector<Stage> stages_of(const json::Value& m) {
 }  // namespace
 
 int run_report(const std::vector<std::string>& runs, const std::string& reference_run) {
-  const std::vector<double> reference = reference_run.empty() ? std::vector<double>{} : load_reference_success(reference_run);
+  const std::vector<double> reference =
+      reference_run.empty() ? std::vector<double>{} : load_reference_success(reference_run);
   struct Row {
     Cell sr, ft, f;
     std::vector<double> wall, rss;
@@ -90,7 +91,9 @@ int run_report(const std::vector<std::string>& runs, const std::string& referenc
     r.rss.push_back(m.at("peak_rss_bytes").as_double());
     ++r.seeds;
   }
-  std::printf("| benchmark method | seeds | success %% | forward transfer %% | forgetting %% | wall time | peak RSS |\n");
+  std::printf(
+      "| benchmark method | seeds | success %% | forward transfer %% | forgetting %% | wall time | peak RSS "
+      "|\n");
   std::printf("|---|---|---|---|---|---|---|\n");
   for (const std::string& key : order) {
     const Row& r = rows[key];
@@ -100,7 +103,8 @@ int run_report(const std::vector<std::string>& runs, const std::string& referenc
     std::printf("| %s | %d | %s | %s | %s | %.0f s | %.0f MiB |\n", key.c_str(), r.seeds, r.sr.text().c_str(),
                 r.ft.text().c_str(), r.f.text().c_str(), wall, rss / (1 << 20));
   }
-  if (reference.empty()) std::printf("(forward transfer needs --reference RUN_DIR of a `--method single` run)\n");
+  if (reference.empty())
+    std::printf("(forward transfer needs --reference RUN_DIR of a `--method single` run)\n");
   return 0;
 }
 

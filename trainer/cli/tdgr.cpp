@@ -27,7 +27,8 @@ int main(int argc, char** argv) {
   c->add_option("--tasks", collect.options.tasks, "tasks (default: the ten of CW10)")->delimiter(',');
   c->add_option("--per-task", collect.options.per_task, "successful trajectories per task")
       ->check(CLI::Range(1, 100000));
-  c->add_option("--max-steps", collect.options.max_steps, "step limit per episode")->check(CLI::Range(1, 100000));
+  c->add_option("--max-steps", collect.options.max_steps, "step limit per episode")
+      ->check(CLI::Range(1, 100000));
   c->add_option("--seed", collect.options.seed, "collection seed");
   c->add_option("--threads", collect.options.threads, "worker threads")->check(CLI::Range(1, 256));
   c->add_flag("--raw-actions", collect.raw_actions,
@@ -40,15 +41,20 @@ int main(int argc, char** argv) {
   tr->add_option("--preset", train.preset, "smoke | quick | default | paper");
   train_flags.push_back(tr->add_option("--benchmark", train.given.benchmark, "cw10 | cw20 | bb10"));
   train_flags.push_back(tr->add_option("--method", train.given.method, "finetune | multitask | single"));
-  train_flags.push_back(tr->add_option("--seed", train.given.seed, "run seed (learner init, shuffling, evaluation)"));
+  train_flags.push_back(
+      tr->add_option("--seed", train.given.seed, "run seed (learner init, shuffling, evaluation)"));
   train_flags.push_back(tr->add_option("--threads", train.given.threads, "worker threads"));
-  train_flags.push_back(tr->add_option("--data", train.given.data_path, "demonstrations (default: collect into the run)"));
-  train_flags.push_back(tr->add_option("--demos-per-task", train.given.demos_per_task, "demonstrations to collect per task"));
+  train_flags.push_back(
+      tr->add_option("--data", train.given.data_path, "demonstrations (default: collect into the run)"));
+  train_flags.push_back(
+      tr->add_option("--demos-per-task", train.given.demos_per_task, "demonstrations to collect per task"));
   train_flags.push_back(tr->add_option("--epochs", train.given.epochs_per_stage, "learner epochs per stage"));
-  train_flags.push_back(tr->add_option("--multitask-epochs", train.given.multitask_epochs, "epochs of the multitask learner"));
+  train_flags.push_back(
+      tr->add_option("--multitask-epochs", train.given.multitask_epochs, "epochs of the multitask learner"));
   train_flags.push_back(tr->add_option("--batch-size", train.given.batch_size, "learner batch size"));
   train_flags.push_back(tr->add_option("--lr", train.given.lr, "learner learning rate"));
-  train_flags.push_back(tr->add_option("--eval-episodes", train.given.eval_episodes, "evaluation episodes per task"));
+  train_flags.push_back(
+      tr->add_option("--eval-episodes", train.given.eval_episodes, "evaluation episodes per task"));
   train_flags.push_back(tr->add_option("--reference", train.given.reference_run,
                                        "a --method single run directory: the s_ref of forward transfer"));
   tr->add_flag("--resume", train.run.resume, "continue the run in --out from its newest checkpoint");
@@ -56,7 +62,8 @@ int main(int argc, char** argv) {
 
   std::vector<std::string> report_runs;
   std::string report_reference;
-  CLI::App* rep = app.add_subcommand("report", "print the paper's table (SR, FT, F with 90% CIs) for finished runs");
+  CLI::App* rep =
+      app.add_subcommand("report", "print the paper's table (SR, FT, F with 90% CIs) for finished runs");
   rep->add_option("RUN", report_runs, "run directories (seeds of a method are grouped)");
   rep->add_option("--reference", report_reference, "a --method single run: the s_ref of forward transfer");
 

@@ -12,19 +12,32 @@ RunConfig resolve(const TrainArgs& a) {
   RunConfig c = preset_config(a.preset);
   const RunConfig& g = a.given;
   for (const std::string& f : a.overrides) {
-    if (f == "--benchmark") c.benchmark = g.benchmark;
-    else if (f == "--method") c.method = g.method;
-    else if (f == "--seed") c.seed = g.seed;
-    else if (f == "--threads") c.threads = g.threads;
-    else if (f == "--data") c.data_path = g.data_path;
-    else if (f == "--demos-per-task") c.demos_per_task = g.demos_per_task;
-    else if (f == "--epochs") c.epochs_per_stage = g.epochs_per_stage;
-    else if (f == "--multitask-epochs") c.multitask_epochs = g.multitask_epochs;
-    else if (f == "--batch-size") c.batch_size = g.batch_size;
-    else if (f == "--lr") c.lr = g.lr;
-    else if (f == "--eval-episodes") c.eval_episodes = g.eval_episodes;
-    else if (f == "--reference") c.reference_run = g.reference_run;
-    else throw std::logic_error("unhandled flag " + f);
+    if (f == "--benchmark")
+      c.benchmark = g.benchmark;
+    else if (f == "--method")
+      c.method = g.method;
+    else if (f == "--seed")
+      c.seed = g.seed;
+    else if (f == "--threads")
+      c.threads = g.threads;
+    else if (f == "--data")
+      c.data_path = g.data_path;
+    else if (f == "--demos-per-task")
+      c.demos_per_task = g.demos_per_task;
+    else if (f == "--epochs")
+      c.epochs_per_stage = g.epochs_per_stage;
+    else if (f == "--multitask-epochs")
+      c.multitask_epochs = g.multitask_epochs;
+    else if (f == "--batch-size")
+      c.batch_size = g.batch_size;
+    else if (f == "--lr")
+      c.lr = g.lr;
+    else if (f == "--eval-episodes")
+      c.eval_episodes = g.eval_episodes;
+    else if (f == "--reference")
+      c.reference_run = g.reference_run;
+    else
+      throw std::logic_error("unhandled flag " + f);
   }
   return c;
 }
@@ -39,7 +52,8 @@ std::string pct(const json::Value& v) {
 
 int run_train(const TrainArgs& args) {
   if (args.run.resume && !args.overrides.empty())
-    std::fprintf(stderr, "tdgr: note: --resume continues with the run's own config.json; %zu flag(s) ignored\n",
+    std::fprintf(stderr,
+                 "tdgr: note: --resume continues with the run's own config.json; %zu flag(s) ignored\n",
                  args.overrides.size());
   const RunConfig cfg = args.run.resume ? RunConfig{} : resolve(args);
   if (!args.run.resume) validate(cfg);
@@ -62,9 +76,10 @@ int run_train(const TrainArgs& args) {
   std::printf("average success %s%% | forgetting %s | forward transfer %s (fixed 0.5 reference: %s)\n",
               pct(m.at("average_success")).c_str(), pct(m.at("forgetting")).c_str(),
               pct(m.at("forward_transfer")).c_str(), pct(m.at("forward_transfer_fixed_reference")).c_str());
-  std::printf("wall time %.0f s (learner %.0f s, eval %.0f s), peak RSS %.0f MiB; results in %s/metrics.json\n",
-              timing.at("total").as_double(), timing.at("learner").as_double(), timing.at("eval").as_double(),
-              m.at("peak_rss_bytes").as_double() / (1 << 20), args.run.out_dir.c_str());
+  std::printf(
+      "wall time %.0f s (learner %.0f s, eval %.0f s), peak RSS %.0f MiB; results in %s/metrics.json\n",
+      timing.at("total").as_double(), timing.at("learner").as_double(), timing.at("eval").as_double(),
+      m.at("peak_rss_bytes").as_double() / (1 << 20), args.run.out_dir.c_str());
   return 0;
 }
 

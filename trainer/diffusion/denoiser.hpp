@@ -11,10 +11,10 @@ namespace tdgr::diffusion {
 
 template <class T>
 struct DenoiserInput {
-  const nn::Matrix<T>* x = nullptr;            // B x data_dim noisy samples (windows: channel-major C*H)
-  const std::vector<double>* t = nullptr;      // B diffusion steps, 0..T-1
-  const std::vector<double>* traj_t = nullptr; // B trajectory timesteps; nullptr when not conditioned
-  const nn::Matrix<T>* cond = nullptr;         // B x cond_dim clean conditioning (task one-hot); may be null
+  const nn::Matrix<T>* x = nullptr;             // B x data_dim noisy samples (windows: channel-major C*H)
+  const std::vector<double>* t = nullptr;       // B diffusion steps, 0..T-1
+  const std::vector<double>* traj_t = nullptr;  // B trajectory timesteps; nullptr when not conditioned
+  const nn::Matrix<T>* cond = nullptr;          // B x cond_dim clean conditioning (task one-hot); may be null
 };
 
 template <class T>

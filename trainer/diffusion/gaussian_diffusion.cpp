@@ -61,7 +61,8 @@ Normalizer Normalizer::fit(const MatF& data) {
 
 void Normalizer::encode(MatF& x) const {
   if (!enabled) return;
-  if (static_cast<size_t>(x.cols()) != scale.size()) throw std::invalid_argument("Normalizer: dimension mismatch");
+  if (static_cast<size_t>(x.cols()) != scale.size())
+    throw std::invalid_argument("Normalizer: dimension mismatch");
   for (Eigen::Index j = 0; j < x.cols(); ++j) {
     const float a = static_cast<float>(scale[static_cast<size_t>(j)]);
     const float b = static_cast<float>(offset[static_cast<size_t>(j)]);
@@ -71,7 +72,8 @@ void Normalizer::encode(MatF& x) const {
 
 void Normalizer::decode(MatF& x) const {
   if (!enabled) return;
-  if (static_cast<size_t>(x.cols()) != scale.size()) throw std::invalid_argument("Normalizer: dimension mismatch");
+  if (static_cast<size_t>(x.cols()) != scale.size())
+    throw std::invalid_argument("Normalizer: dimension mismatch");
   for (Eigen::Index j = 0; j < x.cols(); ++j) {
     const double a = scale[static_cast<size_t>(j)], b = offset[static_cast<size_t>(j)];
     x.col(j).array() = (x.col(j).array() - static_cast<float>(b)) * static_cast<float>(1.0 / a);
@@ -90,7 +92,8 @@ Normalizer Normalizer::from_json(const json::Value& v) {
   n.enabled = v.at("enabled").as_bool();
   for (const json::Value& e : v.at("scale").as_array()) n.scale.push_back(e.as_double());
   for (const json::Value& e : v.at("offset").as_array()) n.offset.push_back(e.as_double());
-  if (n.scale.size() != n.offset.size()) throw std::runtime_error(v.where() + ": scale and offset differ in length");
+  if (n.scale.size() != n.offset.size())
+    throw std::runtime_error(v.where() + ": scale and offset differ in length");
   return n;
 }
 
@@ -158,8 +161,10 @@ std::vector<int> GaussianDiffusion::ddim_timesteps(int k) const {
 // ---------------------------------------------------------------------------------------------------
 // Training
 
-void GaussianDiffusion::q_sample(const MatF& x0, const std::vector<double>& t, const MatF& noise, MatF& xt) const {
-  if (noise.rows() != x0.rows() || noise.cols() != x0.cols() || static_cast<Eigen::Index>(t.size()) != x0.rows())
+void GaussianDiffusion::q_sample(const MatF& x0, const std::vector<double>& t, const MatF& noise,
+                                 MatF& xt) const {
+  if (noise.rows() != x0.rows() || noise.cols() != x0.cols() ||
+      static_cast<Eigen::Index>(t.size()) != x0.rows())
     throw std::invalid_argument("q_sample: shape mismatch");
   nn::ensure_shape(xt, x0.rows(), x0.cols());
   for (Eigen::Index b = 0; b < x0.rows(); ++b) {
@@ -173,12 +178,12 @@ float GaussianDiffusion::loss_and_grad(const MatF& pred, const MatF& target, Mat
 }
 
 namespace {
-void check_inputs(const Denoiser<float>& net, const MatF& x0, const MatF* cond, const std::vector<double>* traj_t,
-                  const char* where) {
+void check_inputs(const Denoiser<float>& net, const MatF& x0, const MatF* cond,
+                  const std::vector<double>* traj_t, const char* where) {
   const std::string w = where;
   if (x0.cols() != net.data_dim())
-    throw std::invalid_argument(w + ": data has " + std::to_string(x0.cols()) + " columns, the denoiser expects " +
-                                std::to_string(net.data_dim()));
+    throw std::invalid_argument(w + ": data has " + std::to_string(x0.cols()) +
+                                " columns, the denoiser expects " + std::to_string(net.data_dim()));
   if (net.cond_dim() > 0 && (!cond || cond->rows() != x0.rows() || cond->cols() != net.cond_dim()))
     throw std::invalid_argument(w + ": the denoiser needs a " + std::to_string(net.cond_dim()) +
                                 "-column cond with one row per sample");
@@ -212,8 +217,8 @@ float GaussianDiffusion::accumulate_gradients(Denoiser<float>& net, const MatF& 
   return loss;
 }
 
-float GaussianDiffusion::train_step(Denoiser<float>& net, nn::Adam<float>& opt, const MatF& x0, const MatF* cond,
-                                    const std::vector<double>* traj_t, Rng& rng) {
+float GaussianDiffusion::train_step(Denoiser<float>& net, nn::Adam<float>& opt, const MatF& x0,
+                                    const MatF* cond, const std::vector<double>* traj_t, Rng& rng) {
   nn::zero_grads(net.params());
   const float loss = accumulate_gradients(net, x0, cond, traj_t, rng, 1.f);
   opt.step();
@@ -221,7 +226,8 @@ float GaussianDiffusion::train_step(Denoiser<float>& net, nn::Adam<float>& opt, 
 }
 
 double GaussianDiffusion::average_loss(Denoiser<float>& net, const MatF& data, const MatF* cond,
-                                       const std::vector<double>* traj_t, std::uint64_t seed, int repeats) const {
+                                       const std::vector<double>* traj_t, std::uint64_t seed,
+                                       int repeats) const {
   check_inputs(net, data, cond, traj_t, "average_loss");
   if (data.rows() == 0 || repeats < 1) return 0.0;
   const Eigen::Index n = data.rows(), D = data.cols(), chunk = 256;
@@ -236,7 +242,8 @@ double GaussianDiffusion::average_loss(Denoiser<float>& net, const MatF& data, c
       normalizer_.encode(x0);
       t.resize(static_cast<size_t>(m));
       for (double& v : t)
-        v = static_cast<double>(std::min(cfg_.timesteps - 1, static_cast<int>(normal.rng().uniform() * cfg_.timesteps)));
+        v = static_cast<double>(
+            std::min(cfg_.timesteps - 1, static_cast<int>(normal.rng().uniform() * cfg_.timesteps)));
       nn::ensure_shape(noise, m, D);
       normal.fill(noise);
       q_sample(x0, t, noise, xt);
@@ -262,11 +269,13 @@ double GaussianDiffusion::average_loss(Denoiser<float>& net, const MatF& data, c
 // Sampling
 
 void GaussianDiffusion::sample_chunk(Denoiser<float>& net, int begin, int end, const MatF* cond,
-                                     const std::vector<double>* traj_t, const SampleOptions& opt, MatF& out) const {
+                                     const std::vector<double>* traj_t, const SampleOptions& opt,
+                                     MatF& out) const {
   const int m = end - begin, D = net.data_dim();
   std::vector<NormalStream> streams;
   streams.reserve(static_cast<size_t>(m));
-  for (int i = begin; i < end; ++i) streams.emplace_back(derive_seed(opt.seed, static_cast<std::uint64_t>(i)));
+  for (int i = begin; i < end; ++i)
+    streams.emplace_back(derive_seed(opt.seed, static_cast<std::uint64_t>(i)));
   auto draw = [&](MatF& z) {
     for (int r = 0; r < m; ++r)
       for (int j = 0; j < D; ++j) z(r, j) = static_cast<float>(streams[static_cast<size_t>(r)].next());
@@ -342,8 +351,8 @@ SampleResult GaussianDiffusion::sample(Denoiser<float>& net, int n, const MatF* 
     throw std::invalid_argument("sample: the denoiser needs one trajectory timestep per sample");
   if (opt.chunk < 1) throw std::invalid_argument("sample: chunk must be >= 1");
   SampleResult res;
-  res.evals_per_sample = opt.sampler == Sampler::DDPM ? cfg_.timesteps
-                                                       : static_cast<int>(ddim_timesteps(opt.ddim_steps).size());
+  res.evals_per_sample =
+      opt.sampler == Sampler::DDPM ? cfg_.timesteps : static_cast<int>(ddim_timesteps(opt.ddim_steps).size());
   res.x.resize(n, net.data_dim());
   const int chunks = (n + opt.chunk - 1) / opt.chunk;
   const int threads = std::max(1, std::min(opt.threads, chunks));
@@ -390,7 +399,8 @@ GaussianDiffusion GaussianDiffusion::from_json(const json::Value& v) {
   cfg.cosine_s = v.at("cosine_s").as_double();
   cfg.max_beta = v.at("max_beta").as_double();
   const std::string& loss = v.at("loss").as_string();
-  if (loss != "l1" && loss != "l2") throw std::runtime_error(v.at("loss").where() + ": expected \"l1\" or \"l2\"");
+  if (loss != "l1" && loss != "l2")
+    throw std::runtime_error(v.at("loss").where() + ": expected \"l1\" or \"l2\"");
   cfg.loss = loss == "l1" ? LossType::L1 : LossType::L2;
   cfg.clip_denoised = v.at("clip_denoised").as_bool();
   GaussianDiffusion d(cfg);

@@ -78,11 +78,11 @@ enum class Sampler { DDPM, DDIM };
 
 struct SampleOptions {
   Sampler sampler = Sampler::DDPM;
-  int ddim_steps = 50;   // K, DDIM only
-  double ddim_eta = 0;   // DDIM only; 0 = deterministic given x_T
-  int threads = 1;       // the caller's denoiser runs on one thread, clones on the others
-  int chunk = 256;       // samples per network call; fixes the split, so results depend on it only
-                         // through float rounding of the matrix products, never on `threads`
+  int ddim_steps = 50;  // K, DDIM only
+  double ddim_eta = 0;  // DDIM only; 0 = deterministic given x_T
+  int threads = 1;      // the caller's denoiser runs on one thread, clones on the others
+  int chunk = 256;      // samples per network call; fixes the split, so results depend on it only
+                        // through float rounding of the matrix products, never on `threads`
   std::uint64_t seed = 0;
 };
 
@@ -128,8 +128,8 @@ class GaussianDiffusion {
 
   // The training loss averaged over held data (one t and noise draw per sample and repeat, all from
   // `seed`, so the value is reproducible); evaluated in chunks of 256, no gradients.
-  double average_loss(Denoiser<float>& net, const MatF& data, const MatF* cond, const std::vector<double>* traj_t,
-                      std::uint64_t seed, int repeats = 1) const;
+  double average_loss(Denoiser<float>& net, const MatF& data, const MatF* cond,
+                      const std::vector<double>* traj_t, std::uint64_t seed, int repeats = 1) const;
 
   // n samples; cond (n x cond_dim) and traj_t (n) may be null when the denoiser does not use them.
   SampleResult sample(Denoiser<float>& net, int n, const MatF* cond, const std::vector<double>* traj_t,
@@ -143,8 +143,8 @@ class GaussianDiffusion {
 
  private:
   float loss_and_grad(const MatF& pred, const MatF& target, MatF* grad) const;
-  void sample_chunk(Denoiser<float>& net, int begin, int end, const MatF* cond, const std::vector<double>* traj_t,
-                    const SampleOptions& opt, MatF& out) const;
+  void sample_chunk(Denoiser<float>& net, int begin, int end, const MatF* cond,
+                    const std::vector<double>* traj_t, const SampleOptions& opt, MatF& out) const;
 
   DiffusionConfig cfg_;
   Normalizer normalizer_;

@@ -48,7 +48,8 @@ void TemporalUnetConfig::validate() const {
   if (dim < 4 || dim % 2 != 0) fail("dim must be even and >= 4 (sinusoidal embedding)");
   if (dim_mults.empty() || dim_mults.size() > 16) fail("dim_mults must have 1 to 16 levels");
   for (int m : dim_mults)
-    if (m <= 0 || (dim * m) % 8 != 0) fail("every dim * mult must be a positive multiple of 8 (GroupNorm(8))");
+    if (m <= 0 || (dim * m) % 8 != 0)
+      fail("every dim * mult must be a positive multiple of 8 (GroupNorm(8))");
   const int factor = 1 << static_cast<int>(dim_mults.size() - 1);
   if (horizon <= 0 || horizon % factor != 0)
     fail("horizon " + std::to_string(horizon) + " must be a positive multiple of " + std::to_string(factor));
@@ -95,7 +96,8 @@ void append(nn::ParamList<T>& to, const nn::ParamList<T>& from) {
 template <class T>
 void add_over_length(Matrix<T>& Y, const Matrix<T>& E) {
   const Eigen::Index B = E.cols(), L = Y.cols() / B;
-  for (Eigen::Index c = 0; c < Y.rows(); ++c) Eigen::Map<Matrix<T>>(Y.row(c).data(), L, B).rowwise() += E.row(c);
+  for (Eigen::Index c = 0; c < Y.rows(); ++c)
+    Eigen::Map<Matrix<T>>(Y.row(c).data(), L, B).rowwise() += E.row(c);
 }
 
 // The adjoint: dE(c, b) = sum_l dY(c, l * B + b).
@@ -253,7 +255,8 @@ struct TimeMlp {
   Matrix<T> s, h, hm, e, me, mt;
   Matrix<T> dmt, dme, de, dhm, dh;
 
-  TimeMlp(int dim, const std::string& name) : emb(dim), l1(dim, 4 * dim, name + ".1"), l2(4 * dim, dim, name + ".3") {}
+  TimeMlp(int dim, const std::string& name)
+      : emb(dim), l1(dim, 4 * dim, name + ".1"), l2(4 * dim, dim, name + ".3") {}
 
   void init(Rng& rng) {
     l1.init(rng);
@@ -386,7 +389,8 @@ struct TemporalUnet<T>::Net {
                          "downs." + std::to_string(k));
     ups.reserve(levels - 1);
     for (size_t k = levels - 1; k >= 1; --k)
-      ups.emplace_back(dims[k], dims[k + 1], c.dim, c.traj_time, c.attention, "ups." + std::to_string(levels - 1 - k));
+      ups.emplace_back(dims[k], dims[k + 1], c.dim, c.traj_time, c.attention,
+                       "ups." + std::to_string(levels - 1 - k));
   }
 
   static int top(const TemporalUnetConfig& c) { return c.dim * c.dim_mults.back(); }
@@ -453,7 +457,8 @@ struct TemporalUnet<T>::Net {
     if (x.cols() != static_cast<Eigen::Index>(S) * H)
       throw std::invalid_argument("TemporalUnet: x has " + std::to_string(x.cols()) + " columns, expected " +
                                   std::to_string(S * H));
-    if (static_cast<Eigen::Index>(input.t->size()) != B) throw std::invalid_argument("TemporalUnet: t size != batch");
+    if (static_cast<Eigen::Index>(input.t->size()) != B)
+      throw std::invalid_argument("TemporalUnet: t size != batch");
     if (cfg.traj_time && (!input.traj_t || static_cast<Eigen::Index>(input.traj_t->size()) != B))
       throw std::invalid_argument("TemporalUnet: traj_t (one per sample) is required with traj_time");
     if (C > 0 && (!input.cond || input.cond->rows() != B || input.cond->cols() != C))

@@ -38,7 +38,7 @@ struct TemporalUnetConfig {
   int dim = 32;             // width of the first level and size of the time embeddings
   std::vector<int> dim_mults{1, 2, 4, 8};
   bool attention = true;
-  bool traj_time = true;    // t-DGR's trajectory-time path; false = DGR's single time path
+  bool traj_time = true;  // t-DGR's trajectory-time path; false = DGR's single time path
 
   // The reference's generator: dim 128, mults 1,2,4,8, attention; 66,216,241 parameters with the
   // trajectory-time path (t-DGR), 65,093,809 without (DGR, paper().with_traj_time(false)).
@@ -111,7 +111,8 @@ extern template class TemporalUnet<double>;
 namespace unet_detail {
 
 // The output positions l in [0, n) whose source position l * s - p + j lies inside [0, L).
-inline void valid_range(Eigen::Index L, int j, int s, int p, Eigen::Index n, Eigen::Index& lo, Eigen::Index& hi) {
+inline void valid_range(Eigen::Index L, int j, int s, int p, Eigen::Index n, Eigen::Index& lo,
+                        Eigen::Index& hi) {
   const Eigen::Index a = p - j, b = L - 1 + p - j;  // l s >= a and l s <= b
   const Eigen::Index first = a <= 0 ? 0 : (a + s - 1) / s;
   const Eigen::Index last = b < 0 ? -1 : b / s;
@@ -173,7 +174,8 @@ class Conv1d {
           if (s_ == 1) {
             dst.segment(lo * B, (hi - lo) * B) = x.segment((lo - p_ + j) * B, (hi - lo) * B);
           } else {
-            for (Eigen::Index l = lo; l < hi; ++l) dst.segment(l * B, B) = x.segment((l * s_ - p_ + j) * B, B);
+            for (Eigen::Index l = lo; l < hi; ++l)
+              dst.segment(l * B, B) = x.segment((l * s_ - p_ + j) * B, B);
           }
         }
       }
@@ -204,7 +206,8 @@ class Conv1d {
         const auto dy = dY.middleCols(lo * B, (hi - lo) * B);
         dw.noalias() = dy * X.middleCols((lo - p_ + j) * B, (hi - lo) * B).transpose();
         if (dX)
-          dX->middleCols((lo - p_ + j) * B, (hi - lo) * B).noalias() += wt_.middleRows(j * out_, out_).transpose() * dy;
+          dX->middleCols((lo - p_ + j) * B, (hi - lo) * B).noalias() +=
+              wt_.middleRows(j * out_, out_).transpose() * dy;
       }
       for (Eigen::Index o = 0; o < out_; ++o) {
         T* g = weight.grad.row(o).data();
@@ -234,7 +237,8 @@ class Conv1d {
         if (s_ == 1) {
           dx.segment((lo - p_ + j) * B, (hi - lo) * B) += src.segment(lo * B, (hi - lo) * B);
         } else {
-          for (Eigen::Index l = lo; l < hi; ++l) dx.segment((l * s_ - p_ + j) * B, B) += src.segment(l * B, B);
+          for (Eigen::Index l = lo; l < hi; ++l)
+            dx.segment((l * s_ - p_ + j) * B, B) += src.segment(l * B, B);
         }
       }
     }
@@ -416,7 +420,8 @@ class GroupNorm {
         const T ga = weight.value(0, r);
         for (Eigen::Index l = 0; l < L; ++l) {
           const auto xhat = (X.row(r).segment(l * B, B).array() - m) * v;
-          dX->row(r).segment(l * B, B).array() = v * (dY.row(r).segment(l * B, B).array() * ga - s1 - xhat * s2);
+          dX->row(r).segment(l * B, B).array() =
+              v * (dY.row(r).segment(l * B, B).array() * ga - s1 - xhat * s2);
         }
       }
     }

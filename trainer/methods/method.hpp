@@ -19,7 +19,7 @@ struct StageContext {
   const RunConfig& config;
   const Dataset& data;
   const std::vector<Stage>& stages;
-  int stage = 0;               // index of the stage to learn
+  int stage = 0;  // index of the stage to learn
   Learner& learner;
   // Reports a learner epoch (progress line and log).
   std::function<void(const char* phase, const EpochReport&)> on_epoch;

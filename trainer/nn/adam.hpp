@@ -35,8 +35,13 @@ class AdamKernel {
   static constexpr int kWidth = static_cast<int>(sizeof(Packet) / sizeof(T));
 
   explicit AdamKernel(const AdamStep<T>& s)
-      : b1_(pset(s.b1)), b2_(pset(s.b2)), c1_(pset(s.one_minus_b1)), c2_(pset(s.one_minus_b2)),
-        step_(pset(s.step_size)), inv_bc2_(pset(s.inv_sqrt_bc2)), eps_(pset(s.eps)) {}
+      : b1_(pset(s.b1)),
+        b2_(pset(s.b2)),
+        c1_(pset(s.one_minus_b1)),
+        c2_(pset(s.one_minus_b2)),
+        step_(pset(s.step_size)),
+        inv_bc2_(pset(s.inv_sqrt_bc2)),
+        eps_(pset(s.eps)) {}
 
   // kWidth elements at p, m, v with gradient g.
   EIGEN_ALWAYS_INLINE void apply(const Packet& g, T* p, T* m, T* v) const {
@@ -69,9 +74,9 @@ class AdamKernel {
   }
 
  private:
-  static EIGEN_ALWAYS_INLINE void update(const Packet& g, T* p, T* m, T* v, const Packet& b1, const Packet& b2,
-                                         const Packet& c1, const Packet& c2, const Packet& step,
-                                         const Packet& inv_bc2, const Packet& eps) {
+  static EIGEN_ALWAYS_INLINE void update(const Packet& g, T* p, T* m, T* v, const Packet& b1,
+                                         const Packet& b2, const Packet& c1, const Packet& c2,
+                                         const Packet& step, const Packet& inv_bc2, const Packet& eps) {
     using namespace Eigen::internal;
     // Multiply-adds written out, so that no compiler contracts them differently in different places.
     const Packet mi = pmadd(b1, ploadu<Packet>(m), pmul(c1, g));

@@ -10,7 +10,8 @@ namespace tdgr::nn {
 
 template <class T>
 inline void init_uniform(Param<T>& p, double bound, Rng& rng) {
-  for (Eigen::Index i = 0; i < p.value.size(); ++i) p.value.data()[i] = static_cast<T>(rng.uniform(-bound, bound));
+  for (Eigen::Index i = 0; i < p.value.size(); ++i)
+    p.value.data()[i] = static_cast<T>(rng.uniform(-bound, bound));
   p.grad.setZero();
 }
 

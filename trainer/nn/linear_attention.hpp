@@ -76,8 +76,8 @@ void contract_length_lanes(const T* P, Eigen::Index ps, const T* Q, Eigen::Index
 }
 
 template <class T>
-void contract_length(const T* P, Eigen::Index ps, const T* Q, Eigen::Index qs, Eigen::Index ni, Eigen::Index nj,
-                     Eigen::Index L, Eigen::Index B, T scale, T* R) {
+void contract_length(const T* P, Eigen::Index ps, const T* Q, Eigen::Index qs, Eigen::Index ni,
+                     Eigen::Index nj, Eigen::Index L, Eigen::Index B, T scale, T* R) {
   const Eigen::Index full = B / kAttentionLanes;
   for (Eigen::Index c = 0; c < full; ++c)
     contract_length_lanes<kAttentionLanes>(P, ps, Q, qs, ni, nj, L, B, scale, R, c * kAttentionLanes);
@@ -88,9 +88,9 @@ void contract_length(const T* P, Eigen::Index ps, const T* Q, Eigen::Index qs, E
 // S(i, l, b) = scale * sum_j M(i, j, b) Q(j, l, b) for the lanes [b0, b0 + W), where M(i, j, b) is at
 // M[(i * mi + j * mj) * B + b] (so either index order of a square matrix per sample).
 template <int W, class T>
-void contract_index_lanes(const T* M, Eigen::Index mi, Eigen::Index mj, const T* Q, Eigen::Index qs, Eigen::Index ni,
-                          Eigen::Index nj, Eigen::Index L, Eigen::Index B, T scale, T* S, Eigen::Index ss,
-                          Eigen::Index b0) {
+void contract_index_lanes(const T* M, Eigen::Index mi, Eigen::Index mj, const T* Q, Eigen::Index qs,
+                          Eigen::Index ni, Eigen::Index nj, Eigen::Index L, Eigen::Index B, T scale, T* S,
+                          Eigen::Index ss, Eigen::Index b0) {
   constexpr int LB = 4;
   for (Eigen::Index i = 0; i < ni; ++i)
     for (Eigen::Index l0 = 0; l0 < L; l0 += LB) {
@@ -111,8 +111,9 @@ void contract_index_lanes(const T* M, Eigen::Index mi, Eigen::Index mj, const T*
 }
 
 template <class T>
-void contract_index(const T* M, Eigen::Index mi, Eigen::Index mj, const T* Q, Eigen::Index qs, Eigen::Index ni,
-                    Eigen::Index nj, Eigen::Index L, Eigen::Index B, T scale, T* S, Eigen::Index ss) {
+void contract_index(const T* M, Eigen::Index mi, Eigen::Index mj, const T* Q, Eigen::Index qs,
+                    Eigen::Index ni, Eigen::Index nj, Eigen::Index L, Eigen::Index B, T scale, T* S,
+                    Eigen::Index ss) {
   const Eigen::Index full = B / kAttentionLanes;
   for (Eigen::Index c = 0; c < full; ++c)
     contract_index_lanes<kAttentionLanes>(M, mi, mj, Q, qs, ni, nj, L, B, scale, S, ss, c * kAttentionLanes);
@@ -196,7 +197,8 @@ class LinearAttention {
       auto mx = vec_.row(0).array();
       mx = k.segment(0, B).array();
       for (Eigen::Index l = 1; l < L; ++l) mx = mx.max(k.segment(l * B, B).array());
-      for (Eigen::Index l = 0; l < L; ++l) ks.segment(l * B, B).array() = (k.segment(l * B, B).array() - mx).exp();
+      for (Eigen::Index l = 0; l < L; ++l)
+        ks.segment(l * B, B).array() = (k.segment(l * B, B).array() - mx).exp();
       mx = ks.segment(0, B).array();
       for (Eigen::Index l = 1; l < L; ++l) mx += ks.segment(l * B, B).array();
       mx = mx.inverse();
@@ -209,8 +211,10 @@ class LinearAttention {
     ensure_shape(o_, HD, N);
     for (Eigen::Index h = 0; h < heads_; ++h) {
       T* ctx = ctx_.row(h * D * D).data();
-      detail::contract_length(ks_.row(h * D).data(), N, qkv_.row(2 * HD + h * D).data(), N, D, D, L, B, T(1), ctx);
-      detail::contract_index(ctx, 1, D, qkv_.row(h * D).data(), N, D, D, L, B, scale, o_.row(h * D).data(), N);
+      detail::contract_length(ks_.row(h * D).data(), N, qkv_.row(2 * HD + h * D).data(), N, D, D, L, B, T(1),
+                              ctx);
+      detail::contract_index(ctx, 1, D, qkv_.row(h * D).data(), N, D, D, L, B, scale, o_.row(h * D).data(),
+                             N);
     }
     ensure_shape(Y, c_, N);
     Y.noalias() = out_weight.value * o_;
@@ -238,22 +242,26 @@ class LinearAttention {
       const T* ks = ks_.row(h * D).data();
       const T* dob = do_.row(h * D).data();
       const T* ctx = ctx_.row(h * D * D).data();
-      // o = scale ctx^T q: d ctx(d, e) = scale sum_l q(d, l) do(e, l); d q(d, l) = scale sum_e ctx(d, e) do(e, l)
+      // o = scale ctx^T q: d ctx(d, e) = scale sum_l q(d, l) do(e, l); d q(d, l) = scale sum_e ctx(d, e)
+      // do(e, l)
       detail::contract_length(q, N, dob, N, D, D, L, B, scale, dctx_.data());
       detail::contract_index(ctx, D, 1, dob, N, D, D, L, B, scale, dqkv_.row(h * D).data(), N);
       // ctx = ks v^T: d ks(d, l) = sum_e dctx(d, e) v(e, l); d v(e, l) = sum_d dctx(d, e) ks(d, l)
       detail::contract_index(dctx_.data(), D, 1, v, N, D, D, L, B, T(1), dks_.data(), N);
-      detail::contract_index(dctx_.data(), 1, D, ks, N, D, D, L, B, T(1), dqkv_.row(2 * HD + h * D).data(), N);
+      detail::contract_index(dctx_.data(), 1, D, ks, N, D, D, L, B, T(1), dqkv_.row(2 * HD + h * D).data(),
+                             N);
       // softmax over the length: dk = ks (dks - sum_l dks ks)
       for (Eigen::Index d = 0; d < D; ++d) {
         const auto ksr = ks_.row(h * D + d);
         const auto dks = dks_.row(d);
         auto dot = vec_.row(0).array();
         dot = dks.segment(0, B).array() * ksr.segment(0, B).array();
-        for (Eigen::Index l = 1; l < L; ++l) dot += dks.segment(l * B, B).array() * ksr.segment(l * B, B).array();
+        for (Eigen::Index l = 1; l < L; ++l)
+          dot += dks.segment(l * B, B).array() * ksr.segment(l * B, B).array();
         auto dk = dqkv_.row(HD + h * D + d);
         for (Eigen::Index l = 0; l < L; ++l)
-          dk.segment(l * B, B).array() = ksr.segment(l * B, B).array() * (dks.segment(l * B, B).array() - dot);
+          dk.segment(l * B, B).array() =
+              ksr.segment(l * B, B).array() * (dks.segment(l * B, B).array() - dot);
       }
     }
     to_qkv.grad.noalias() += dqkv_ * n_.transpose();
@@ -267,7 +275,8 @@ class LinearAttention {
     m1_ = dn_.colwise().sum() / static_cast<T>(c_);
     m2_ = (dn_.array() * xhat_.array()).colwise().sum().matrix() / static_cast<T>(c_);
     ensure_shape(*dX, c_, N);
-    dX->array() = ((dn_.rowwise() - m1_).array() - xhat_.array().rowwise() * m2_.array()).rowwise() * rstd_.array();
+    dX->array() =
+        ((dn_.rowwise() - m1_).array() - xhat_.array().rowwise() * m2_.array()).rowwise() * rstd_.array();
     *dX += dY;
   }
 
