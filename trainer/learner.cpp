@@ -28,6 +28,8 @@ namespace {
 //   forward  zT[o][b]  = sum_i W[o][i] hT[i][b]   a = W (row o),    b = activations, feature-major
 //   dx       dz'[b][i] = sum_o dz[b][o] W[o][i]   a = dz (row b),   b = rows of W
 //   dW       g[o][i]   = sum_b dz[b][o] h[b][i]   a = dz (column o), b = activations, batch-major
+// dx's sum over o is the one sum taken in pieces: always two fixed parts of the rows of W, each summed in
+// order, then added part 0 + part 1, whatever the number of threads (see the engine).
 // ---------------------------------------------------------------------------------------------------
 
 using Packet = Eigen::internal::packet_traits<float>::type;
@@ -42,7 +44,8 @@ constexpr int kFwdRows = 6;
 constexpr int kBwdRows = 6;
 #endif
 constexpr int kGroupRows = 64;      // rows of weight gradient computed before their Adam update
-constexpr int kRowUnit = 4;         // forward rows are shared between threads in units of this many
+constexpr int kRowUnit = 8;         // a layer's rows are shared out in units of this many
+constexpr int kParts = 2;           // dx sums over the rows of W in two fixed parts, then adds them
 constexpr int kInitialBatch = 32;   // buffers are sized for this batch at construction
 constexpr int kPredictChunk = 256;  // predict() runs larger batches in chunks of this many rows
 
@@ -149,30 +152,26 @@ inline void forward_rows(const LayerRef& L, const float* xT, Index ld, float* zT
       o1 - o, [&](auto rows) { forward_tile<decltype(rows)::value, NV>(L, xT, ld, zT, o, b0, relu); });
 }
 
-// dzp[b][i] = (h[b][i] > 0) * sum_o dz[b][o] W[o][i] for samples [b, b + R) and the columns of one
-// block starting at i0 (NV packets, `last` valid floats in the last one).
+// part[b][i] = sum over o in [o0, o1), in order, of dz[b][o] W[o][i], for samples [b, b + R) and the
+// columns of one block starting at i0 (NV packets, `last` valid floats in the last one).
 template <int R, int NV, bool Partial>
-EIGEN_DONT_INLINE void dx_tile(const LayerRef& L, const float* dz, Index ldz, const float* h, Index ldh,
-                               float* dzp, int b, int i0, int last) {
-  using namespace Eigen::internal;
+EIGEN_DONT_INLINE void dx_tile(const LayerRef& L, int o0, int o1, const float* dz, Index ldz, float* part,
+                               Index ldp, int b, int i0, int last) {
   Packet acc[R][NV];
-  tile<R, NV, Partial>(dz + Index(b) * ldz, ldz, 1, L.w + i0, L.in, L.out, acc, last);
-  const Packet zero = pset1<Packet>(0.0f);
+  tile<R, NV, Partial>(dz + Index(b) * ldz + o0, ldz, 1, L.w + Index(o0) * L.in + i0, L.in, o1 - o0, acc,
+                       last);
   for (int r = 0; r < R; ++r)
-    for (int v = 0; v < NV; ++v) {
-      const Index off = Index(b + r) * ldh + i0 + v * kW;
-      pstoreu(dzp + off, pand(acc[r][v], pcmp_lt(zero, ploadu<Packet>(h + off))));
-    }
+    for (int v = 0; v < NV; ++v) Eigen::internal::pstoreu(part + Index(b + r) * ldp + i0 + v * kW, acc[r][v]);
 }
 
 template <int NV, bool Partial>
-inline void dx_block(const LayerRef& L, int B, const float* dz, Index ldz, const float* h, Index ldh,
-                     float* dzp, int i0, int last) {
+inline void dx_block(const LayerRef& L, int o0, int o1, int B, const float* dz, Index ldz, float* part,
+                     Index ldp, int i0, int last) {
   int b = 0;
   for (; b + kBwdRows <= B; b += kBwdRows)
-    dx_tile<kBwdRows, NV, Partial>(L, dz, ldz, h, ldh, dzp, b, i0, last);
+    dx_tile<kBwdRows, NV, Partial>(L, o0, o1, dz, ldz, part, ldp, b, i0, last);
   with_rows<kBwdRows - 1>(B - b, [&](auto rows) {
-    dx_tile<decltype(rows)::value, NV, Partial>(L, dz, ldz, h, ldh, dzp, b, i0, last);
+    dx_tile<decltype(rows)::value, NV, Partial>(L, o0, o1, dz, ldz, part, ldp, b, i0, last);
   });
 }
 
@@ -189,10 +188,12 @@ EIGEN_DONT_INLINE void dw_tile(int B, const float* dz, Index ldz, const float* h
 // The weight gradient of rows [o0, o1), columns [c0, c1) (c0 on a block boundary), and its update: the
 // gradient of a group of rows goes to a scratch (kGroupRows x padded width, in L2), and Adam then streams
 // along the group's rows, long runs that the hardware prefetchers follow. (Applying Adam in the product's
-// epilogue was slower: its dependent loads wait on L3 in between the multiply-adds.)
+// epilogue was slower: its dependent loads wait on L3 in between the multiply-adds.) Out of line, so that
+// Adam's constants stay in registers.
 template <bool Adam>
-void dw_update(const LayerRef& L, int B, const float* dz, Index ldz, const float* h, Index ldh, int o0,
-               int o1, int c0, int c1, float* scratch, const nn::AdamKernel<float>* adam) {
+EIGEN_DONT_INLINE void dw_update(const LayerRef& L, int B, const float* dz, Index ldz, const float* h,
+                                 Index ldh, int o0, int o1, int c0, int c1, float* scratch,
+                                 const nn::AdamKernel<float>* adam) {
   const Index lds = round_up(c1 - c0, kBlock);
   for (int g = o0; g < o1; g += kGroupRows) {
     const int g1 = std::min(o1, g + kGroupRows);
@@ -222,17 +223,32 @@ void dw_update(const LayerRef& L, int B, const float* dz, Index ldz, const float
   }
 }
 
-// Bias gradient (column sums of dz, in sample order) for packets [p0, p1) of the outputs, and its update.
+// Bias gradient (column sums of dz, in sample order) of rows [o0, o1), and its update.
 template <bool Adam>
-inline void bias_packets(const LayerRef& L, int B, const float* dz, Index ldz, int p0, int p1,
-                         const nn::AdamKernel<float>* adam) {
+inline void bias_rows(const LayerRef& L, int B, const float* dz, Index ldz, int o0, int o1,
+                      const nn::AdamKernel<float>* adam) {
   using namespace Eigen::internal;
-  for (int p = p0; p < p1; ++p) {
-    const int o = p * kW;
+  for (int o = o0; o < o1; o += kW) {
     Packet s = pset1<Packet>(0.0f);
     for (int b = 0; b < B; ++b) s = padd(s, ploadu<Packet>(dz + Index(b) * ldz + o));
-    apply_gradient<Adam>(adam, s, o, std::min(kW, L.out - o), L.b, L.mb, L.vb, L.gb);
+    apply_gradient<Adam>(adam, s, o, std::min(kW, o1 - o), L.b, L.mb, L.vb, L.gb);
   }
+}
+
+// dz[b][o] = (h[b][o] > 0) * (p0[b][o] + p1[b][o]) for rows [o0, o1) and samples [0, B) (p1 may be null:
+// then p0 alone); p0, p1, h and dz share one layout (stride ld). Loads may run past o1 (inside the
+// buffers' slack), stores do not.
+inline void combine(const float* p0, const float* p1, const float* h, float* dz, Index ld, int o0, int o1,
+                    int B) {
+  using namespace Eigen::internal;
+  const Packet zero = pset1<Packet>(0.0f);
+  for (int b = 0; b < B; ++b)
+    for (int o = o0; o < o1; o += kW) {
+      const Index off = Index(b) * ld + o;
+      Packet g = ploadu<Packet>(p0 + off);
+      if (p1) g = padd(g, ploadu<Packet>(p1 + off));
+      store_n(dz + off, pand(g, pcmp_lt(zero, ploadu<Packet>(h + off))), std::min(kW, o1 - o));
+    }
 }
 
 // h[b][o] = zT[o][b] for rows [o0, o1) and samples [0, B), in packet-square blocks where they fit.
@@ -329,11 +345,17 @@ using Buffer = std::vector<float, Eigen::aligned_allocator<float>>;
 //   fT[0], fT[1]  feature-major activations (features x ld_), ping-pong between layers
 //   hB[l]         batch-major input of layer l (rows x hld_[l]; hB[0] is the staged input), zero-padded
 //   dz[l]         batch-major gradient at layer l's output (rows x hld_[l + 1])
-// Forward: each thread computes a share of every layer's output rows (and their batch-major copy); one
-// barrier per layer; thread 0 computes the loss. Backward, in one phase per layer (a barrier after each):
-// dx of layer l (shared by column blocks of W_l) beside the gradient and Adam update of layer l + 1
-// (shared by rows: contiguous runs of W, m and v for each thread); layer l's update waits for the next
-// phase because every thread's dx reads all rows of W_l. Nothing is split along a sum.
+//   part[l%2][p]  part p of dx of layer l (rows x hld_[l]): the sum over part p's rows of W_l
+// Every layer's rows are cut into two fixed parts (kParts, in units of kRowUnit rows). With two threads,
+// thread p owns part p of every layer: it computes those rows of the forward product, that part of dx
+// (all columns, summed over its own rows of W only), and those rows' weight and bias gradients and Adam
+// updates. So each thread reads and writes only its own rows of W, m and v, and no weight line ever moves
+// between the cores (on this machine one cache line takes ~250 ns from core to core; when dx was shared
+// by columns instead, half of every W crossed on each step and the update slowed to half speed). The
+// parts of dx meet in dz[l - 1] = ReLU'(part 0 + part 1), which each thread forms for its own rows of
+// layer l - 1 at the start of that layer. One thread runs both parts; more than two share each part (by
+// column blocks for dx, by rows otherwise) with barriers in between. The results are the same for every
+// thread count. One barrier per layer each way; thread 0 computes the loss.
 // ---------------------------------------------------------------------------------------------------
 class Learner::Engine {
  public:
@@ -406,10 +428,13 @@ class Learner::Engine {
     for (auto& f : fT_) f.assign(static_cast<size_t>(widest_ * ld_), 0.0f);
     hB_.resize(static_cast<size_t>(nl_));
     dz_.resize(static_cast<size_t>(nl_));
+    // Every buffer has a packet of slack: row-range kernels load whole packets from any row start.
     for (int l = 0; l < nl_; ++l) {
-      hB_[l].assign(static_cast<size_t>(batch * hld_[l]), 0.0f);
-      dz_[l].assign(static_cast<size_t>(batch * hld_[l + 1]), 0.0f);
+      hB_[l].assign(static_cast<size_t>(batch * hld_[l] + kW), 0.0f);
+      dz_[l].assign(static_cast<size_t>(batch * hld_[l + 1] + kW), 0.0f);
     }
+    for (auto& pp : part_)
+      for (auto& p : pp) p.assign(static_cast<size_t>(batch * round_up(widest_, kBlock) + kW), 0.0f);
   }
 
   template <class X>
@@ -492,7 +517,31 @@ class Learner::Engine {
     }
   }
 
+  // What one thread does in a job: with one active thread, both parts of every layer; otherwise part
+  // tid % 2, shared by column blocks (dx) or rows (the rest) with the other threads of its parity.
+  struct Role {
+    int part, sub, subs;
+  };
+  int roles(int tid, Role (&out)[kParts]) const {
+    if (active_ == 1) {
+      for (int p = 0; p < kParts; ++p) out[p] = Role{p, 0, 1};
+      return kParts;
+    }
+    const int p = tid % kParts;
+    out[0] = Role{p, tid / kParts, (active_ - p + kParts - 1) / kParts};
+    return 1;
+  }
+  // The rows of a layer with `out` rows that a role owns: its part, then its share within the part.
+  static std::pair<int, int> rows_of(int out, const Role& r) {
+    const auto [u0, u1] = share(ceil_div(out, kRowUnit), r.part, kParts);
+    const auto [v0, v1] = share(u1 - u0, r.sub, r.subs);
+    return {std::min(out, (u0 + v0) * kRowUnit), std::min(out, (u0 + v1) * kRowUnit)};
+  }
+  static std::pair<int, int> part_rows(int out, int part) { return rows_of(out, Role{part, 0, 1}); }
+
   void forward(int tid, bool keep) {
+    Role roles_[kParts];
+    const int nr = roles(tid, roles_);
     const int B = B_;
     const int packets = ceil_div(B, kW);
     for (int l = 0; l < nl_; ++l) {
@@ -500,9 +549,9 @@ class Learner::Engine {
       const float* xT = fT_[l % 2].data();
       float* zT = fT_[(l + 1) % 2].data();
       const bool relu = l + 1 < nl_;
-      const auto [u0, u1] = share(ceil_div(L.out, kRowUnit), tid, active_);
-      const int o0 = u0 * kRowUnit, o1 = std::min(L.out, u1 * kRowUnit);
-      if (o0 < o1) {
+      for (int r = 0; r < nr; ++r) {
+        const auto [o0, o1] = rows_of(L.out, roles_[r]);
+        if (o0 >= o1) continue;
         int p = 0;
         for (; p + kNV <= packets; p += kNV) forward_rows<kNV>(L, xT, ld_, zT, o0, o1, p * kW, relu);
         if (p < packets) forward_rows<1>(L, xT, ld_, zT, o0, o1, p * kW, relu);
@@ -537,61 +586,79 @@ class Learner::Engine {
       backward<false>(tid);
   }
 
-  // dx of layer l >= 1 for this thread's share of column blocks: dz_{l-1}, ReLU mask applied.
-  void backprop(int tid, int l) {
+  // dz_l for the role's rows of layer l, from the parts of dx of layer l + 1.
+  void combine_rows(int l, const Role& r) {
+    const int next_out = refs_[l + 1].out;
+    const auto [a0, a1] = part_rows(next_out, 0);
+    const auto [b0, b1] = part_rows(next_out, 1);
+    const float* p0 = a0 < a1 ? part_[(l + 1) % 2][0].data() : nullptr;
+    const float* p1 = b0 < b1 ? part_[(l + 1) % 2][1].data() : nullptr;
+    if (!p0) std::swap(p0, p1);
+    const auto [o0, o1] = rows_of(refs_[l].out, r);
+    if (o0 < o1) combine(p0, p1, hB_[l + 1].data(), dz_[l].data(), hld_[l + 1], o0, o1, B_);
+  }
+
+  // The role's part of dx of layer l >= 1: the sum over its part's rows of W_l, for its column blocks.
+  void dx_part(int l, const Role& r) {
     const LayerRef& L = refs_[l];
+    const auto [o0, o1] = part_rows(L.out, r.part);
+    if (o0 >= o1) return;
     const int B = B_;
     const float* dz = dz_[l].data();
     const Index ldz = hld_[l + 1];
-    const float* h = hB_[l].data();
-    const Index ldh = hld_[l];
-    float* dzp = dz_[l - 1].data();  // rows x hld_[l], the same layout as h
-    const auto [j0, j1] = share(ceil_div(L.in, kBlock), tid, active_);
+    float* part = part_[l % 2][r.part].data();
+    const Index ldp = hld_[l];
+    const auto [j0, j1] = share(ceil_div(L.in, kBlock), r.sub, r.subs);
     for (int j = j0; j < j1; ++j) {
       const int i0 = j * kBlock;
       const int cols = std::min(kBlock, L.in - i0);
       if (cols == kBlock) {
-        dx_block<kNV, false>(L, B, dz, ldz, h, ldh, dzp, i0, kW);
+        dx_block<kNV, false>(L, o0, o1, B, dz, ldz, part, ldp, i0, kW);
       } else {
         const int nv = ceil_div(cols, kW), last = cols - (nv - 1) * kW;
         if (nv == kNV)
-          dx_block<kNV, true>(L, B, dz, ldz, h, ldh, dzp, i0, last);
+          dx_block<kNV, true>(L, o0, o1, B, dz, ldz, part, ldp, i0, last);
         else if (last == kW)
-          dx_block<1, false>(L, B, dz, ldz, h, ldh, dzp, i0, last);
+          dx_block<1, false>(L, o0, o1, B, dz, ldz, part, ldp, i0, last);
         else
-          dx_block<1, true>(L, B, dz, ldz, h, ldh, dzp, i0, last);
+          dx_block<1, true>(L, o0, o1, B, dz, ldz, part, ldp, i0, last);
       }
     }
   }
 
-  // Gradient and update of layer l for this thread's share of its rows (weights and bias).
+  // Gradient and update of the role's rows of layer l (weights and bias).
   template <bool Adam>
-  void update(int tid, int l, const nn::AdamKernel<float>* adam) {
+  void update(int tid, int l, const Role& r, const nn::AdamKernel<float>* adam) {
     const LayerRef& L = refs_[l];
+    const auto [o0, o1] = rows_of(L.out, r);
+    if (o0 >= o1) return;
     const float* dz = dz_[l].data();
     const Index ldz = hld_[l + 1];
-    const auto [p0, p1] = share(ceil_div(L.out, kW), tid, active_);
-    bias_packets<Adam>(L, B_, dz, ldz, p0, p1, adam);
-    const auto [u0, u1] = share(ceil_div(L.out, kBwdRows), tid, active_);
-    const int o0 = u0 * kBwdRows, o1 = std::min(L.out, u1 * kBwdRows);
-    if (o0 < o1)
-      dw_update<Adam>(L, B_, dz, ldz, hB_[l].data(), hld_[l], o0, o1, 0, L.in, scratch_[tid].data(), adam);
+    bias_rows<Adam>(L, B_, dz, ldz, o0, o1, adam);
+    dw_update<Adam>(L, B_, dz, ldz, hB_[l].data(), hld_[l], o0, o1, 0, L.in, scratch_[tid].data(), adam);
   }
 
-  // Layer l's update must wait until every thread is done with dx of layer l (which reads W_l), so it
-  // runs in the next phase, beside dx of layer l - 1: each thread updates whole rows, contiguous runs of
-  // the tensors, while dx is shared by columns.
+  // Per layer, from the last: dz_l (from the parts of dx of layer l + 1), then this thread's part of dx of
+  // layer l, then the gradient and update of its rows of layer l; a barrier, and the next layer. With
+  // two threads each touches only its own rows of W, m and v; threads that share a part (more than two)
+  // need barriers in between.
   template <bool Adam>
   void backward(int tid) {
     const nn::AdamKernel<float> adam = adam_ ? *adam_ : nn::AdamKernel<float>(nn::AdamStep<float>{});
+    Role roles_[kParts];
+    const int nr = roles(tid, roles_);
+    const bool siblings = active_ > kParts;
     for (int l = nl_ - 1; l >= 0; --l) {
-      if (l + 1 < nl_) update<Adam>(tid, l + 1, &adam);
-      if (l > 0) {
-        backprop(tid, l);
-        sync();
-      } else {
-        update<Adam>(tid, 0, &adam);
+      if (l + 1 < nl_) {
+        for (int r = 0; r < nr; ++r) combine_rows(l, roles_[r]);
+        if (siblings) sync();
       }
+      if (l > 0) {
+        for (int r = 0; r < nr; ++r) dx_part(l, roles_[r]);
+        if (siblings) sync();
+      }
+      for (int r = 0; r < nr; ++r) update<Adam>(tid, l, roles_[r], &adam);
+      if (l > 0) sync();
     }
   }
 
@@ -631,6 +698,7 @@ class Learner::Engine {
   Buffer fT_[2];
   std::vector<Buffer> hB_, dz_;
   std::vector<Buffer> scratch_;  // per thread: a group of rows of weight gradients
+  Buffer part_[2][kParts];       // the parts of dx, for layers of even and odd index
 
   // The job, written by the calling thread before the start barrier.
   std::vector<LayerRef> refs_;

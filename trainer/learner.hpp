@@ -7,10 +7,11 @@
 // forward products, bias and ReLU are applied in the products' epilogues, and Adam updates a group of
 // weight rows as soon as their gradient is computed, from a small scratch (so train_step leaves
 // Param::grad untouched; compute_gradients() fills it). Buffers are allocated at construction and when
-// the batch first grows, never in a steady state. With threads > 1 the work is split between persistent
-// threads by output elements only (rows of a forward product and of dW and Adam, column blocks of dx,
-// ranges of a bias): no sum is ever split, and every element gets the same arithmetic in the same order
-// whatever the thread count, so results are bit-identical for any number of threads and on every run.
+// the batch first grows, never in a steady state. With threads = 2, each of two persistent threads owns
+// half of the rows of every layer: its rows of the forward products, of the weight gradients and of Adam,
+// and the part of dx summed over its rows of W. dx is always summed that way, as two fixed halves added
+// in a fixed order, and every other sum is whole and in order, so every element gets the same arithmetic
+// whatever the thread count: results are bit-identical on every run and for 1, 2 or more threads.
 #include <cstdint>
 #include <memory>
 #include <vector>

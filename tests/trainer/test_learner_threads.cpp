@@ -1,7 +1,8 @@
 // The learner's own kernels and its threaded step: gradients and Adam steps agree with the reference
-// layers (nn::Linear, ReLU, MSE, nn::Adam), and the step is deterministic. The work is split between
-// threads by output elements only, with each element's sums in a fixed order, so results are
-// bit-identical on every run and for every thread count: the tests check exact equality, not a tolerance.
+// layers (nn::Linear, ReLU, MSE, nn::Adam), and the step is deterministic. Every sum is taken in a fixed
+// order that does not depend on the thread count (dx's as two fixed halves, added in a fixed order), so
+// results are bit-identical on every run and for every thread count: the tests check exact equality
+// between runs and between 1, 2 and 3 threads, not a tolerance.
 #include <doctest/doctest.h>
 
 #include <algorithm>
