@@ -7,7 +7,22 @@
 // reference's channel LayerNorm, at the same cost). The platform notes' two-thread peer figures: paper
 // 2.3 steps/s and 319 windows/s; dim 32 x1,2,4: 29.6 steps/s and 7,369 windows/s.
 //
-//   tdgr_bench_unet [--json] [--only default|small|paper] [--dim D --mults 1,2,4 [--attention] [--no-traj]]
+//
+// A second table times end-to-end sampling, GaussianDiffusion::sample with the same three nets (weights
+// as initialised: the cost does not depend on them), conditioned on a task one-hot and a trajectory
+// timestep per window: DDPM over all T = 1000 steps and DDIM with K steps (--ddim-steps, 10 and 50 by
+// default), at 1 and 2 sampling threads (SampleOptions::threads), --windows windows per measurement (64)
+// in chunks of --chunk (half of them, so both threads get work; the same chunks at every thread count).
+// Runs under a second are repeated to a second and the median kept. Full DDPM with the paper net takes
+// minutes here, so unless --full-paper-ddpm its row is extrapolated: DDPMs of N = --paper-ddpm-evals
+// steps (50) and N / 5 are timed, fitted as a fixed cost plus a cost per network evaluation, and the
+// fit taken to T; the row says so. Samples are checked to be finite and bitwise identical across
+// thread counts (as GaussianDiffusion promises). No FLOP count: the code has none for the U-net.
+//
+//   tdgr_bench_unet [--json] [--configs default,small,paper] [--only NAME] [--sampling-only | --no-sampling]
+//                   [--windows N] [--chunk N] [--ddim-steps 10,50] [--threads 1,2]
+//                   [--full-paper-ddpm | --paper-ddpm-evals N]
+//                   [--dim D --mults 1,2,4 [--attention] [--no-traj]]
 // --dim/--mults bench one custom configuration instead (to size the default).
 #include <time.h>
 
@@ -21,6 +36,7 @@
 #include <vector>
 
 #include "runtime/rng.hpp"
+#include "trainer/diffusion/gaussian_diffusion.hpp"
 #include "trainer/diffusion/temporal_unet.hpp"
 #include "trainer/nn/adam.hpp"
 #include "trainer/nn/losses.hpp"
@@ -142,38 +158,267 @@ std::vector<int> parse_ints(const char* s) {
   while (std::getline(ss, item, ',')) v.push_back(std::atoi(item.c_str()));
   return v;
 }
+
+std::vector<std::string> parse_names(const char* s) {
+  std::vector<std::string> v;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ','))
+    if (!item.empty()) v.push_back(item);
+  return v;
+}
+
+// ---------------------------------------------------------------------------------------------------
+// End-to-end sampling.
+using tdgr::diffusion::GaussianDiffusion;
+using tdgr::diffusion::SampleOptions;
+using tdgr::diffusion::Sampler;
+using tdgr::diffusion::SampleResult;
+
+double process_cpu_seconds() {
+  timespec ts;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+struct SamplingOptions {
+  int windows = 64, chunk = 0;  // chunk 0: ceil(windows / 2)
+  std::vector<int> ddim_steps{10, 50}, threads{1, 2};
+  bool full_paper_ddpm = false;
+  int paper_ddpm_evals = 50;  // the truncated DDPM that the paper row is extrapolated from
+  double min_seconds = 1.0;   // shorter runs are repeated to this and the median kept
+};
+
+struct SamplingRow {
+  std::string config, sampler;
+  int evals = 0;  // network evaluations per window (SampleResult::evals_per_sample of the full sampler)
+  int threads = 0, windows = 0, runs = 0;
+  double wall = 0, cpu = 0;         // seconds per measurement (median); process CPU time over all threads
+  int extrapolated_from = 0;        // > 0: wall and cpu extrapolated from a DDPM of this many evaluations
+  int extrapolated_from_short = 0;  // > 0: and one of this many (a fixed + per-evaluation fit)
+  double speedup = 1;               // DDPM's wall at the same thread count / this wall
+  bool finite = true, identical = true;  // finite samples; bitwise equal to the one-thread samples
+};
+
+// Times diff.sample over `windows` windows: once, or repeated to min_seconds (median).
+SamplingRow time_sample(const GaussianDiffusion& diff, TemporalUnet<float>& net, const Mat& cond,
+                        const std::vector<double>& traj, const SampleOptions& opt, int windows,
+                        double min_seconds, SampleResult& last) {
+  std::vector<double> wall, cpu;
+  double total = 0;
+  do {
+    const auto t0 = Clock::now();
+    const double c0 = process_cpu_seconds();
+    last = diff.sample(net, windows, &cond, &traj, opt);
+    cpu.push_back(process_cpu_seconds() - c0);
+    wall.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
+    total += wall.back();
+  } while (total < min_seconds);
+  auto median = [](std::vector<double> v) {
+    std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
+    return v[v.size() / 2];
+  };
+  SamplingRow r;
+  r.threads = opt.threads;
+  r.windows = windows;
+  r.runs = static_cast<int>(wall.size());
+  r.wall = median(wall);
+  r.cpu = median(cpu);
+  r.evals = last.evals_per_sample;
+  r.finite = last.x.allFinite();
+  return r;
+}
+
+void run_sampling(const std::string& name, const TemporalUnetConfig& cfg, const SamplingOptions& so,
+                  std::vector<SamplingRow>& rows) {
+  TemporalUnet<float> net(cfg, 1);
+  const int n = so.windows;
+  const int chunk = so.chunk > 0 ? so.chunk : (n + 1) / 2;
+  Mat cond = Mat::Zero(n, cfg.cond_channels);
+  std::vector<double> traj(static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    if (cfg.cond_channels > 0) cond(i, i % cfg.cond_channels) = 1;  // task i mod 10
+    traj[static_cast<size_t>(i)] = static_cast<double>((i * 37) % 200);
+  }
+  {  // warm up: first touch of the net's buffers at the chunk's batch
+    tdgr::Rng rng(3);
+    const Mat x = random_matrix(chunk, net.data_dim(), rng);
+    Mat cc = cond.topRows(std::min(chunk, n)), eps;
+    std::vector<double> t(static_cast<size_t>(chunk), 500.0), j(traj.begin(), traj.begin() + chunk);
+    net.forward({&x, &t, &j, &cc}, eps);
+  }
+  const GaussianDiffusion diff;  // T = 1000, the cosine schedule, clipped x0
+  const int T = diff.timesteps();
+  const bool extrapolate = name == "paper" && !so.full_paper_ddpm && so.paper_ddpm_evals < T;
+
+  struct Variant {
+    Sampler sampler;
+    int k;
+  };
+  std::vector<Variant> variants{{Sampler::DDPM, 0}};
+  for (int k : so.ddim_steps) variants.push_back({Sampler::DDIM, k});
+  std::vector<double> ddpm_wall(so.threads.size(), 0);
+  for (const Variant& v : variants) {
+    SampleResult first;
+    for (size_t ti = 0; ti < so.threads.size(); ++ti) {
+      SampleOptions opt;
+      opt.sampler = v.sampler;
+      opt.ddim_steps = v.k;
+      opt.threads = so.threads[ti];
+      opt.chunk = chunk;
+      opt.seed = 7;
+      SampleResult res;
+      SamplingRow r;
+      if (v.sampler == Sampler::DDPM && extrapolate) {
+        // Two truncated DDPMs, of N and N / 5 evaluations: the fit wall = fixed + per_eval * evals keeps
+        // the per-call cost (the threads' net clones) from being scaled with the evaluations.
+        auto truncated = [&](int evals, SampleResult& out) {
+          tdgr::diffusion::DiffusionConfig short_cfg;
+          short_cfg.timesteps = evals;
+          const GaussianDiffusion short_diff(short_cfg);
+          return time_sample(short_diff, net, cond, traj, opt, n, so.min_seconds, out);
+        };
+        const int N = so.paper_ddpm_evals, N0 = std::max(1, N / 5);
+        r = truncated(N, res);
+        r.extrapolated_from = N;
+        double fixed_wall = 0, fixed_cpu = 0;
+        if (N0 < N) {
+          SampleResult unused;
+          const SamplingRow r0 = truncated(N0, unused);
+          const double per_wall = (r.wall - r0.wall) / (N - N0), per_cpu = (r.cpu - r0.cpu) / (N - N0);
+          if (per_wall > 0 && per_cpu > 0) {  // else (noise): plain scaling
+            fixed_wall = r.wall - N * per_wall;
+            fixed_cpu = r.cpu - N * per_cpu;
+            r.extrapolated_from_short = N0;
+          }
+        }
+        r.wall = fixed_wall + (r.wall - fixed_wall) * T / N;
+        r.cpu = fixed_cpu + (r.cpu - fixed_cpu) * T / N;
+        r.evals = T;
+      } else {
+        r = time_sample(diff, net, cond, traj, opt, n, so.min_seconds, res);
+      }
+      r.config = name;
+      r.sampler =
+          v.sampler == Sampler::DDPM ? "DDPM T=" + std::to_string(T) : "DDIM K=" + std::to_string(v.k);
+      if (ti == 0)
+        first = std::move(res);
+      else
+        r.identical = res.x.rows() == first.x.rows() && (res.x.array() == first.x.array()).all();
+      if (v.sampler == Sampler::DDPM) ddpm_wall[ti] = r.wall;
+      r.speedup = ddpm_wall[ti] / r.wall;
+      rows.push_back(r);
+    }
+  }
+}
+
+void print_sampling(const std::vector<SamplingRow>& rows, const SamplingOptions& so) {
+  const int chunk = so.chunk > 0 ? so.chunk : (so.windows + 1) / 2;
+  std::printf(
+      "\nend-to-end sampling: GaussianDiffusion::sample with the temporal U-net (float32, cosine schedule, "
+      "clipped x0), conditioned on a task one-hot and a trajectory timestep; %d windows per measurement "
+      "in chunks of %d; runs under %.0f s repeated and the median kept\n",
+      so.windows, chunk, so.min_seconds);
+  std::printf(
+      "(cpu s = process CPU time over all threads; vs DDPM = DDPM's wall time at the same thread count / "
+      "this row's)\n");
+  std::printf("%-8s %-12s %12s %7s %7s %9s %9s %10s %8s  %s\n", "config", "sampler", "evals/window",
+              "threads", "windows", "wall s", "(cpu s)", "windows/s", "vs DDPM", "note");
+  bool all_finite = true, all_identical = true;
+  for (const SamplingRow& r : rows) {
+    std::string note;
+    if (r.extrapolated_from > 0)
+      note = "extrapolated from " +
+             (r.extrapolated_from_short > 0 ? "runs of " + std::to_string(r.extrapolated_from_short) + " and "
+                                            : std::string()) +
+             std::to_string(r.extrapolated_from) + " evaluations";
+    else if (r.runs > 1)
+      note = "median of " + std::to_string(r.runs) + " runs";
+    if (!r.finite) note += note.empty() ? "NON-FINITE SAMPLES" : "; NON-FINITE SAMPLES";
+    if (!r.identical) note += note.empty() ? "differs from 1 thread" : "; differs from 1 thread";
+    all_finite = all_finite && r.finite;
+    all_identical = all_identical && r.identical;
+    std::printf("%-8s %-12s %12d %7d %7d %9.3f %9.3f %10.2f %7.1fx%s%s\n", r.config.c_str(),
+                r.sampler.c_str(), r.evals, r.threads, r.windows, r.wall, r.cpu, r.windows / r.wall,
+                r.speedup, note.empty() ? "" : "  ", note.c_str());
+  }
+  std::printf("samples finite: %s; bitwise identical across thread counts: %s\n", all_finite ? "yes" : "NO",
+              all_identical ? "yes" : "NO");
+}
 }  // namespace
 
 int main(int argc, char** argv) {
-  bool json = false, custom = false;
-  std::string only;
+  bool json = false, custom = false, sampling = true, denoiser = true;
+  std::vector<std::string> configs;  // empty: all three
+  SamplingOptions so;
   TemporalUnetConfig custom_cfg = TemporalUnetConfig::cpu_small();  // attention off unless --attention
+  auto usage = [&] {
+    std::fprintf(stderr,
+                 "usage: %s [--json] [--configs default,small,paper] [--only NAME]"
+                 " [--sampling-only | --no-sampling] [--windows N] [--chunk N] [--ddim-steps 10,50]"
+                 " [--threads 1,2] [--full-paper-ddpm | --paper-ddpm-evals N]"
+                 " [--dim D --mults a,b,c [--attention] [--no-traj]]\n",
+                 argv[0]);
+    return 2;
+  };
+  auto positive = [](const std::vector<int>& v) {
+    return !v.empty() && std::all_of(v.begin(), v.end(), [](int x) { return x > 0; });
+  };
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
+    const bool has_value = i + 1 < argc;
     if (a == "--json")
       json = true;
-    else if (a == "--only" && i + 1 < argc)
-      only = argv[++i];
-    else if (a == "--dim" && i + 1 < argc)
+    else if ((a == "--only" || a == "--configs") && has_value)
+      configs = parse_names(argv[++i]);
+    else if (a == "--sampling-only")
+      denoiser = false, sampling = true;
+    else if (a == "--no-sampling")
+      sampling = false;
+    else if (a == "--windows" && has_value)
+      so.windows = std::atoi(argv[++i]);
+    else if (a == "--chunk" && has_value)
+      so.chunk = std::atoi(argv[++i]);
+    else if (a == "--ddim-steps" && has_value)
+      so.ddim_steps = parse_ints(argv[++i]);
+    else if (a == "--threads" && has_value)
+      so.threads = parse_ints(argv[++i]);
+    else if (a == "--full-paper-ddpm")
+      so.full_paper_ddpm = true;
+    else if (a == "--paper-ddpm-evals" && has_value)
+      so.paper_ddpm_evals = std::atoi(argv[++i]);
+    else if (a == "--dim" && has_value)
       custom = true, custom_cfg.dim = std::atoi(argv[++i]);
-    else if (a == "--mults" && i + 1 < argc)
+    else if (a == "--mults" && has_value)
       custom = true, custom_cfg.dim_mults = parse_ints(argv[++i]);
     else if (a == "--attention")
       custom_cfg.attention = true;
     else if (a == "--no-traj")
       custom_cfg.traj_time = false;
-    else {
-      std::fprintf(stderr,
-                   "usage: %s [--json] [--only default|small|paper]"
-                   " [--dim D --mults a,b,c [--attention] [--no-traj]]\n",
-                   argv[0]);
+    else
+      return usage();
+  }
+  for (const std::string& c : configs)
+    if (c != "default" && c != "small" && c != "paper") {
+      std::fprintf(stderr, "%s: unknown config '%s' (default, small, paper)\n", argv[0], c.c_str());
       return 2;
     }
+  if (so.windows < 1 || so.chunk < 0 || so.paper_ddpm_evals < 1 || !positive(so.ddim_steps) ||
+      !positive(so.threads)) {
+    std::fprintf(stderr,
+                 "%s: --windows, --paper-ddpm-evals, --ddim-steps and --threads take positive numbers\n",
+                 argv[0]);
+    return 2;
   }
+  auto wanted = [&](const std::string& name) {
+    return configs.empty() || std::find(configs.begin(), configs.end(), name) != configs.end();
+  };
   const double min_s = 2.0;
   std::vector<Result> results;
+  std::vector<SamplingRow> sampling_rows;
   if (custom) {
-    results.push_back(run("custom", custom_cfg, min_s));
+    if (denoiser) results.push_back(run("custom", custom_cfg, min_s));
+    if (sampling) run_sampling("custom", custom_cfg, so, sampling_rows);
   } else {
     struct Preset {
       const char* name;
@@ -183,46 +428,73 @@ int main(int argc, char** argv) {
     const Preset presets[] = {{"default", TemporalUnetConfig::default_config(), 10.9, 1462},
                               {"small", TemporalUnetConfig::cpu_small(), 31.2, 3910},
                               {"paper", TemporalUnetConfig::paper(), 1.1, 142}};
-    for (const Preset& p : presets) {
-      if (!only.empty() && only != p.name) continue;
-      Result r = run(p.name, p.cfg, min_s);
-      r.peer_steps_per_s = p.peer_steps;
-      r.peer_windows_per_s = p.peer_windows;
-      results.push_back(r);
-    }
+    if (denoiser)
+      for (const Preset& p : presets) {
+        if (!wanted(p.name)) continue;
+        Result r = run(p.name, p.cfg, min_s);
+        r.peer_steps_per_s = p.peer_steps;
+        r.peer_windows_per_s = p.peer_windows;
+        results.push_back(r);
+      }
+    if (sampling)
+      for (const Preset& p : presets)
+        if (wanted(p.name)) run_sampling(p.name, p.cfg, so, sampling_rows);
   }
 
   if (json) {
-    std::printf("{\"threads\": 1, \"train_batch\": 32, \"denoise_batch\": 64, \"configs\": [");
-    for (size_t i = 0; i < results.size(); ++i) {
-      const Result& r = results[i];
-      std::printf(
-          "%s{\"name\": \"%s\", \"layout\": \"%s\", \"params\": %lld, \"train_steps_per_s\": %.2f, "
-          "\"denoise_windows_per_s\": %.1f, \"train_steps_per_cpu_s\": %.2f, "
-          "\"denoise_windows_per_cpu_s\": %.1f, "
-          "\"peer_train_steps_per_s\": %.1f, "
-          "\"peer_denoise_windows_per_s\": %.0f}",
-          i ? ", " : "", r.name.c_str(), r.layout.c_str(), r.params, r.train_steps_per_s, r.windows_per_s,
-          r.train_steps_per_cpu_s, r.windows_per_cpu_s, r.peer_steps_per_s, r.peer_windows_per_s);
+    std::printf("{");
+    if (denoiser) {
+      std::printf("\"threads\": 1, \"train_batch\": 32, \"denoise_batch\": 64, \"configs\": [");
+      for (size_t i = 0; i < results.size(); ++i) {
+        const Result& r = results[i];
+        std::printf(
+            "%s{\"name\": \"%s\", \"layout\": \"%s\", \"params\": %lld, \"train_steps_per_s\": %.2f, "
+            "\"denoise_windows_per_s\": %.1f, \"train_steps_per_cpu_s\": %.2f, "
+            "\"denoise_windows_per_cpu_s\": %.1f, "
+            "\"peer_train_steps_per_s\": %.1f, "
+            "\"peer_denoise_windows_per_s\": %.0f}",
+            i ? ", " : "", r.name.c_str(), r.layout.c_str(), r.params, r.train_steps_per_s, r.windows_per_s,
+            r.train_steps_per_cpu_s, r.windows_per_cpu_s, r.peer_steps_per_s, r.peer_windows_per_s);
+      }
+      std::printf("]");
     }
-    std::printf("]}\n");
+    if (sampling) {
+      std::printf("%s\"sampling\": [", denoiser ? ", " : "");
+      for (size_t i = 0; i < sampling_rows.size(); ++i) {
+        const SamplingRow& r = sampling_rows[i];
+        std::printf(
+            "%s{\"config\": \"%s\", \"sampler\": \"%s\", \"evals_per_window\": %d, \"threads\": %d, "
+            "\"windows\": %d, \"wall_s\": %.4f, \"cpu_s\": %.4f, \"windows_per_s\": %.3f, "
+            "\"speedup_vs_ddpm\": %.2f, \"extrapolated_from_evals\": %d, \"extrapolated_from_short_evals\": "
+            "%d, \"runs\": %d, \"finite\": %s, "
+            "\"identical_across_threads\": %s}",
+            i ? ", " : "", r.config.c_str(), r.sampler.c_str(), r.evals, r.threads, r.windows, r.wall, r.cpu,
+            r.windows / r.wall, r.speedup, r.extrapolated_from, r.extrapolated_from_short, r.runs,
+            r.finite ? "true" : "false", r.identical ? "true" : "false");
+      }
+      std::printf("]");
+    }
+    std::printf("}\n");
     return 0;
   }
-  std::printf(
-      "temporal U-net denoiser, float32, one thread; train = batch 32 (L1 eps loss, Adam), "
-      "denoise = one evaluation at batch 64\n");
-  std::printf(
-      "peer = PyTorch 1.13 torch_unet_peer.py, one thread, measured on this machine (see the source)\n");
-  std::printf("(wall = wall clock; cpu = this thread's CPU time, steadier when the machine is shared)\n");
-  std::printf("%-8s %-28s %10s %10s %10s %10s %10s %10s %10s\n", "config", "layout", "params", "train/s",
-              "(cpu)", "windows/s", "(cpu)", "peer tr/s", "peer win/s");
-  for (const Result& r : results) {
-    std::printf("%-8s %-28s %10lld %10.2f %10.2f %10.0f %10.0f", r.name.c_str(), r.layout.c_str(), r.params,
-                r.train_steps_per_s, r.train_steps_per_cpu_s, r.windows_per_s, r.windows_per_cpu_s);
-    if (r.peer_steps_per_s > 0)
-      std::printf(" %10.1f %10.0f\n", r.peer_steps_per_s, r.peer_windows_per_s);
-    else
-      std::printf(" %10s %10s\n", "-", "-");
+  if (denoiser) {
+    std::printf(
+        "temporal U-net denoiser, float32, one thread; train = batch 32 (L1 eps loss, Adam), "
+        "denoise = one evaluation at batch 64\n");
+    std::printf(
+        "peer = PyTorch 1.13 torch_unet_peer.py, one thread, measured on this machine (see the source)\n");
+    std::printf("(wall = wall clock; cpu = this thread's CPU time, steadier when the machine is shared)\n");
+    std::printf("%-8s %-28s %10s %10s %10s %10s %10s %10s %10s\n", "config", "layout", "params", "train/s",
+                "(cpu)", "windows/s", "(cpu)", "peer tr/s", "peer win/s");
+    for (const Result& r : results) {
+      std::printf("%-8s %-28s %10lld %10.2f %10.2f %10.0f %10.0f", r.name.c_str(), r.layout.c_str(), r.params,
+                  r.train_steps_per_s, r.train_steps_per_cpu_s, r.windows_per_s, r.windows_per_cpu_s);
+      if (r.peer_steps_per_s > 0)
+        std::printf(" %10.1f %10.0f\n", r.peer_steps_per_s, r.peer_windows_per_s);
+      else
+        std::printf(" %10s %10s\n", "-", "-");
+    }
   }
+  if (sampling) print_sampling(sampling_rows, so);
   return 0;
 }

@@ -61,6 +61,14 @@ tdgr_cli_error_test(tdgr-train-empty-data "empty.tdgrd: not a tdgr dataset" $<TA
 tdgr_cli_error_test(tdgr-train-no-out "--out DIR is required" $<TARGET_FILE:tdgr> train)
 tdgr_cli_error_test(tdgr-train-resume-nothing "no checkpoint to resume from" $<TARGET_FILE:tdgr> train --resume
                     --out "${TDGR_CLI_TMP}/nothing-here")
+tdgr_cli_error_test(tdgr-toy-no-out "toy: --out DIR is required" $<TARGET_FILE:tdgr> toy)
+tdgr_cli_error_test(tdgr-toy-bad-threads "--threads: Value 0 not in range" $<TARGET_FILE:tdgr> toy --threads 0
+                    --out "${TDGR_CLI_TMP}/never-toy")
+tdgr_cli_error_test(tdgr-toy-out-under-file "not-a-dataset.tdgrd/toy: cannot create directory" $<TARGET_FILE:tdgr>
+                    toy --out "${TDGR_CLI_TMP}/not-a-dataset.tdgrd/toy")
+file(MAKE_DIRECTORY "${TDGR_CLI_TMP}/toy-blocked/toy.svg")
+tdgr_cli_error_test(tdgr-toy-output-is-directory "toy.svg: is a directory" $<TARGET_FILE:tdgr> toy
+                    --out "${TDGR_CLI_TMP}/toy-blocked")
 
 # CTest splits test names at ';' (doctest_discover_tests passes a list), and a doctest filter that
 # matches nothing passes: a TEST_CASE name with ';' would silently run nothing. Refuse them.

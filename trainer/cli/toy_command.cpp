@@ -14,12 +14,18 @@ int run_toy(const ToyArgs& args) {
   std::error_code ec;
   std::filesystem::create_directories(args.out, ec);
   if (ec) throw std::runtime_error(args.out + ": cannot create directory: " + ec.message());
+  const std::string svg = args.out + "/toy.svg", js = args.out + "/toy.json";
+  // Refuse unwritable outputs now, in one line, rather than after the experiment's minute of work.
+  for (const std::string& path : {svg, js})
+    if (std::filesystem::is_directory(path, ec)) throw std::runtime_error(path + ": is a directory");
+  const std::string probe = args.out + "/.toy-write-check";
+  write_file_atomic(probe, "");
+  std::filesystem::remove(probe, ec);
   std::fprintf(stderr, "toy: %d timesteps, %d noisy demonstrations, three replays (seed %llu)\n",
                args.options.timesteps, args.options.demos,
                static_cast<unsigned long long>(args.options.seed));
   const ToyResult r = run_toy_experiment(
       args.options, [](const std::string& line) { std::fprintf(stderr, "  %s\n", line.c_str()); });
-  const std::string svg = args.out + "/toy.svg", js = args.out + "/toy.json";
   write_file_atomic(svg, toy_svg(r, args.options));
   json::write_file(js, r.to_json(args.options));
 
