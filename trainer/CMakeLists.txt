@@ -15,6 +15,12 @@ add_library(tdgr_trainer STATIC
   progress.cpp
   run.cpp
   methods/basic_methods.cpp
+  methods/replay_common.cpp
+  methods/generative_replay.cpp
+  methods/cril.cpp
+  replay/windows.cpp
+  replay/replay_budget.cpp
+  replay/window_generator.cpp
   cli/train_command.cpp
   cli/report_command.cpp
   cli/collect_command.cpp

@@ -41,6 +41,8 @@ std::vector<TensorData> read_tensors(const flatbuffers::Vector<flatbuffers::Offs
   return out;
 }
 
+}  // namespace
+
 TensorData tensor_of(const std::string& name, const nn::Matrix<float>& m) {
   TensorData t;
   t.name = name;
@@ -57,7 +59,6 @@ void copy_into(const TensorData& t, nn::Matrix<float>& m, const std::string& sou
                              std::to_string(t.cols));
   std::copy(t.data.begin(), t.data.end(), m.data());
 }
-}  // namespace
 
 void save_checkpoint(const std::string& path, const CheckpointData& c) {
   flatbuffers::FlatBufferBuilder b(1 << 22);

@@ -38,6 +38,11 @@ void save_checkpoint(const std::string& path, const CheckpointData& ckpt);
 // Throws std::runtime_error("PATH: FIELD: ...") for a file that is not a valid checkpoint.
 CheckpointData load_checkpoint(const std::string& path);
 
+// One matrix as a named tensor, and back (throws "SOURCE: tensor 'NAME': expected RxC, found ..." when
+// the shapes differ).
+TensorData tensor_of(const std::string& name, const nn::Matrix<float>& m);
+void copy_into(const TensorData& t, nn::Matrix<float>& m, const std::string& source);
+
 // Snapshot of parameters and (optionally) their Adam state.
 ModelState capture_model(const std::string& name, const nn::ParamList<float>& params, nn::Adam<float>* adam);
 // Restores what capture_model saved; throws if names or shapes differ from the live model.

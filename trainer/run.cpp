@@ -136,7 +136,7 @@ json::Value run_training(RunConfig cfg, const RunOptions& opt) {
   fs::create_directories(opt.out_dir + "/checkpoints");
   ProgressLog log(opt.out_dir + "/progress.jsonl", opt.quiet);
 
-  auto method = make_method(cfg.method);
+  auto method = make_method(cfg);
   std::vector<double> reference;
   if (!cfg.reference_run.empty()) reference = load_reference_success(cfg.reference_run);
   const Dataset data = obtain_data(cfg, opt.out_dir, log);
@@ -146,26 +146,36 @@ json::Value run_training(RunConfig cfg, const RunOptions& opt) {
   LearnerConfig lc;
   lc.hidden = cfg.hidden;
   lc.lr = cfg.lr;
+  // Bit-identical on any thread count; adaptive, because replay methods train a generator beside it.
+  lc.threads = cfg.threads;
+  lc.adaptive_threads = cfg.threads > 1;
   Learner learner(lc, derive_seed(cfg.seed, "learner"));
   Evaluator evaluator(cfg.threads);
 
-  SuccessMatrix matrix;
+  SuccessMatrix matrix, gen_loss;
   std::vector<long long> stage_rss;
-  double t_learner = 0, t_eval = 0, t_prev_total = 0;
+  double t_replay = 0, t_learner = 0, t_generator = 0, t_eval = 0, t_prev_total = 0;
   int first_stage = 0;
   if (opt.resume) {
     for (const ModelState& m : resume_from.models)
       if (m.name == "learner") restore_model(m, learner.params(), &learner.optimizer(), resume_path);
     method->load_state(resume_from.models, resume_path);
-    for (const json::Value& row : saved_metrics.at("success_matrix").as_array()) {
-      std::vector<double> r;
-      for (const json::Value& x : row.as_array()) r.push_back(x.is_null() ? kNaN : x.as_double());
-      matrix.push_back(r);
-    }
+    auto read_matrix = [](const json::Value& rows, SuccessMatrix& out) {
+      if (rows.is_null()) return;
+      for (const json::Value& row : rows.as_array()) {
+        std::vector<double> r;
+        for (const json::Value& x : row.as_array()) r.push_back(x.is_null() ? kNaN : x.as_double());
+        out.push_back(r);
+      }
+    };
+    read_matrix(saved_metrics.at("success_matrix"), matrix);
+    read_matrix(saved_metrics.at("generator_loss_matrix"), gen_loss);
     for (const json::Value& x : saved_metrics.at("per_stage_peak_rss_bytes").as_array())
       stage_rss.push_back(x.as_int());
     const json::Value& t = saved_metrics.at("timing_s");
+    t_replay = t.at("replay").as_double();
     t_learner = t.at("learner").as_double();
+    t_generator = t.at("generator").as_double();
     t_eval = t.at("eval").as_double();
     t_prev_total = t.at("total").as_double();
     first_stage = static_cast<int>(resume_from.stages_done);
@@ -179,7 +189,7 @@ json::Value run_training(RunConfig cfg, const RunOptions& opt) {
     json::Value m;
     m.set("benchmark", cfg.benchmark);
     m.set("method", cfg.method);
-    m.set("generator", nullptr);
+    m.set("generator", method->generator() ? json::Value(method->generator()) : json::Value());
     m.set("preset", cfg.preset);
     m.set("seed", cfg.seed);
     m.set("complete", complete);
@@ -196,11 +206,17 @@ json::Value run_training(RunConfig cfg, const RunOptions& opt) {
     const json::Value summary = metrics_to_json(cm);
     for (const auto& [k, v] : summary.as_object()) m.set(k, v);
     m.set("reference_run", cfg.reference_run.empty() ? json::Value() : json::Value(cfg.reference_run));
-    m.set("generator_loss_matrix", nullptr);
+    if (method->generator()) {
+      json::Value g = json::Value::array();
+      for (const auto& r : gen_loss) g.push_back(r);
+      m.set("generator_loss_matrix", g);
+    } else {
+      m.set("generator_loss_matrix", nullptr);
+    }
     json::Value timing;
-    timing.set("replay", 0.0);
+    timing.set("replay", t_replay);
     timing.set("learner", t_learner);
-    timing.set("generator", 0.0);
+    timing.set("generator", t_generator);
     timing.set("eval", t_eval);
     timing.set("total", t_prev_total + log.elapsed_s());
     m.set("timing_s", timing);
@@ -224,7 +240,7 @@ json::Value run_training(RunConfig cfg, const RunOptions& opt) {
                                    : (log.elapsed_s() - stage_start) / std::max(1e-3, stage_fraction);
       return format_duration(per_stage * (n - s) - (log.elapsed_s() - stage_start));
     };
-    StageContext ctx{cfg, data, stages, s, learner, nullptr};
+    StageContext ctx{cfg, data, stages, s, learner, nullptr, nullptr};
     const std::string prefix =
         "[stage " + std::to_string(s + 1) + "/" + std::to_string(n) + " " + stages[s].name + "] ";
     ctx.on_epoch = [&](const char* phase, const EpochReport& r) {
@@ -238,9 +254,15 @@ json::Value run_training(RunConfig cfg, const RunOptions& opt) {
                     r.epoch, r.epochs, r.mean_loss, eta(0.8 * r.epoch / r.epochs).c_str());
       log.status(buf);
     };
+    ctx.on_phase = [&](const char* phase, const json::Value& fields, const std::string& status) {
+      log.record(s, phase, fields);
+      log.status(prefix + status + " | run time left ~" + eta(0.5));
+    };
     const double t0 = log.elapsed_s();
     method->learn_stage(ctx);
-    t_learner += log.elapsed_s() - t0;
+    t_replay += ctx.replay_s;
+    t_learner += ctx.learner_s >= 0 ? ctx.learner_s : log.elapsed_s() - t0;
+    t_generator += ctx.generator_s;
 
     log.status(prefix + "evaluating " + std::to_string(cfg.eval_episodes) +
                " episodes per task | run time left ~" + eta(0.8));
@@ -254,9 +276,16 @@ json::Value run_training(RunConfig cfg, const RunOptions& opt) {
       row[te.task_index] = te.rate();
     t_eval += log.elapsed_s() - t1;
     matrix.push_back(row);
-    stage_rss.push_back(peak_rss_bytes());
     json::Value f;
     f.set("success", row);
+    if (method->generator()) {
+      const std::vector<double> losses = method->generator_losses(data);
+      if (!losses.empty()) {
+        gen_loss.push_back(losses);
+        f.set("generator_loss", losses);
+      }
+    }
+    stage_rss.push_back(peak_rss_bytes());
     log.record(s, "eval", f);
 
     const json::Value metrics = build_metrics(s + 1 == n);

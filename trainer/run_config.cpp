@@ -11,15 +11,25 @@ namespace {
 struct PresetRow {
   const char* name;
   int demos_per_task, epochs_per_stage, multitask_epochs, eval_episodes;
+  const char* unet;
+  long gen_steps, gen_warmup_steps;
+  int gen_batch_size;
+  double gen_lr;
+  const char* sampler;
+  int ddim_steps;
 };
 // The one preset table. smoke: seconds, for CI. quick: minutes. default: the laptop CW10 run (multitask
 // reaches ~95% after 10 epochs here; 30 leaves margin). paper: the appendix's values (finetune 250 epochs
 // per task, multitask 500, 100 evaluation episodes).
+// Generators: smoke a tiny U-net for a few steps; default the 1.05 M-parameter small U-net, 5k steps per
+// stage plus 10k at the first (the reference: 10k plus 50k) at a larger step size, and DDIM with 50
+// steps for replay; paper the reference's U-net, steps, effective batch (32 x 2 accumulated) and lr, and
+// full DDPM.
 constexpr PresetRow kPresets[] = {
-    {"smoke", 4, 1, 1, 2},
-    {"quick", 100, 5, 5, 20},
-    {"default", 100, 30, 30, 100},
-    {"paper", 100, 250, 500, 100},
+    {"smoke", 4, 1, 1, 2, "tiny", 20, 20, 8, 1e-3, "ddim", 4},
+    {"quick", 100, 5, 5, 20, "small", 1000, 2000, 32, 3e-4, "ddim", 20},
+    {"default", 100, 30, 30, 100, "small", 5000, 10000, 32, 3e-4, "ddim", 50},
+    {"paper", 100, 250, 500, 100, "paper", 10000, 50000, 64, 1e-4, "ddpm", 50},
 };
 }  // namespace
 
@@ -30,8 +40,12 @@ std::vector<std::string> preset_names() {
 }
 
 const std::vector<std::string>& method_names() {
-  static const std::vector<std::string> names{"finetune", "multitask", "single"};
+  static const std::vector<std::string> names{"finetune", "multitask", "single", "tdgr", "dgr", "cril"};
   return names;
+}
+
+bool uses_generator(const std::string& method) {
+  return method == "tdgr" || method == "dgr" || method == "cril";
 }
 
 RunConfig preset_config(const std::string& preset) {
@@ -43,6 +57,13 @@ RunConfig preset_config(const std::string& preset) {
     c.epochs_per_stage = p.epochs_per_stage;
     c.multitask_epochs = p.multitask_epochs;
     c.eval_episodes = p.eval_episodes;
+    c.unet = p.unet;
+    c.gen_steps = p.gen_steps;
+    c.gen_warmup_steps = p.gen_warmup_steps;
+    c.gen_batch_size = p.gen_batch_size;
+    c.gen_lr = p.gen_lr;
+    c.sampler = p.sampler;
+    c.ddim_steps = p.ddim_steps;
     return c;
   }
   std::string names;
@@ -61,7 +82,7 @@ void validate(const RunConfig& c) {
   const auto& m = method_names();
   if (std::find(m.begin(), m.end(), c.method) == m.end())
     throw std::runtime_error("--method: unknown method '" + c.method +
-                             "'; valid: finetune, multitask, single");
+                             "'; valid: finetune, multitask, single, tdgr, dgr, cril");
   positive("--batch-size", c.batch_size);
   positive("--epochs", c.epochs_per_stage);
   positive("--multitask-epochs", c.multitask_epochs);
@@ -69,6 +90,23 @@ void validate(const RunConfig& c) {
   positive("--demos-per-task", c.demos_per_task);
   positive("--threads", c.threads);
   positive("eval max_steps", c.eval_max_steps);
+  if (!(c.replay_ratio > 0 && c.replay_ratio < 1))
+    throw std::runtime_error("--replay-ratio: expected a number in (0, 1), found " +
+                             std::to_string(c.replay_ratio));
+  if (c.unet != "tiny" && c.unet != "small" && c.unet != "default" && c.unet != "paper")
+    throw std::runtime_error("--unet: unknown layout '" + c.unet + "'; valid: tiny, small, default, paper");
+  if (c.sampler != "ddpm" && c.sampler != "ddim")
+    throw std::runtime_error("--sampler: unknown sampler '" + c.sampler + "'; valid: ddpm, ddim");
+  positive("--horizon", c.horizon);
+  positive("--gen-steps", c.gen_steps);
+  if (c.gen_warmup_steps < 0) throw std::runtime_error("--gen-warmup-steps: expected 0 or more");
+  positive("--gen-batch-size", c.gen_batch_size);
+  positive("--diffusion-steps", c.diffusion_steps);
+  positive("--ddim-steps", c.ddim_steps);
+  if (c.ddim_steps > c.diffusion_steps)
+    throw std::runtime_error("--ddim-steps: expected at most --diffusion-steps (" +
+                             std::to_string(c.diffusion_steps) + "), found " + std::to_string(c.ddim_steps));
+  if (!(c.gen_lr > 0)) throw std::runtime_error("--gen-lr: expected a positive number");
   if (!(c.lr > 0)) throw std::runtime_error("--lr: expected a positive number");
   if (c.hidden.empty()) throw std::runtime_error("learner.hidden: expected at least one layer");
   for (int h : c.hidden) positive("learner.hidden", h);
@@ -78,7 +116,7 @@ json::Value to_json(const RunConfig& c) {
   json::Value v;
   v.set("benchmark", c.benchmark);
   v.set("method", c.method);
-  v.set("generator", nullptr);
+  v.set("generator", uses_generator(c.method) ? json::Value("diffusion") : json::Value());
   v.set("preset", c.preset);
   v.set("seed", c.seed);
   v.set("threads", c.threads);
@@ -99,6 +137,18 @@ json::Value to_json(const RunConfig& c) {
   eval.set("episodes", c.eval_episodes);
   eval.set("max_steps", c.eval_max_steps);
   v.set("eval", eval);
+  json::Value replay;
+  replay.set("ratio", c.replay_ratio);
+  replay.set("unet", c.unet);
+  replay.set("horizon", c.horizon);
+  replay.set("gen_steps", static_cast<long long>(c.gen_steps));
+  replay.set("gen_warmup_steps", static_cast<long long>(c.gen_warmup_steps));
+  replay.set("gen_batch_size", c.gen_batch_size);
+  replay.set("gen_lr", c.gen_lr);
+  replay.set("diffusion_steps", c.diffusion_steps);
+  replay.set("sampler", c.sampler);
+  replay.set("ddim_steps", c.ddim_steps);
+  v.set("replay", replay);
   v.set("reference_run", c.reference_run.empty() ? json::Value() : json::Value(c.reference_run));
   json::Value ver;
   ver.set("report", version_report("tdgr"));
@@ -130,6 +180,19 @@ RunConfig config_from_json(const json::Value& v) {
   const json::Value& eval = v.at("eval");
   c.eval_episodes = static_cast<int>(eval.at("episodes").as_int());
   c.eval_max_steps = static_cast<int>(eval.at("max_steps").as_int());
+  if (v.contains("replay")) {  // absent in runs written before generative replay existed
+    const json::Value& r = v.at("replay");
+    c.replay_ratio = r.at("ratio").as_double();
+    c.unet = r.at("unet").as_string();
+    c.horizon = static_cast<int>(r.at("horizon").as_int());
+    c.gen_steps = static_cast<long>(r.at("gen_steps").as_int());
+    c.gen_warmup_steps = static_cast<long>(r.at("gen_warmup_steps").as_int());
+    c.gen_batch_size = static_cast<int>(r.at("gen_batch_size").as_int());
+    c.gen_lr = r.at("gen_lr").as_double();
+    c.diffusion_steps = static_cast<int>(r.at("diffusion_steps").as_int());
+    c.sampler = r.at("sampler").as_string();
+    c.ddim_steps = static_cast<int>(r.at("ddim_steps").as_int());
+  }
   const json::Value& ref = v.at("reference_run");
   c.reference_run = ref.is_null() ? "" : ref.as_string();
   validate(c);

@@ -33,6 +33,19 @@ struct RunConfig {
   int eval_episodes = 100;
   int eval_max_steps = 200;
 
+  // generative replay (tdgr, dgr, cril): the generated share of the learner's data, the diffusion
+  // generator and its training, and the replay sampler
+  double replay_ratio = 0.9;
+  std::string unet = "small";     // tiny | small | default | paper (replay/window_generator.hpp)
+  int horizon = 16;               // window length H
+  long gen_steps = 5000;          // generator training steps per stage
+  long gen_warmup_steps = 10000;  // added to the first stage's
+  int gen_batch_size = 32;
+  double gen_lr = 1e-4;
+  int diffusion_steps = 1000;    // T
+  std::string sampler = "ddim";  // ddpm | ddim
+  int ddim_steps = 50;
+
   // forward transfer's single-task reference: a `--method single` run directory (optional)
   std::string reference_run;
 };
@@ -42,6 +55,8 @@ std::vector<std::string> preset_names();
 // The preset's values for everything a preset sets; throws for an unknown name listing the valid ones.
 RunConfig preset_config(const std::string& preset);
 const std::vector<std::string>& method_names();
+// Whether the method trains a generator (tdgr, dgr, cril).
+bool uses_generator(const std::string& method);
 
 // Throws std::runtime_error naming the field for any value out of range.
 void validate(const RunConfig& cfg);

@@ -1,5 +1,7 @@
 #include "trainer/samples.hpp"
 
+#include <stdexcept>
+
 #include "runtime/task.hpp"
 #include "trainer/stream.hpp"
 
@@ -26,8 +28,14 @@ SampleSet make_samples(const Dataset& ds, const std::vector<int>& trajectories) 
 
 void append_samples(SampleSet& a, const SampleSet& b) {
   const Eigen::Index n = a.size();
-  a.inputs.conservativeResize(n + b.size(), kInputDim);
-  a.targets.conservativeResize(n + b.size(), kActionDim);
+  if (n == 0) {
+    a = b;
+    return;
+  }
+  if (a.inputs.cols() != b.inputs.cols() || a.targets.cols() != b.targets.cols())
+    throw std::invalid_argument("append_samples: the sets' widths differ");
+  a.inputs.conservativeResize(n + b.size(), a.inputs.cols());
+  a.targets.conservativeResize(n + b.size(), a.targets.cols());
   a.inputs.bottomRows(b.size()) = b.inputs;
   a.targets.bottomRows(b.size()) = b.targets;
 }

@@ -16,7 +16,7 @@ struct SampleSet {
 // Every (observation, action) pair of the chosen trajectories, with the one-hot of each task's CW10 index.
 SampleSet make_samples(const Dataset& ds, const std::vector<int>& trajectories);
 
-// Appends b's rows to a.
+// Appends b's rows to a (any widths, the same in both).
 void append_samples(SampleSet& a, const SampleSet& b);
 
 }  // namespace tdgr

@@ -40,7 +40,8 @@ int main(int argc, char** argv) {
   tr->add_option("--out", train.run.out_dir, "run directory to write (required)");
   tr->add_option("--preset", train.preset, "smoke | quick | default | paper");
   train_flags.push_back(tr->add_option("--benchmark", train.given.benchmark, "cw10 | cw20 | bb10"));
-  train_flags.push_back(tr->add_option("--method", train.given.method, "finetune | multitask | single"));
+  train_flags.push_back(
+      tr->add_option("--method", train.given.method, "finetune | multitask | single | tdgr | dgr | cril"));
   train_flags.push_back(
       tr->add_option("--seed", train.given.seed, "run seed (learner init, shuffling, evaluation)"));
   train_flags.push_back(tr->add_option("--threads", train.given.threads, "worker threads"));
@@ -57,6 +58,23 @@ int main(int argc, char** argv) {
       tr->add_option("--eval-episodes", train.given.eval_episodes, "evaluation episodes per task"));
   train_flags.push_back(tr->add_option("--reference", train.given.reference_run,
                                        "a --method single run directory: the s_ref of forward transfer"));
+  train_flags.push_back(tr->add_option("--replay-ratio", train.given.replay_ratio,
+                                       "generated share r of the learner's data (tdgr, dgr, cril)"));
+  train_flags.push_back(
+      tr->add_option("--unet", train.given.unet, "generator U-net: tiny | small | default | paper"));
+  train_flags.push_back(tr->add_option("--horizon", train.given.horizon, "generator window length H"));
+  train_flags.push_back(
+      tr->add_option("--gen-steps", train.given.gen_steps, "generator training steps per stage"));
+  train_flags.push_back(tr->add_option("--gen-warmup-steps", train.given.gen_warmup_steps,
+                                       "extra generator steps at the first stage"));
+  train_flags.push_back(
+      tr->add_option("--gen-batch-size", train.given.gen_batch_size, "generator batch size"));
+  train_flags.push_back(tr->add_option("--gen-lr", train.given.gen_lr, "generator learning rate"));
+  train_flags.push_back(
+      tr->add_option("--diffusion-steps", train.given.diffusion_steps, "diffusion steps T"));
+  train_flags.push_back(tr->add_option("--sampler", train.given.sampler, "replay sampler: ddpm | ddim"));
+  train_flags.push_back(
+      tr->add_option("--ddim-steps", train.given.ddim_steps, "DDIM steps K (--sampler ddim)"));
   tr->add_flag("--resume", train.run.resume, "continue the run in --out from its newest checkpoint");
   tr->add_flag("--quiet", train.run.quiet, "no progress line");
 

@@ -36,6 +36,26 @@ RunConfig resolve(const TrainArgs& a) {
       c.eval_episodes = g.eval_episodes;
     else if (f == "--reference")
       c.reference_run = g.reference_run;
+    else if (f == "--replay-ratio")
+      c.replay_ratio = g.replay_ratio;
+    else if (f == "--unet")
+      c.unet = g.unet;
+    else if (f == "--horizon")
+      c.horizon = g.horizon;
+    else if (f == "--gen-steps")
+      c.gen_steps = g.gen_steps;
+    else if (f == "--gen-warmup-steps")
+      c.gen_warmup_steps = g.gen_warmup_steps;
+    else if (f == "--gen-batch-size")
+      c.gen_batch_size = g.gen_batch_size;
+    else if (f == "--gen-lr")
+      c.gen_lr = g.gen_lr;
+    else if (f == "--diffusion-steps")
+      c.diffusion_steps = g.diffusion_steps;
+    else if (f == "--sampler")
+      c.sampler = g.sampler;
+    else if (f == "--ddim-steps")
+      c.ddim_steps = g.ddim_steps;
     else
       throw std::logic_error("unhandled flag " + f);
   }
@@ -77,8 +97,10 @@ int run_train(const TrainArgs& args) {
               pct(m.at("average_success")).c_str(), pct(m.at("forgetting")).c_str(),
               pct(m.at("forward_transfer")).c_str(), pct(m.at("forward_transfer_fixed_reference")).c_str());
   std::printf(
-      "wall time %.0f s (learner %.0f s, eval %.0f s), peak RSS %.0f MiB; results in %s/metrics.json\n",
-      timing.at("total").as_double(), timing.at("learner").as_double(), timing.at("eval").as_double(),
+      "wall time %.0f s (replay %.0f s, learner %.0f s, generator %.0f s, eval %.0f s), peak RSS %.0f MiB; "
+      "results in %s/metrics.json\n",
+      timing.at("total").as_double(), timing.at("replay").as_double(), timing.at("learner").as_double(),
+      timing.at("generator").as_double(), timing.at("eval").as_double(),
       m.at("peak_rss_bytes").as_double() / (1 << 20), args.run.out_dir.c_str());
   return 0;
 }

@@ -64,11 +64,16 @@ class SingleTask final : public Method {
 
 }  // namespace
 
-std::unique_ptr<Method> make_method(const std::string& name) {
+std::unique_ptr<Method> make_method(const RunConfig& cfg) {
+  const std::string& name = cfg.method;
   if (name == "finetune") return std::make_unique<Finetune>();
   if (name == "multitask") return std::make_unique<Multitask>();
   if (name == "single") return std::make_unique<SingleTask>();
-  throw std::runtime_error("--method: unknown method '" + name + "'; valid: finetune, multitask, single");
+  if (name == "tdgr") return make_window_replay(cfg, true);
+  if (name == "dgr") return make_window_replay(cfg, false);
+  if (name == "cril") return make_cril(cfg);
+  throw std::runtime_error("--method: unknown method '" + name +
+                           "'; valid: finetune, multitask, single, tdgr, dgr, cril");
 }
 
 }  // namespace tdgr

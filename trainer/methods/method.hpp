@@ -23,6 +23,11 @@ struct StageContext {
   Learner& learner;
   // Reports a learner epoch (progress line and log).
   std::function<void(const char* phase, const EpochReport&)> on_epoch;
+  // Records a phase's numbers in progress.jsonl and shows `status` on the progress line.
+  std::function<void(const char* phase, const json::Value& fields, const std::string& status)> on_phase;
+  // Wall seconds of the stage's parts, filled in by methods that have them. The learner and the
+  // generator train at the same time on two threads, so these may sum to more than the stage's time.
+  double replay_s = 0, learner_s = -1, generator_s = 0;
 };
 
 class Method {
@@ -35,13 +40,21 @@ class Method {
   virtual std::vector<int> eval_tasks(const std::vector<Stage>& stages, int stage) const;
   // Whether each stage's own task is judged by its own fresh learner (the single-task reference).
   virtual bool single_task() const { return false; }
+  // The generator family ("diffusion"), or nullptr for methods without one.
+  virtual const char* generator() const { return nullptr; }
+  // After a stage: the diffusion generator's average loss on each task's real data (the paper's figure
+  // 4), NaN for tasks it has not seen; empty for methods without a diffusion generator.
+  virtual std::vector<double> generator_losses(const Dataset& /*data*/) { return {}; }
   // Method state beyond the learner, for checkpoints.
   virtual std::vector<ModelState> save_state() { return {}; }
   virtual void load_state(const std::vector<ModelState>& /*models*/, const std::string& /*source*/) {}
 };
 
-// finetune, multitask or single; throws for an unknown name.
-std::unique_ptr<Method> make_method(const std::string& name);
+// The method cfg.method names, set up for cfg; throws for an unknown name.
+std::unique_ptr<Method> make_method(const RunConfig& cfg);
+// The generative-replay methods (generative_replay.cpp, cril.cpp).
+std::unique_ptr<Method> make_window_replay(const RunConfig& cfg, bool time_conditioned);  // tdgr, dgr
+std::unique_ptr<Method> make_cril(const RunConfig& cfg);
 
 // The seed of a stage's learner training (shuffling), independent of what ran before: a resumed run
 // draws exactly what an uninterrupted one did.

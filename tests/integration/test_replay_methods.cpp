@@ -1,0 +1,189 @@
+// Smoke runs of every method through the protocol: the shape and consistency of metrics.json and of the
+// replay records in progress.jsonl (not the success values), CW20 and BB10 replay, and a resumed t-DGR
+// run that matches an uninterrupted one (generator, EMA and optimiser state included).
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "runtime/task.hpp"
+#include "trainer/collect.hpp"
+#include "trainer/json.hpp"
+#include "trainer/run.hpp"
+
+using namespace tdgr;
+namespace fs = std::filesystem;
+
+namespace {
+const std::string& demos() {
+  static const std::string path = [] {
+    const std::string d = std::string(TDGR_TEST_TMP) + "/replay-methods";
+    fs::remove_all(d);
+    fs::create_directories(d);
+    CollectOptions co;
+    co.per_task = 2;
+    save_dataset(d + "/demos.tdgrd", collect_demonstrations(co, nullptr));
+    return d + "/demos.tdgrd";
+  }();
+  return path;
+}
+
+RunConfig smoke(const std::string& method, const std::string& benchmark = "cw10") {
+  RunConfig c = preset_config("smoke");
+  c.method = method;
+  c.benchmark = benchmark;
+  c.data_path = demos();
+  c.hidden = {32, 32};
+  c.eval_episodes = 1;
+  c.eval_max_steps = 40;
+  c.gen_steps = 8;
+  c.gen_warmup_steps = 4;
+  return c;
+}
+
+std::string out_dir(const std::string& name) {
+  const std::string d = std::string(TDGR_TEST_TMP) + "/replay-methods/" + name;
+  fs::remove_all(d);
+  return d;
+}
+
+std::vector<json::Value> records(const std::string& dir, const std::string& phase) {
+  std::ifstream f(dir + "/progress.jsonl");
+  std::vector<json::Value> out;
+  std::string line;
+  while (std::getline(f, line)) {
+    json::Value v = json::parse(line, "progress.jsonl");
+    if (v.at("phase").as_string() == phase) out.push_back(v);
+  }
+  return out;
+}
+
+void check_shape(const json::Value& m, const RunConfig& cfg, int stages) {
+  CHECK(m.at("complete").as_bool());
+  CHECK(m.at("method").as_string() == cfg.method);
+  CHECK(m.at("stages").size() == static_cast<size_t>(stages));
+  const auto& rows = m.at("success_matrix").as_array();
+  REQUIRE(rows.size() == static_cast<size_t>(stages));
+  for (const json::Value& r : rows) {
+    REQUIRE(r.size() == static_cast<size_t>(kNumTasks));
+    for (const json::Value& x : r.as_array()) CHECK((x.as_double() >= 0 && x.as_double() <= 1));
+  }
+  double last = 0;
+  for (const json::Value& x : rows.back().as_array()) last += x.as_double() / kNumTasks;
+  CHECK(m.at("average_success").as_double() == doctest::Approx(last));
+  const json::Value& t = m.at("timing_s");
+  for (const char* k : {"replay", "learner", "generator", "eval", "total"}) CHECK(t.at(k).as_double() >= 0);
+  CHECK(m.at("peak_rss_bytes").as_int() > 0);
+  const bool generative = cfg.method == "tdgr" || cfg.method == "dgr" || cfg.method == "cril";
+  CHECK(m.at("generator").is_null() == !generative);
+  if (cfg.method == "tdgr" || cfg.method == "dgr" || cfg.method == "cril")
+    CHECK(t.at("replay").as_double() > 0);
+}
+
+// A matrix entry with no value: null on disk, NaN in the metrics run_training returns.
+bool absent(const json::Value& x) { return x.is_null() || std::isnan(x.as_double()); }
+
+// The generator loss matrix: one row per stage, a finite loss exactly for the tasks seen so far.
+void check_generator_losses(const json::Value& m, const std::vector<std::vector<int>>& seen_after) {
+  const auto& g = m.at("generator_loss_matrix").as_array();
+  REQUIRE(g.size() == seen_after.size());
+  for (size_t s = 0; s < g.size(); ++s) {
+    std::vector<int> finite;
+    for (int k = 0; k < kNumTasks; ++k)
+      if (!absent(g[s].at(k))) {
+        finite.push_back(k);
+        CHECK(std::isfinite(g[s].at(k).as_double()));
+        CHECK(g[s].at(k).as_double() > 0);
+      }
+    CHECK_MESSAGE(finite == seen_after[s], "stage " << s);
+  }
+}
+
+std::vector<std::vector<int>> cw10_seen() {
+  std::vector<std::vector<int>> seen;
+  for (int s = 0; s < 10; ++s) {
+    std::vector<int> v;
+    for (int k = 0; k <= s; ++k) v.push_back(k);
+    seen.push_back(v);
+  }
+  return seen;
+}
+}  // namespace
+
+TEST_CASE("smoke runs of tdgr, dgr and cril on cw10: metrics.json and replay records") {
+  for (const std::string method : {"tdgr", "dgr", "cril"}) {
+    CAPTURE(method);
+    const RunConfig cfg = smoke(method);
+    const std::string dir = out_dir("cw10-" + method);
+    const json::Value m = run_training(cfg, RunOptions{dir, false, true, 0});
+    check_shape(m, cfg, 10);
+    CHECK(m.at("generator").as_string() == "diffusion");
+    check_generator_losses(m, cw10_seen());
+    const json::Value on_disk = json::parse_file(dir + "/metrics.json");
+    CHECK(json::dump(on_disk.at("success_matrix")) == json::dump(m.at("success_matrix")));
+    // Replay before every stage but the first, of every task seen before it, at least the budget.
+    const auto replays = records(dir, "replay");
+    REQUIRE(replays.size() == 9);
+    for (size_t i = 0; i < replays.size(); ++i) {
+      const json::Value& r = replays[i];
+      CHECK(r.at("stage").as_int() == static_cast<long long>(i + 1));
+      CHECK(r.at("tasks").size() == i + 1);
+      const double real = r.at("real_pairs").as_double(), gen = r.at("generated_states").as_double();
+      CHECK(gen >= std::ceil(0.9 * real / 0.1) - 1e-9);
+      CHECK(gen / (gen + real) >= 0.9 - 1e-9);
+      CHECK(gen / (gen + real) < 0.99);  // rounding up to whole trajectories stays modest
+    }
+  }
+}
+
+TEST_CASE("smoke runs of finetune and multitask have no generator") {
+  for (const std::string method : {"finetune", "multitask"}) {
+    CAPTURE(method);
+    const RunConfig cfg = smoke(method);
+    const json::Value m = run_training(cfg, RunOptions{out_dir("cw10-" + method), false, true, 0});
+    check_shape(m, cfg, method == "multitask" ? 1 : 10);
+    CHECK(m.at("generator_loss_matrix").is_null());
+    CHECK(m.at("timing_s").at("replay").as_double() == 0);
+  }
+}
+
+TEST_CASE("tdgr on cw20 replays all ten tasks in the second pass and dgr on bb10 the tasks met so far") {
+  {
+    RunConfig cfg = smoke("tdgr", "cw20");
+    cfg.eval_max_steps = 5;
+    const std::string dir = out_dir("cw20-tdgr");
+    const json::Value m = run_training(cfg, RunOptions{dir, false, true, 0});
+    check_shape(m, cfg, 20);
+    const auto replays = records(dir, "replay");
+    REQUIRE(replays.size() == 19);
+    CHECK(replays[8].at("tasks").size() == 9);   // before stage 10 (pass 1, peg-unplug-side)
+    CHECK(replays[9].at("tasks").size() == 10);  // pass 2 replays every task, the current one too
+  }
+  {
+    RunConfig cfg = smoke("dgr", "bb10");
+    const std::string dir = out_dir("bb10-dgr");
+    const json::Value m = run_training(cfg, RunOptions{dir, false, true, 0});
+    check_shape(m, cfg, 10);
+    // bucket k holds demonstrations of tasks k-1, k and k+1 (2 per task: bb10 gives the middle
+    // third of each task's to bucket k), so the generator has seen tasks 0 .. k+1 after bucket k
+    std::vector<std::vector<int>> seen;
+    const auto& stages = m.at("generator_loss_matrix").as_array();
+    for (size_t s = 0; s < stages.size(); ++s) {
+      int finite = 0;
+      for (int k = 0; k < kNumTasks; ++k) finite += !absent(stages[s].at(k));
+      CHECK(finite >= static_cast<int>(s) + 1);
+    }
+  }
+}
+
+TEST_CASE("tdgr: stop after 3 stages, resume, and match the uninterrupted run") {
+  const RunConfig cfg = smoke("tdgr");
+  const json::Value a = run_training(cfg, RunOptions{out_dir("tdgr-whole"), false, true, 0});
+  const std::string part = out_dir("tdgr-part");
+  run_training(cfg, RunOptions{part, false, true, 3});
+  const json::Value b = run_training(RunConfig{}, RunOptions{part, true, true, 0});
+  for (const char* k : {"success_matrix", "generator_loss_matrix", "average_success"})
+    CHECK_MESSAGE(json::dump(a.at(k)) == json::dump(b.at(k)), k);
+}

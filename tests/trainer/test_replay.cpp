@@ -1,0 +1,140 @@
+// Replay bookkeeping: the budget, t-DGR's window layout over a replayed trajectory, the window data,
+// and the window generator's checkpoint state.
+#include <doctest/doctest.h>
+
+#include <set>
+
+#include "runtime/task.hpp"
+#include "trainer/diffusion/mlp_denoiser.hpp"
+#include "trainer/replay/replay_budget.hpp"
+#include "trainer/replay/window_generator.hpp"
+#include "trainer/replay/windows.hpp"
+
+using namespace tdgr;
+
+namespace {
+Dataset toy_dataset(const std::vector<int>& lengths) {
+  Dataset ds;
+  ds.tasks = {"hammer", "push-wall"};
+  int i = 0;
+  for (int L : lengths) {
+    Trajectory t;
+    t.task = i % 2 ? "push-wall" : "hammer";
+    t.length = L;
+    for (int k = 0; k < L; ++k)
+      for (int c = 0; c < kObsDim; ++c) t.observations.push_back(0.001f * (1000 * i + 10 * k) + 0.0001f * c);
+    t.actions.assign(static_cast<size_t>(L) * kActionDim, 0.0f);
+    t.final_observation.assign(kObsDim, 0.0f);
+    ds.trajectories.push_back(t);
+    ++i;
+  }
+  return ds;
+}
+}  // namespace
+
+TEST_CASE("replay budget: n = ceil(r |D| / (1 - r)), shared equally") {
+  CHECK(replay_samples(0.9, 10) == 90);
+  CHECK(replay_samples(0.5, 7) == 7);
+  CHECK(replay_samples(0.8, 3) == 12);
+  CHECK(replay_samples_per_task(0.9, 10, 4) == 23);
+  CHECK(replay_samples_per_task(0.9, 10, 0) == 0);
+  CHECK_THROWS(replay_samples(1.0, 10));
+}
+
+TEST_CASE("t-DGR windows cover every timestep of a trajectory exactly once") {
+  for (int L : {1, 5, 15, 16, 17, 31, 32, 33, 81, 189}) {
+    const auto slots = trajectory_windows(L, 16);
+    std::vector<int> hits(static_cast<size_t>(L), 0);
+    for (const WindowSlot& w : slots) {
+      CHECK(w.start >= 0);
+      CHECK(w.from >= 0);
+      CHECK(w.upto <= 16);
+      CHECK(w.from < w.upto);
+      for (int h = w.from; h < w.upto; ++h) ++hits[static_cast<size_t>(w.start + h)];
+    }
+    for (int t = 0; t < L; ++t) CHECK_MESSAGE(hits[static_cast<size_t>(t)] == 1, "L " << L << " t " << t);
+    CHECK(static_cast<int>(slots.size()) == (L + 15) / 16);
+  }
+  const auto s81 = trajectory_windows(81, 16);
+  CHECK(s81.back().start == 65);
+  CHECK(s81.back().from == 15);
+}
+
+TEST_CASE("windows: every start of every trajectory, channel-major") {
+  const Dataset ds = toy_dataset({20, 16, 5});
+  const WindowSet w = make_windows(ds, {0, 1, 2}, 16);
+  REQUIRE(w.size() == 5 + 1 + 1);
+  CHECK(w.x.cols() == kObsDim * 16);
+  CHECK(w.start[4] == 4);
+  CHECK(w.task[5] == 1);
+  CHECK(w.cond(5, 1) == 1.0f);
+  CHECK(w.cond(5, 0) == 0.0f);
+  // window 3 of trajectory 0: frame h is observation 3 + h
+  for (int c : {0, 7, 38})
+    for (int h : {0, 9, 15})
+      CHECK(w.x(3, c * 16 + h) == ds.trajectories[0].observations[(3 + h) * kObsDim + c]);
+  // the short trajectory is padded with its last state
+  CHECK(w.x(6, 2 * 16 + 15) == ds.trajectories[2].observations[4 * kObsDim + 2]);
+  const WindowSet probe = select_task_windows(w, 0, 3);
+  CHECK(probe.size() == 3);
+  for (int t : probe.task) CHECK(t == 0);
+  nn::Matrix<float> inputs(4, kInputDim);
+  window_frames_to_inputs(w, 3, 12, 16, inputs, 0);
+  CHECK(inputs(0, 0) == ds.trajectories[0].observations[15 * kObsDim]);
+  CHECK(inputs(3, kObsDim) == 1.0f);
+}
+
+TEST_CASE("window generator: lengths, sampling and a checkpoint round trip") {
+  const Dataset ds = toy_dataset({20, 18, 24});
+  GeneratorTraining gt;
+  gt.diffusion.timesteps = 50;
+  gt.batch_size = 4;
+  WindowGenerator g = make_unet_generator("tiny", 16, true, gt, 3);
+  CHECK(g.seen_tasks().empty());
+  g.record_lengths(ds, {0, 1, 2});
+  CHECK(g.max_length(0) == 24);
+  CHECK(g.max_length(1) == 18);
+  CHECK(g.seen_tasks() == std::vector<int>{0, 1});
+  const WindowSet w = make_windows(ds, {0, 1, 2}, 16);
+  g.train(w, 6, 11, nullptr);
+  CHECK(g.steps() == 6);
+  diffusion::SampleOptions so;
+  so.sampler = diffusion::Sampler::DDIM;
+  so.ddim_steps = 5;
+  so.seed = 9;
+  const WindowSet a = g.sample({0, 1, 1}, {0, 2, 3}, so);
+  CHECK(a.size() == 3);
+  CHECK(a.x.cwiseAbs().maxCoeff() <= 1.0f);  // x0 is clamped to [-1, 1]
+  CHECK(a.start[2] == 3);
+
+  const ModelState st = g.save_state("generator");
+  WindowGenerator h = make_unet_generator("tiny", 16, true, gt, 99);
+  h.load_state(st, "test");
+  CHECK(h.max_length(0) == 24);
+  CHECK(h.steps() == 6);
+  const WindowSet b = h.sample({0, 1, 1}, {0, 2, 3}, so);
+  CHECK((a.x.array() == b.x.array()).all());
+  // a DGR generator's parameters do not fit a t-DGR state
+  WindowGenerator dgr = make_unet_generator("tiny", 16, false, gt, 3);
+  CHECK_THROWS_WITH_AS(dgr.load_state(st, "ck.tdgrc"), doctest::Contains("ck.tdgrc: model 'generator'"),
+                       std::runtime_error);
+}
+
+TEST_CASE("a one-state window generator with an MLP denoiser (CRIL's start states)") {
+  const Dataset ds = toy_dataset({3, 4});
+  diffusion::MlpDenoiserConfig mc;
+  mc.hidden = {16, 16};
+  auto net = std::make_unique<diffusion::MlpDenoiser<float>>(mc);
+  Rng rng(5);
+  net->init(rng);
+  GeneratorTraining gt;
+  gt.diffusion.timesteps = 20;
+  WindowGenerator g(std::move(net), gt);
+  CHECK(g.horizon() == 1);
+  CHECK_FALSE(g.time_conditioned());
+  g.train(make_windows(ds, {0, 1}, 1), 3, 1, nullptr);
+  diffusion::SampleOptions so;
+  const WindowSet s = g.sample({1, 0}, {}, so);
+  CHECK(s.x.rows() == 2);
+  CHECK(s.x.cols() == kObsDim);
+}

@@ -1,0 +1,242 @@
+// CRIL (tdgr-reference.md §5): replay by autoregressive rollouts. A diffusion start-state generator (an
+// MLP denoiser over single states, conditioned on the task one-hot) and a dynamics model (an MLP from
+// state, one-hot and action to the absolute next state, trained with MSE) imagine trajectories of
+// earlier tasks; the previous learner acts in them and labels every state with its action.
+//
+// Per replayed task (the tasks the start-state generator has seen), as many rollouts as fill the task's
+// equal share of the n = ceil(r |D| / (1 - r)) generated states, each as long as the task's longest real
+// trajectory. Where the reference differs, on purpose:
+//  - it rolls out exactly 200 steps with no termination; here the task's real maximum length, as t-DGR's
+//    replay, so the two methods replay the same trajectory lengths;
+//  - its batch budget ceil(n / 6400) has no minimum of one per task, so tasks go unreplayed; here every
+//    seen task gets its share;
+//  - the learner's action is clipped to [-1, 1] before it enters the dynamics model, as the simulator
+//    clips it, so the model is never queried outside the range it was trained on.
+// Generated start states join the start-state generator's data, generated transitions the dynamics
+// model's; the learner, the dynamics model and the start-state generator then train at the same time.
+#include <algorithm>
+#include <limits>
+#include <stdexcept>
+
+#include "trainer/diffusion/mlp_denoiser.hpp"
+#include "trainer/methods/method.hpp"
+#include "trainer/methods/replay_common.hpp"
+#include "trainer/replay/replay_budget.hpp"
+#include "trainer/replay/window_generator.hpp"
+
+namespace tdgr {
+
+namespace {
+
+constexpr int kDynamicsInput = kInputDim + kActionDim;  // state, one-hot, action
+
+WindowGenerator make_start_generator(const RunConfig& cfg) {
+  diffusion::MlpDenoiserConfig m;  // the reference's TimeMLP: 39 + 10 + 32 -> 128 ... 128 -> 39
+  auto net = std::make_unique<diffusion::MlpDenoiser<float>>(m);
+  Rng rng(derive_seed(cfg.seed, "cril/start/init"));
+  net->init(rng);
+  return WindowGenerator(std::move(net), replay_generator_training(cfg));
+}
+
+LearnerConfig dynamics_config(const RunConfig& cfg) {
+  LearnerConfig c;
+  c.input_dim = kDynamicsInput;
+  c.hidden = cfg.hidden;  // the reference: 4 x 512, as the learner
+  c.output_dim = kObsDim;
+  c.lr = cfg.lr;
+  c.threads = 1;
+  return c;
+}
+
+// Real transitions of the chosen trajectories: (state, one-hot, action) -> next state; the last step's
+// next state is the trajectory's final observation.
+SampleSet real_transitions(const Dataset& ds, const std::vector<int>& trajectories) {
+  const SampleSet pairs = make_samples(ds, trajectories);
+  SampleSet t;
+  t.inputs.resize(pairs.size(), kDynamicsInput);
+  t.targets.resize(pairs.size(), kObsDim);
+  t.inputs.leftCols(kInputDim) = pairs.inputs;
+  t.inputs.rightCols(kActionDim) = pairs.targets;
+  Eigen::Index row = 0;
+  for (int i : trajectories) {
+    const Trajectory& tr = ds.trajectories[i];
+    for (int k = 0; k < tr.length; ++k, ++row) {
+      const float* next = k + 1 < tr.length ? &tr.observations[static_cast<size_t>(k + 1) * kObsDim]
+                                            : tr.final_observation.data();
+      for (int c = 0; c < kObsDim; ++c) t.targets(row, c) = next[c];
+    }
+  }
+  return t;
+}
+
+// The first state of every chosen trajectory, as one-state windows.
+WindowSet real_start_states(const Dataset& ds, const std::vector<int>& trajectories) {
+  WindowSet all = make_windows(ds, trajectories, 1);
+  WindowSet s;
+  s.horizon = 1;
+  for (Eigen::Index i = 0; i < all.size(); ++i)
+    if (all.start[i] == 0) {
+      s.resize(s.size() + 1);
+      s.x.row(s.size() - 1) = all.x.row(i);
+      s.cond.row(s.size() - 1) = all.cond.row(i);
+      s.start.back() = 0;
+      s.task.back() = all.task[i];
+    }
+  return s;
+}
+
+class Cril final : public Method {
+ public:
+  explicit Cril(const RunConfig& cfg)
+      : start_(make_start_generator(cfg)),
+        dynamics_(dynamics_config(cfg), derive_seed(cfg.seed, "cril/dynamics")) {}
+
+  const char* generator() const override { return "diffusion"; }
+
+  void learn_stage(StageContext& ctx) override {
+    const RunConfig& cfg = ctx.config;
+    const Stage& stage = ctx.stages[ctx.stage];
+    StageReporter report(ctx);
+    SampleSet samples = make_samples(ctx.data, stage.trajectories);
+    SampleSet transitions = real_transitions(ctx.data, stage.trajectories);
+    WindowSet starts = real_start_states(ctx.data, stage.trajectories);
+    const std::vector<int> replayed = start_.seen_tasks();
+    if (!replayed.empty()) {
+      ctx.replay_s = timed([&] {
+        const long long real = samples.size();
+        SampleSet gen_pairs, gen_transitions;
+        WindowSet gen_starts;
+        rollout(ctx, replayed, real, gen_pairs, gen_transitions, gen_starts);
+        json::Value f;
+        f.set("tasks", replayed);
+        f.set("real_pairs", real);
+        f.set("generated_states", static_cast<long long>(gen_pairs.size()));
+        f.set("rollouts", static_cast<long long>(gen_starts.size()));
+        report.phase("replay", f,
+                     "replay: " + std::to_string(gen_starts.size()) + " rollouts, " +
+                         std::to_string(gen_pairs.size()) + " states");
+        append_samples(samples, gen_pairs);
+        append_samples(transitions, gen_transitions);
+        append_windows(starts, gen_starts);
+      });
+    }
+    start_.record_lengths(ctx.data, stage.trajectories);
+    const long steps = cfg.gen_steps + (ctx.stage == 0 ? cfg.gen_warmup_steps : 0);
+    double dynamics_s = 0, start_s = 0;
+    run_concurrently({
+        [&] {
+          ctx.learner_s = timed([&] {
+            train_epochs(ctx.learner, samples, cfg.epochs_per_stage, cfg.batch_size,
+                         stage_seed(cfg, ctx.stage, "learner"),
+                         [&](const EpochReport& r) { report.epoch("learner", r); });
+          });
+        },
+        [&] {
+          dynamics_s = timed([&] {
+            train_epochs(dynamics_, transitions, cfg.epochs_per_stage, cfg.batch_size,
+                         stage_seed(cfg, ctx.stage, "cril/dynamics"),
+                         [&](const EpochReport& r) { report.epoch("dynamics", r); });
+          });
+        },
+        [&] {
+          start_s = timed([&] {
+            start_.train(
+                starts, steps, stage_seed(cfg, ctx.stage, "cril/start"),
+                [&](long done, long total, double loss) { report.steps("start-states", done, total, loss); });
+          });
+        },
+    });
+    ctx.generator_s = std::max(dynamics_s, start_s);
+  }
+
+  // Figure 4 for CRIL: the start-state generator's loss on each seen task's real start states.
+  std::vector<double> generator_losses(const Dataset& data) override {
+    if (probe_.size() == 0) {
+      std::vector<int> all(data.trajectories.size());
+      for (size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
+      probe_ = real_start_states(data, all);
+    }
+    std::vector<double> loss(kNumTasks, std::numeric_limits<double>::quiet_NaN());
+    for (int k : start_.seen_tasks()) {
+      const WindowSet w = select_task_windows(probe_, k, 256);
+      if (w.size() > 0) loss[k] = start_.average_loss(w, derive_seed(0x70726f6265ull, k), 2);
+    }
+    return loss;
+  }
+
+  std::vector<ModelState> save_state() override {
+    return {start_.save_state("cril/start_generator"),
+            capture_model("cril/dynamics", dynamics_.params(), &dynamics_.optimizer())};
+  }
+  void load_state(const std::vector<ModelState>& models, const std::string& source) override {
+    int found = 0;
+    for (const ModelState& m : models) {
+      if (m.name == "cril/start_generator") start_.load_state(m, source), ++found;
+      if (m.name == "cril/dynamics")
+        restore_model(m, dynamics_.params(), &dynamics_.optimizer(), source), ++found;
+    }
+    if (found != 2)
+      throw std::runtime_error(source + ": models: expected 'cril/start_generator' and 'cril/dynamics'");
+  }
+
+ private:
+  void rollout(StageContext& ctx, const std::vector<int>& replayed, long long real, SampleSet& pairs,
+               SampleSet& transitions, WindowSet& gen_starts) {
+    const RunConfig& cfg = ctx.config;
+    const long long share =
+        replay_samples_per_task(cfg.replay_ratio, real, static_cast<int>(replayed.size()));
+    std::vector<int> tasks;
+    for (int k : replayed) {
+      const int L = start_.max_length(k);
+      for (long long m = 0; m < (share + L - 1) / L; ++m) tasks.push_back(k);
+    }
+    gen_starts = start_.sample(tasks, {}, replay_sample_options(cfg, ctx.stage));
+    Eigen::Index total = 0;
+    for (int k : tasks) total += start_.max_length(k);
+    pairs.inputs.resize(total, kInputDim);
+    pairs.targets.resize(total, kActionDim);
+    transitions.inputs.resize(total, kDynamicsInput);
+    transitions.targets.resize(total, kObsDim);
+    // Roll each task's batch of rollouts forward together: one learner and one dynamics call per step.
+    Eigen::Index row = 0;
+    nn::Matrix<float> state, action, dyn_in, next;
+    for (int k : replayed) {
+      std::vector<Eigen::Index> members;
+      for (size_t i = 0; i < tasks.size(); ++i)
+        if (tasks[i] == k) members.push_back(static_cast<Eigen::Index>(i));
+      const Eigen::Index m = static_cast<Eigen::Index>(members.size());
+      state.setZero(m, kInputDim);
+      for (Eigen::Index i = 0; i < m; ++i) {
+        state.row(i).head(kObsDim) = gen_starts.x.row(members[i]);
+        state(i, kObsDim + k) = 1.0f;
+      }
+      dyn_in.resize(m, kDynamicsInput);
+      for (int t = 0; t < start_.max_length(k); ++t) {
+        ctx.learner.predict(state, action);
+        dyn_in.leftCols(kInputDim) = state;
+        dyn_in.rightCols(kActionDim) = action.cwiseMax(-1.0f).cwiseMin(1.0f);
+        dynamics_.predict(dyn_in, next);
+        for (Eigen::Index i = 0; i < m; ++i) {
+          // Rows are laid out rollout by rollout: rollout i's step t.
+          const Eigen::Index r = row + i * start_.max_length(k) + t;
+          pairs.inputs.row(r) = state.row(i);
+          pairs.targets.row(r) = action.row(i);
+          transitions.inputs.row(r) = dyn_in.row(i);
+          transitions.targets.row(r) = next.row(i);
+        }
+        state.leftCols(kObsDim) = next;
+      }
+      row += m * start_.max_length(k);
+    }
+  }
+
+  WindowGenerator start_;
+  Learner dynamics_;
+  WindowSet probe_;
+};
+
+}  // namespace
+
+std::unique_ptr<Method> make_cril(const RunConfig& cfg) { return std::make_unique<Cril>(cfg); }
+
+}  // namespace tdgr

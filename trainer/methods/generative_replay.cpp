@@ -1,0 +1,156 @@
+// t-DGR and DGR (tdgr-reference.md §4, §5; the paper's algorithm 1). Before every stage after the
+// first, the previous generator (EMA weights) generates windows of every task it has seen, the previous
+// learner labels each generated state with its action, and then the learner and the generator train on
+// the real data plus the generated data, at the same time on two threads.
+//
+//   budget   n = ceil(r |D| / (1 - r)) generated states for the stage's |D| real pairs, ceil(n / K) for
+//            each of the K replayed tasks (the tasks the generator has seen: in CW20's second pass all
+//            ten, the current one included, as the reference; in BB10 every task met so far).
+//   tdgr     per replayed trajectory, one window at each of the starts 0, H, 2H, ... of the task's
+//            longest real trajectory L (the last moved back to end at L - 1), so every timestep
+//            0 .. L - 1 is generated exactly once per trajectory, conditioned on the timestep; as many
+//            trajectories as fill the task's share. The reference instead queries every start
+//            0 .. maxi - 15 with its over-long maxi values, so timesteps repeat up to 16 times.
+//   dgr      ceil(share / H) windows per task drawn i.i.d. (the U-net has no trajectory-time input);
+//            every frame is a learner sample.
+// Generated windows (with their starts) join the generator's training set for the stage, beside the
+// real windows of the stage's own data.
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "trainer/methods/method.hpp"
+#include "trainer/methods/replay_common.hpp"
+#include "trainer/replay/replay_budget.hpp"
+#include "trainer/replay/window_generator.hpp"
+
+namespace tdgr {
+
+namespace {
+
+class WindowReplay final : public Method {
+ public:
+  WindowReplay(const RunConfig& cfg, bool time_conditioned)
+      : gen_(make_unet_generator(cfg.unet, cfg.horizon, time_conditioned, replay_generator_training(cfg),
+                                 derive_seed(cfg.seed, "generator"))) {}
+
+  const char* generator() const override { return "diffusion"; }
+
+  void learn_stage(StageContext& ctx) override {
+    const RunConfig& cfg = ctx.config;
+    const Stage& stage = ctx.stages[ctx.stage];
+    StageReporter report(ctx);
+    SampleSet samples = make_samples(ctx.data, stage.trajectories);
+    WindowSet windows = make_windows(ctx.data, stage.trajectories, gen_.horizon());
+    const std::vector<int> replayed = gen_.seen_tasks();
+    if (!replayed.empty()) {
+      const long long real = samples.size();
+      ctx.replay_s = timed([&] {
+        WindowSet gen_windows;
+        SampleSet gen_samples = generate(ctx, replayed, real, gen_windows);
+        json::Value f;
+        f.set("tasks", replayed);
+        f.set("real_pairs", real);
+        f.set("generated_states", static_cast<long long>(gen_samples.size()));
+        f.set("generated_windows", static_cast<long long>(gen_windows.size()));
+        report.phase("replay", f,
+                     "replay: " + std::to_string(gen_samples.size()) + " states of " +
+                         std::to_string(replayed.size()) + " tasks");
+        append_samples(samples, gen_samples);
+        append_windows(windows, gen_windows);
+      });
+    }
+    gen_.record_lengths(ctx.data, stage.trajectories);
+    const long steps = cfg.gen_steps + (ctx.stage == 0 ? cfg.gen_warmup_steps : 0);
+    run_concurrently({
+        [&] {
+          ctx.learner_s = timed([&] {
+            train_epochs(ctx.learner, samples, cfg.epochs_per_stage, cfg.batch_size,
+                         stage_seed(cfg, ctx.stage, "learner"),
+                         [&](const EpochReport& r) { report.epoch("learner", r); });
+          });
+        },
+        [&] {
+          ctx.generator_s = timed([&] {
+            gen_.train(
+                windows, steps, stage_seed(cfg, ctx.stage, "generator/train"),
+                [&](long done, long total, double loss) { report.steps("generator", done, total, loss); });
+          });
+        },
+    });
+  }
+
+  std::vector<double> generator_losses(const Dataset& data) override {
+    if (probe_.empty()) {
+      std::vector<int> all(data.trajectories.size());
+      for (size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
+      const WindowSet every = make_windows(data, all, gen_.horizon());
+      for (int k = 0; k < kNumTasks; ++k) probe_.push_back(select_task_windows(every, k, kProbeWindows));
+    }
+    std::vector<double> loss(kNumTasks, std::numeric_limits<double>::quiet_NaN());
+    for (int k : gen_.seen_tasks())
+      if (probe_[k].size() > 0) loss[k] = gen_.average_loss(probe_[k], derive_seed(kProbeSeed, k), 2);
+    return loss;
+  }
+
+  std::vector<ModelState> save_state() override { return {gen_.save_state("generator")}; }
+  void load_state(const std::vector<ModelState>& models, const std::string& source) override {
+    for (const ModelState& m : models)
+      if (m.name == "generator") return gen_.load_state(m, source);
+    throw std::runtime_error(source + ": models: expected a 'generator' model for this method");
+  }
+
+ private:
+  // Real windows per task for the figure-4 losses: evenly spread over the task's demonstrations, the
+  // same windows and noise after every stage so the rows compare.
+  static constexpr int kProbeWindows = 256;
+  static constexpr std::uint64_t kProbeSeed = 0x70726f6265ull;
+
+  SampleSet generate(StageContext& ctx, const std::vector<int>& replayed, long long real, WindowSet& out) {
+    const RunConfig& cfg = ctx.config;
+    const int H = gen_.horizon();
+    const long long share =
+        replay_samples_per_task(cfg.replay_ratio, real, static_cast<int>(replayed.size()));
+    std::vector<int> tasks;
+    std::vector<double> starts;
+    std::vector<WindowSlot> slots;  // t-DGR: which frames of each window are new
+    for (int k : replayed) {
+      if (gen_.time_conditioned()) {
+        const int L = gen_.max_length(k);
+        const std::vector<WindowSlot> traj = trajectory_windows(L, H);
+        for (long long m = 0; m < (share + L - 1) / L; ++m)
+          for (const WindowSlot& w : traj) {
+            tasks.push_back(k);
+            starts.push_back(w.start);
+            slots.push_back(w);
+          }
+      } else {
+        for (long long m = 0; m < (share + H - 1) / H; ++m) {
+          tasks.push_back(k);
+          slots.push_back(WindowSlot{0, 0, H});
+        }
+      }
+    }
+    out = gen_.sample(tasks, starts, replay_sample_options(cfg, ctx.stage));
+    Eigen::Index states = 0;
+    for (const WindowSlot& w : slots) states += w.upto - w.from;
+    nn::Matrix<float> inputs(states, kInputDim);
+    Eigen::Index row = 0;
+    for (size_t i = 0; i < slots.size(); ++i) {
+      window_frames_to_inputs(out, static_cast<Eigen::Index>(i), slots[i].from, slots[i].upto, inputs, row);
+      row += slots[i].upto - slots[i].from;
+    }
+    return label_with_learner(ctx.learner, std::move(inputs));
+  }
+
+  WindowGenerator gen_;
+  std::vector<WindowSet> probe_;
+};
+
+}  // namespace
+
+std::unique_ptr<Method> make_window_replay(const RunConfig& cfg, bool time_conditioned) {
+  return std::make_unique<WindowReplay>(cfg, time_conditioned);
+}
+
+}  // namespace tdgr

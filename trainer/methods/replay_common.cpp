@@ -1,0 +1,86 @@
+#include "trainer/methods/replay_common.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <exception>
+#include <thread>
+
+namespace tdgr {
+
+diffusion::SampleOptions replay_sample_options(const RunConfig& cfg, int stage) {
+  diffusion::SampleOptions o;
+  o.sampler = cfg.sampler == "ddpm" ? diffusion::Sampler::DDPM : diffusion::Sampler::DDIM;
+  o.ddim_steps = cfg.ddim_steps;
+  o.threads = cfg.threads;
+  o.seed = stage_seed(cfg, stage, "replay/sample");
+  return o;
+}
+
+GeneratorTraining replay_generator_training(const RunConfig& cfg) {
+  GeneratorTraining g;
+  g.diffusion.timesteps = cfg.diffusion_steps;
+  g.lr = cfg.gen_lr;
+  g.batch_size = cfg.gen_batch_size;
+  return g;
+}
+
+SampleSet label_with_learner(Learner& learner, nn::Matrix<float> inputs) {
+  SampleSet s;
+  s.inputs = std::move(inputs);
+  if (s.inputs.rows() > 0)
+    learner.predict(s.inputs, s.targets);
+  else
+    s.targets.resize(0, learner.config().output_dim);
+  return s;
+}
+
+void run_concurrently(const std::vector<std::function<void()>>& jobs) {
+  std::vector<std::exception_ptr> errors(jobs.size());
+  std::vector<std::thread> threads;
+  for (size_t i = 1; i < jobs.size(); ++i)
+    threads.emplace_back([&, i] {
+      try {
+        jobs[i]();
+      } catch (...) {
+        errors[i] = std::current_exception();
+      }
+    });
+  if (!jobs.empty()) {
+    try {
+      jobs[0]();
+    } catch (...) {
+      errors[0] = std::current_exception();
+    }
+  }
+  for (std::thread& t : threads) t.join();
+  for (const std::exception_ptr& e : errors)
+    if (e) std::rethrow_exception(e);
+}
+
+void StageReporter::epoch(const char* phase, const EpochReport& r) {
+  std::lock_guard<std::mutex> lock(mu_);
+  if (ctx_.on_epoch) ctx_.on_epoch(phase, r);
+}
+
+void StageReporter::steps(const char* what, long done, long total, double loss) {
+  json::Value f;
+  f.set("step", static_cast<long long>(done));
+  f.set("steps", static_cast<long long>(total));
+  f.set("loss", loss);
+  char buf[128];
+  std::snprintf(buf, sizeof buf, "%s step %ld/%ld loss %.5f", what, done, total, loss);
+  phase(what, f, buf);
+}
+
+void StageReporter::phase(const char* phase, const json::Value& fields, const std::string& status) {
+  std::lock_guard<std::mutex> lock(mu_);
+  if (ctx_.on_phase) ctx_.on_phase(phase, fields, status);
+}
+
+double timed(const std::function<void()>& f) {
+  const auto t0 = std::chrono::steady_clock::now();
+  f();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace tdgr

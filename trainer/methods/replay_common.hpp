@@ -1,0 +1,46 @@
+#pragma once
+// What the generative-replay methods (tdgr, dgr, cril) share: the replay sampler's options, labelling
+// generated states with the previous learner, training several models at once, and thread-safe
+// progress reports.
+#include <functional>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "trainer/diffusion/gaussian_diffusion.hpp"
+#include "trainer/methods/method.hpp"
+#include "trainer/replay/window_generator.hpp"
+#include "trainer/samples.hpp"
+
+namespace tdgr {
+
+// The sampler the run asks for (--sampler, --ddim-steps), on cfg.threads threads, seeded per stage.
+diffusion::SampleOptions replay_sample_options(const RunConfig& cfg, int stage);
+// The generators' diffusion process and training (--diffusion-steps, --gen-lr, --gen-batch-size).
+GeneratorTraining replay_generator_training(const RunConfig& cfg);
+
+// Generated learner inputs (N x 49) with the previous learner's raw outputs as targets.
+SampleSet label_with_learner(Learner& learner, nn::Matrix<float> inputs);
+
+// Runs every job at once, the first on the calling thread and each other on a thread of its own, and
+// waits for all; then rethrows the first job's exception, if any.
+void run_concurrently(const std::vector<std::function<void()>>& jobs);
+
+// The stage context's callbacks behind one mutex, for jobs that report from several threads.
+class StageReporter {
+ public:
+  explicit StageReporter(StageContext& ctx) : ctx_(ctx) {}
+  void epoch(const char* phase, const EpochReport& r);
+  // A generator-style progress report: steps done of steps, and the mean loss since the last one.
+  void steps(const char* what, long done, long total, double loss);
+  void phase(const char* phase, const json::Value& fields, const std::string& status);
+
+ private:
+  StageContext& ctx_;
+  std::mutex mu_;
+};
+
+// Wall seconds of f().
+double timed(const std::function<void()>& f);
+
+}  // namespace tdgr

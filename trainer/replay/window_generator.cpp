@@ -1,0 +1,173 @@
+#include "trainer/replay/window_generator.hpp"
+
+#include <algorithm>
+#include <numeric>
+#include <stdexcept>
+
+#include "trainer/stream.hpp"
+
+namespace tdgr {
+
+diffusion::TemporalUnetConfig unet_layout(const std::string& name) {
+  using diffusion::TemporalUnetConfig;
+  if (name == "paper") return TemporalUnetConfig::paper();
+  if (name == "default") return TemporalUnetConfig::default_config();
+  if (name == "small") return TemporalUnetConfig::cpu_small();
+  if (name == "tiny") {
+    TemporalUnetConfig c = TemporalUnetConfig::cpu_small();
+    c.dim = 8;
+    c.dim_mults = {1, 2};
+    return c;
+  }
+  throw std::runtime_error("--unet: unknown layout '" + name + "'; valid: tiny, small, default, paper");
+}
+
+const std::vector<std::string>& unet_layout_names() {
+  static const std::vector<std::string> n{"tiny", "small", "default", "paper"};
+  return n;
+}
+
+WindowGenerator make_unet_generator(const std::string& layout, int horizon, bool time_conditioned,
+                                    const GeneratorTraining& cfg, std::uint64_t seed) {
+  diffusion::TemporalUnetConfig u = unet_layout(layout).with_traj_time(time_conditioned);
+  u.horizon = horizon;
+  u.validate();
+  return WindowGenerator(
+      std::make_unique<diffusion::TemporalUnet<float>>(u, derive_seed(seed, "generator/init")), cfg);
+}
+
+WindowGenerator::WindowGenerator(std::unique_ptr<diffusion::Denoiser<float>> net,
+                                 const GeneratorTraining& cfg)
+    : cfg_(cfg),
+      net_(std::move(net)),
+      diffusion_(cfg.diffusion),
+      opt_(net_->params(), nn::AdamConfig{cfg.lr}),
+      ema_(net_->params(), cfg.ema) {
+  if (net_->cond_dim() != kNumTasks || net_->data_dim() % kObsDim != 0)
+    throw std::invalid_argument(
+        "WindowGenerator: the denoiser must take 39 x H states and a 10-wide one-hot");
+  if (cfg_.batch_size < 1) throw std::invalid_argument("WindowGenerator: batch_size must be positive");
+  horizon_ = net_->data_dim() / kObsDim;
+}
+
+void WindowGenerator::record_lengths(const Dataset& ds, const std::vector<int>& trajectories) {
+  const std::vector<int> task_index = trajectory_task_indices(ds);
+  for (int t : trajectories) {
+    int& m = max_length_[static_cast<size_t>(task_index[t])];
+    m = std::max(m, ds.trajectories[t].length);
+  }
+}
+
+std::vector<int> WindowGenerator::seen_tasks() const {
+  std::vector<int> s;
+  for (int k = 0; k < kNumTasks; ++k)
+    if (max_length_[k] > 0) s.push_back(k);
+  return s;
+}
+
+double WindowGenerator::train(const WindowSet& data, long steps, std::uint64_t seed,
+                              const std::function<void(long, long, double)>& on_progress, long report_every) {
+  if (data.size() == 0) throw std::runtime_error("generator training data is empty");
+  if (data.horizon != horizon()) throw std::invalid_argument("WindowGenerator::train: horizon differs");
+  const Eigen::Index n = data.size(), B = std::min<Eigen::Index>(cfg_.batch_size, n);
+  std::vector<Eigen::Index> order(static_cast<size_t>(n));
+  std::iota(order.begin(), order.end(), 0);
+  Rng shuffle(derive_seed(seed, "generator/shuffle")), noise(derive_seed(seed, "generator/noise"));
+  Eigen::Index cursor = n;  // forces a shuffle before the first batch
+  diffusion::MatF xb(B, data.x.cols()), cb(B, data.cond.cols());
+  std::vector<double> tb(static_cast<size_t>(B));
+  double loss_sum = 0, last_mean = 0;
+  long in_interval = 0;
+  for (long s = 0; s < steps; ++s) {
+    for (Eigen::Index r = 0; r < B; ++r) {
+      if (cursor == n) {  // a fresh pass in a fresh order (Fisher-Yates)
+        for (Eigen::Index i = n - 1; i > 0; --i)
+          std::swap(order[i], order[shuffle.next_u64() % static_cast<std::uint64_t>(i + 1)]);
+        cursor = 0;
+      }
+      const Eigen::Index i = order[cursor++];
+      xb.row(r) = data.x.row(i);
+      cb.row(r) = data.cond.row(i);
+      tb[r] = data.start[i];
+    }
+    const long long step_index = opt_.steps();  // before Adam increments it
+    loss_sum += diffusion_.train_step(*net_, opt_, xb, &cb, time_conditioned() ? &tb : nullptr, noise);
+    ema_.update(step_index);
+    ++in_interval;
+    if ((s + 1) % report_every == 0 || s + 1 == steps) {
+      last_mean = loss_sum / in_interval;
+      if (on_progress) on_progress(s + 1, steps, last_mean);
+      loss_sum = 0;
+      in_interval = 0;
+    }
+  }
+  ema_net_stale_ = true;
+  return last_mean;
+}
+
+diffusion::Denoiser<float>& WindowGenerator::ema_model() {
+  if (!ema_net_) ema_net_ = net_->clone();
+  if (ema_net_stale_) {
+    ema_.copy_to(ema_net_->params());
+    ema_net_stale_ = false;
+  }
+  return *ema_net_;
+}
+
+WindowSet WindowGenerator::sample(const std::vector<int>& tasks, const std::vector<double>& starts,
+                                  const diffusion::SampleOptions& opt) {
+  const Eigen::Index n = static_cast<Eigen::Index>(tasks.size());
+  if (time_conditioned() && starts.size() != tasks.size())
+    throw std::invalid_argument("WindowGenerator::sample: one start per window is required");
+  WindowSet w;
+  w.horizon = horizon();
+  w.cond.setZero(n, kNumTasks);
+  for (Eigen::Index i = 0; i < n; ++i) w.cond(i, tasks[i]) = 1.0f;
+  w.task = tasks;
+  w.start = time_conditioned() ? starts : std::vector<double>(tasks.size(), 0.0);
+  if (n == 0) {
+    w.x.resize(0, static_cast<Eigen::Index>(kObsDim) * horizon());
+    return w;
+  }
+  w.x = diffusion_
+            .sample(ema_model(), static_cast<int>(n), &w.cond, time_conditioned() ? &w.start : nullptr, opt)
+            .x;
+  return w;
+}
+
+double WindowGenerator::average_loss(const WindowSet& data, std::uint64_t seed, int repeats) {
+  return diffusion_.average_loss(ema_model(), data.x, &data.cond, time_conditioned() ? &data.start : nullptr,
+                                 seed, repeats);
+}
+
+ModelState WindowGenerator::save_state(const std::string& name) {
+  ModelState s = capture_model(name, net_->params(), &opt_);
+  const nn::ParamList<float> params = net_->params();
+  for (size_t i = 0; i < params.size(); ++i)
+    s.buffers.push_back(tensor_of("ema/" + params[i]->name, ema_.shadow()[i]));
+  nn::Matrix<float> lengths(1, kNumTasks);
+  for (int k = 0; k < kNumTasks; ++k) lengths(0, k) = static_cast<float>(max_length_[k]);
+  s.buffers.push_back(tensor_of("max_trajectory_length", lengths));
+  return s;
+}
+
+void WindowGenerator::load_state(const ModelState& s, const std::string& source) {
+  restore_model(s, net_->params(), &opt_, source);
+  const std::string where = source + ": model '" + s.name + "'";
+  const nn::ParamList<float> params = net_->params();
+  if (s.buffers.size() != params.size() + 1)
+    throw std::runtime_error(where + ": buffers: expected " + std::to_string(params.size() + 1) +
+                             " tensors (EMA weights and lengths), found " + std::to_string(s.buffers.size()));
+  for (size_t i = 0; i < params.size(); ++i) {
+    if (s.buffers[i].name != "ema/" + params[i]->name)
+      throw std::runtime_error(where + ": buffer " + std::to_string(i) + ": expected 'ema/" +
+                               params[i]->name + "', found '" + s.buffers[i].name + "'");
+    copy_into(s.buffers[i], ema_.shadow()[i], where);
+  }
+  nn::Matrix<float> lengths(1, kNumTasks);
+  copy_into(s.buffers.back(), lengths, where);
+  for (int k = 0; k < kNumTasks; ++k) max_length_[k] = static_cast<int>(lengths(0, k));
+  ema_net_stale_ = true;
+}
+
+}  // namespace tdgr
