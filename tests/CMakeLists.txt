@@ -69,6 +69,18 @@ tdgr_cli_error_test(tdgr-toy-out-under-file "not-a-dataset.tdgrd/toy: cannot cre
 file(MAKE_DIRECTORY "${TDGR_CLI_TMP}/toy-blocked/toy.svg")
 tdgr_cli_error_test(tdgr-toy-output-is-directory "toy.svg: is a directory" $<TARGET_FILE:tdgr> toy
                     --out "${TDGR_CLI_TMP}/toy-blocked")
+tdgr_cli_error_test(tdgr-train-replay-ratio "--replay-ratio: expected a number in \\(0, 1\\)" $<TARGET_FILE:tdgr>
+                    train --method tdgr --replay-ratio 1.5 --out "${TDGR_CLI_TMP}/never")
+tdgr_cli_error_test(tdgr-train-unknown-sampler "unknown sampler 'ddjm'" $<TARGET_FILE:tdgr> train --method tdgr
+                    --sampler ddjm --out "${TDGR_CLI_TMP}/never")
+tdgr_cli_error_test(tdgr-train-ddim-steps "--ddim-steps: expected at most --diffusion-steps" $<TARGET_FILE:tdgr>
+                    train --method tdgr --ddim-steps 2000 --out "${TDGR_CLI_TMP}/never")
+tdgr_cli_error_test(tdgr-train-unknown-unet "unknown layout 'huge'" $<TARGET_FILE:tdgr> train --method dgr
+                    --unet huge --out "${TDGR_CLI_TMP}/never")
+tdgr_cli_error_test(tdgr-ablate-unknown-study "unknown study 'bogus'" $<TARGET_FILE:tdgr> ablate bogus
+                    --out "${TDGR_CLI_TMP}/never-ablate")
+tdgr_cli_error_test(tdgr-ablate-bad-sampler "--samplers: unknown sampler 'dpm'" $<TARGET_FILE:tdgr> ablate sampler
+                    --samplers dpm --data "${TDGR_CLI_TMP}/missing.tdgrd" --out "${TDGR_CLI_TMP}/never-ablate")
 
 # CTest splits test names at ';' (doctest_discover_tests passes a list), and a doctest filter that
 # matches nothing passes: a TEST_CASE name with ';' would silently run nothing. Refuse them.

@@ -14,6 +14,7 @@ add_library(tdgr_trainer STATIC
   checkpoint.cpp
   progress.cpp
   run.cpp
+  figures.cpp
   methods/basic_methods.cpp
   methods/replay_common.cpp
   methods/generative_replay.cpp
@@ -28,6 +29,7 @@ add_library(tdgr_trainer STATIC
   diffusion/mlp_denoiser.cpp
   toy.cpp
   cli/toy_command.cpp
+  cli/ablate_command.cpp
   diffusion/temporal_unet.cpp)
 target_include_directories(tdgr_trainer PUBLIC "${PROJECT_SOURCE_DIR}")
 find_package(Threads REQUIRED)

@@ -13,6 +13,7 @@
 #include "trainer/checkpoint.hpp"
 #include "trainer/collect.hpp"
 #include "trainer/evaluate.hpp"
+#include "trainer/figures.hpp"
 #include "trainer/methods/method.hpp"
 #include "trainer/metrics.hpp"
 #include "trainer/progress.hpp"
@@ -146,9 +147,10 @@ json::Value run_training(RunConfig cfg, const RunOptions& opt) {
   LearnerConfig lc;
   lc.hidden = cfg.hidden;
   lc.lr = cfg.lr;
-  // Bit-identical on any thread count; adaptive, because replay methods train a generator beside it.
-  lc.threads = cfg.threads;
-  lc.adaptive_threads = cfg.threads > 1;
+  // Bit-identical on any thread count.
+  // Replay methods train their generator on another thread at the same time: the learner keeps one core.
+  lc.threads = uses_generator(cfg.method) ? 1 : cfg.threads;
+  lc.adaptive_threads = lc.threads > 1;
   Learner learner(lc, derive_seed(cfg.seed, "learner"));
   Evaluator evaluator(cfg.threads);
 
@@ -290,6 +292,8 @@ json::Value run_training(RunConfig cfg, const RunOptions& opt) {
 
     const json::Value metrics = build_metrics(s + 1 == n);
     json::write_file(opt.out_dir + "/metrics.json", metrics);
+    const std::string figure = generator_loss_svg(metrics);
+    if (!figure.empty()) write_file_atomic(opt.out_dir + "/generator_loss.svg", figure);
     CheckpointData ck;
     ck.config_json = json::dump(to_json(cfg), 0);
     ck.metrics_json = json::dump(metrics, 0);

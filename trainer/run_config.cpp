@@ -21,14 +21,14 @@ struct PresetRow {
 // The one preset table. smoke: seconds, for CI. quick: minutes. default: the laptop CW10 run (multitask
 // reaches ~95% after 10 epochs here; 30 leaves margin). paper: the appendix's values (finetune 250 epochs
 // per task, multitask 500, 100 evaluation episodes).
-// Generators: smoke a tiny U-net for a few steps; default the 1.05 M-parameter small U-net, 5k steps per
-// stage plus 10k at the first (the reference: 10k plus 50k) at a larger step size, and DDIM with 50
-// steps for replay; paper the reference's U-net, steps, effective batch (32 x 2 accumulated) and lr, and
-// full DDPM.
+// Generators: smoke a tiny U-net for a few steps; default the 1.05 M-parameter small U-net, 8k steps per
+// stage plus 12k at the first (the reference: 10k plus 50k) at a 6x larger step size (with 5k steps at
+// 3e-4 a CW10 run forgot push-wall entirely at the next stage), and DDIM with 50 steps for replay; paper the
+// reference's U-net, steps, effective batch (32 x 2 accumulated) and lr, and full DDPM.
 constexpr PresetRow kPresets[] = {
     {"smoke", 4, 1, 1, 2, "tiny", 20, 20, 8, 1e-3, "ddim", 4},
     {"quick", 100, 5, 5, 20, "small", 1000, 2000, 32, 3e-4, "ddim", 20},
-    {"default", 100, 30, 30, 100, "small", 5000, 10000, 32, 3e-4, "ddim", 50},
+    {"default", 100, 30, 30, 100, "small", 8000, 12000, 32, 6e-4, "ddim", 50},
     {"paper", 100, 250, 500, 100, "paper", 10000, 50000, 64, 1e-4, "ddpm", 50},
 };
 }  // namespace

@@ -23,7 +23,23 @@ struct TrainArgs {
   RunOptions run;
 };
 
+// tdgr ablate STUDY: one run per setting under --out (finished runs are reused, stopped ones resumed),
+// then the study's table, printed and written to OUT/STUDY.md.
+//  replay-ratio: methods (default tdgr, dgr) x ratios (default 0.5 .. 0.9); the paper's table (d).
+//  sampler:      t-DGR with each sampler (default ddpm, ddim:10, ddim:50, ddim:100): success and replay time.
+struct AblateArgs {
+  std::string study;
+  TrainArgs base;  // preset and run flags shared by every run of the study
+  std::vector<double> ratios;
+  std::vector<std::string> methods;
+  std::vector<std::string> samplers;
+};
+
+// The resolved configuration of tdgr train's flags (also the base of an ablation's runs).
+RunConfig resolve_run_config(const TrainArgs& a);
+
 int run_collect(CollectArgs args);
+int run_ablate(const AblateArgs& args);
 int run_train(const TrainArgs& args);
 int run_report(const std::vector<std::string>& runs, const std::string& reference_run);
 int run_data_info(const std::string& path);

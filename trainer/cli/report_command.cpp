@@ -4,12 +4,15 @@
 // run's success matrix with the given single-task reference run.
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <map>
 #include <stdexcept>
 
 #include "runtime/task_registry.hpp"
 #include "trainer/cli/commands.hpp"
 #include "trainer/metrics.hpp"
+
+namespace fs = std::filesystem;
 
 namespace tdgr {
 
@@ -65,7 +68,7 @@ int run_report(const std::vector<std::string>& runs, const std::string& referenc
       reference_run.empty() ? std::vector<double>{} : load_reference_success(reference_run);
   struct Row {
     Cell sr, ft, f;
-    std::vector<double> wall, rss;
+    std::vector<double> wall, rss, replay, learner, generator, eval;
     int seeds = 0;
   };
   std::map<std::string, Row> rows;
@@ -81,28 +84,55 @@ int run_report(const std::vector<std::string>& runs, const std::string& referenc
     }
     const std::string method = m.at("method").as_string();
     const ContinualMetrics cm = compute_metrics(stages_of(m), matrix, reference, method == "single");
-    const std::string key = m.at("benchmark").as_string() + " " + method;
+    // Generative replay runs are told apart by their replay ratio and sampler (ablations).
+    std::string key = m.at("benchmark").as_string() + " " + method;
+    if (!m.at("generator").is_null() && fs::exists(dir + "/config.json")) {
+      const json::Value c = json::parse_file(dir + "/config.json");
+      if (c.contains("replay")) {
+        const json::Value& r = c.at("replay");
+        char buf[96];
+        std::snprintf(buf, sizeof buf, " (r %.2f, %s)", r.at("ratio").as_double(),
+                      r.at("sampler").as_string() == "ddpm"
+                          ? ("DDPM " + std::to_string(r.at("diffusion_steps").as_int())).c_str()
+                          : ("DDIM " + std::to_string(r.at("ddim_steps").as_int())).c_str());
+        key += buf;
+      }
+    }
     if (!rows.count(key)) order.push_back(key);
     Row& r = rows[key];
     r.sr.values.push_back(cm.average_success);
     r.ft.values.push_back(cm.forward_transfer);
     r.f.values.push_back(cm.forgetting);
-    r.wall.push_back(m.at("timing_s").at("total").as_double());
+    const json::Value& t = m.at("timing_s");
+    r.wall.push_back(t.at("total").as_double());
+    r.replay.push_back(t.at("replay").as_double());
+    r.learner.push_back(t.at("learner").as_double());
+    r.generator.push_back(t.at("generator").as_double());
+    r.eval.push_back(t.at("eval").as_double());
     r.rss.push_back(m.at("peak_rss_bytes").as_double());
     ++r.seeds;
   }
   std::printf(
-      "| benchmark method | seeds | success %% | forward transfer %% | forgetting %% | wall time | peak RSS "
-      "|\n");
-  std::printf("|---|---|---|---|---|---|---|\n");
+      "| benchmark method | seeds | success %% | forward transfer %% | forgetting %% | wall time | replay / "
+      "learner / generator / eval | peak RSS |\n");
+  std::printf("|---|---|---|---|---|---|---|---|\n");
+  auto mean = [](const std::vector<double>& v) {
+    double a = 0;
+    for (double x : v) a += x / v.size();
+    return a;
+  };
   for (const std::string& key : order) {
     const Row& r = rows[key];
     double wall = 0, rss = 0;
     for (double w : r.wall) wall += w / r.wall.size();
     for (double x : r.rss) rss = std::max(rss, x);
-    std::printf("| %s | %d | %s | %s | %s | %.0f s | %.0f MiB |\n", key.c_str(), r.seeds, r.sr.text().c_str(),
-                r.ft.text().c_str(), r.f.text().c_str(), wall, rss / (1 << 20));
+    std::printf("| %s | %d | %s | %s | %s | %.0f s | %.0f / %.0f / %.0f / %.0f s | %.0f MiB |\n", key.c_str(),
+                r.seeds, r.sr.text().c_str(), r.ft.text().c_str(), r.f.text().c_str(), wall, mean(r.replay),
+                mean(r.learner), mean(r.generator), mean(r.eval), rss / (1 << 20));
   }
+  std::printf(
+      "(learner and generator train at the same time, so the four parts can sum to more than the "
+      "wall time)\n");
   if (reference.empty())
     std::printf("(forward transfer needs --reference RUN_DIR of a `--method single` run)\n");
   return 0;

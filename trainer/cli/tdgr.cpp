@@ -14,6 +14,42 @@ int usage_error(const char* what) {
   std::fprintf(stderr, "tdgr: error: %s (see tdgr --help)\n", what);
   return 2;
 }
+
+// The flags that set a run's configuration (tdgr train, tdgr ablate); those given are recorded by name.
+void add_run_flags(CLI::App* app, tdgr::TrainArgs& args, std::vector<CLI::Option*>& flags) {
+  flags.push_back(app->add_option("--benchmark", args.given.benchmark, "cw10 | cw20 | bb10"));
+  flags.push_back(
+      app->add_option("--method", args.given.method, "finetune | multitask | single | tdgr | dgr | cril"));
+  flags.push_back(
+      app->add_option("--seed", args.given.seed, "run seed (learner init, shuffling, evaluation)"));
+  flags.push_back(app->add_option("--threads", args.given.threads, "worker threads"));
+  flags.push_back(
+      app->add_option("--data", args.given.data_path, "demonstrations (default: collect into the run)"));
+  flags.push_back(
+      app->add_option("--demos-per-task", args.given.demos_per_task, "demonstrations to collect per task"));
+  flags.push_back(app->add_option("--epochs", args.given.epochs_per_stage, "learner epochs per stage"));
+  flags.push_back(
+      app->add_option("--multitask-epochs", args.given.multitask_epochs, "epochs of the multitask learner"));
+  flags.push_back(app->add_option("--batch-size", args.given.batch_size, "learner batch size"));
+  flags.push_back(app->add_option("--lr", args.given.lr, "learner learning rate"));
+  flags.push_back(
+      app->add_option("--eval-episodes", args.given.eval_episodes, "evaluation episodes per task"));
+  flags.push_back(app->add_option("--reference", args.given.reference_run,
+                                  "a --method single run directory: the s_ref of forward transfer"));
+  flags.push_back(app->add_option("--replay-ratio", args.given.replay_ratio,
+                                  "generated share r of the learner's data (tdgr, dgr, cril)"));
+  flags.push_back(
+      app->add_option("--unet", args.given.unet, "generator U-net: tiny | small | default | paper"));
+  flags.push_back(app->add_option("--horizon", args.given.horizon, "generator window length H"));
+  flags.push_back(app->add_option("--gen-steps", args.given.gen_steps, "generator training steps per stage"));
+  flags.push_back(app->add_option("--gen-warmup-steps", args.given.gen_warmup_steps,
+                                  "extra generator steps at the first stage"));
+  flags.push_back(app->add_option("--gen-batch-size", args.given.gen_batch_size, "generator batch size"));
+  flags.push_back(app->add_option("--gen-lr", args.given.gen_lr, "generator learning rate"));
+  flags.push_back(app->add_option("--diffusion-steps", args.given.diffusion_steps, "diffusion steps T"));
+  flags.push_back(app->add_option("--sampler", args.given.sampler, "replay sampler: ddpm | ddim"));
+  flags.push_back(app->add_option("--ddim-steps", args.given.ddim_steps, "DDIM steps K (--sampler ddim)"));
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -39,44 +75,25 @@ int main(int argc, char** argv) {
   std::vector<CLI::Option*> train_flags;
   tr->add_option("--out", train.run.out_dir, "run directory to write (required)");
   tr->add_option("--preset", train.preset, "smoke | quick | default | paper");
-  train_flags.push_back(tr->add_option("--benchmark", train.given.benchmark, "cw10 | cw20 | bb10"));
-  train_flags.push_back(
-      tr->add_option("--method", train.given.method, "finetune | multitask | single | tdgr | dgr | cril"));
-  train_flags.push_back(
-      tr->add_option("--seed", train.given.seed, "run seed (learner init, shuffling, evaluation)"));
-  train_flags.push_back(tr->add_option("--threads", train.given.threads, "worker threads"));
-  train_flags.push_back(
-      tr->add_option("--data", train.given.data_path, "demonstrations (default: collect into the run)"));
-  train_flags.push_back(
-      tr->add_option("--demos-per-task", train.given.demos_per_task, "demonstrations to collect per task"));
-  train_flags.push_back(tr->add_option("--epochs", train.given.epochs_per_stage, "learner epochs per stage"));
-  train_flags.push_back(
-      tr->add_option("--multitask-epochs", train.given.multitask_epochs, "epochs of the multitask learner"));
-  train_flags.push_back(tr->add_option("--batch-size", train.given.batch_size, "learner batch size"));
-  train_flags.push_back(tr->add_option("--lr", train.given.lr, "learner learning rate"));
-  train_flags.push_back(
-      tr->add_option("--eval-episodes", train.given.eval_episodes, "evaluation episodes per task"));
-  train_flags.push_back(tr->add_option("--reference", train.given.reference_run,
-                                       "a --method single run directory: the s_ref of forward transfer"));
-  train_flags.push_back(tr->add_option("--replay-ratio", train.given.replay_ratio,
-                                       "generated share r of the learner's data (tdgr, dgr, cril)"));
-  train_flags.push_back(
-      tr->add_option("--unet", train.given.unet, "generator U-net: tiny | small | default | paper"));
-  train_flags.push_back(tr->add_option("--horizon", train.given.horizon, "generator window length H"));
-  train_flags.push_back(
-      tr->add_option("--gen-steps", train.given.gen_steps, "generator training steps per stage"));
-  train_flags.push_back(tr->add_option("--gen-warmup-steps", train.given.gen_warmup_steps,
-                                       "extra generator steps at the first stage"));
-  train_flags.push_back(
-      tr->add_option("--gen-batch-size", train.given.gen_batch_size, "generator batch size"));
-  train_flags.push_back(tr->add_option("--gen-lr", train.given.gen_lr, "generator learning rate"));
-  train_flags.push_back(
-      tr->add_option("--diffusion-steps", train.given.diffusion_steps, "diffusion steps T"));
-  train_flags.push_back(tr->add_option("--sampler", train.given.sampler, "replay sampler: ddpm | ddim"));
-  train_flags.push_back(
-      tr->add_option("--ddim-steps", train.given.ddim_steps, "DDIM steps K (--sampler ddim)"));
+  add_run_flags(tr, train, train_flags);
   tr->add_flag("--resume", train.run.resume, "continue the run in --out from its newest checkpoint");
   tr->add_flag("--quiet", train.run.quiet, "no progress line");
+
+  tdgr::AblateArgs ablate;
+  CLI::App* ab = app.add_subcommand(
+      "ablate",
+      "run a study and print its table: replay-ratio (the paper's table d) or sampler (DDIM vs DDPM)");
+  std::vector<CLI::Option*> ablate_flags;
+  ab->add_option("STUDY", ablate.study, "replay-ratio | sampler")->required();
+  ab->add_option("--out", ablate.base.run.out_dir, "directory for the study's runs and table (required)");
+  ab->add_option("--preset", ablate.base.preset, "smoke | quick | default | paper");
+  ab->add_option("--ratios", ablate.ratios, "replay ratios (replay-ratio)")->delimiter(',');
+  ab->add_option("--methods", ablate.methods, "methods (replay-ratio: tdgr,dgr; sampler: tdgr)")
+      ->delimiter(',');
+  ab->add_option("--samplers", ablate.samplers, "samplers (sampler), e.g. ddpm,ddim:10,ddim:50")
+      ->delimiter(',');
+  add_run_flags(ab, ablate.base, ablate_flags);
+  ab->add_flag("--quiet", ablate.base.run.quiet, "no progress line");
 
   std::vector<std::string> report_runs;
   std::string report_reference;
@@ -123,6 +140,9 @@ int main(int argc, char** argv) {
   if (*rep && report_runs.empty()) return usage_error("report: at least one RUN directory is required");
   if (*tr && train.run.out_dir.empty()) return usage_error("train: --out DIR is required");
   if (*ty && toy.out.empty()) return usage_error("toy: --out DIR is required");
+  if (*ab && ablate.base.run.out_dir.empty()) return usage_error("ablate: --out DIR is required");
+  for (CLI::Option* o : ablate_flags)
+    if (o->count()) ablate.base.overrides.push_back(o->get_name());
   for (CLI::Option* o : train_flags)
     if (o->count()) train.overrides.push_back(o->get_name());
   try {
@@ -130,6 +150,7 @@ int main(int argc, char** argv) {
     if (*info) return tdgr::run_data_info(info_path);
     if (*tr) return tdgr::run_train(train);
     if (*ty) return tdgr::run_toy(toy);
+    if (*ab) return tdgr::run_ablate(ablate);
     if (*rep) return tdgr::run_report(report_runs, report_reference);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "tdgr: error: %s\n", e.what());

@@ -7,8 +7,7 @@
 
 namespace tdgr {
 
-namespace {
-RunConfig resolve(const TrainArgs& a) {
+RunConfig resolve_run_config(const TrainArgs& a) {
   RunConfig c = preset_config(a.preset);
   const RunConfig& g = a.given;
   for (const std::string& f : a.overrides) {
@@ -62,6 +61,7 @@ RunConfig resolve(const TrainArgs& a) {
   return c;
 }
 
+namespace {
 std::string pct(const json::Value& v) {
   if (v.is_null() || !std::isfinite(v.as_double())) return "-";
   char buf[32];
@@ -75,7 +75,7 @@ int run_train(const TrainArgs& args) {
     std::fprintf(stderr,
                  "tdgr: note: --resume continues with the run's own config.json; %zu flag(s) ignored\n",
                  args.overrides.size());
-  const RunConfig cfg = args.run.resume ? RunConfig{} : resolve(args);
+  const RunConfig cfg = args.run.resume ? RunConfig{} : resolve_run_config(args);
   if (!args.run.resume) validate(cfg);
   const json::Value m = run_training(cfg, args.run);
 

@@ -1,0 +1,168 @@
+// tdgr ablate: a study of several training runs and its table. Each run has its own directory under
+// --out, so a study that is stopped resumes where it was: finished runs are read back, stopped ones
+// resumed from their newest checkpoint, and the rest started. All runs share one dataset (--data, or
+// one collected into OUT/demos.tdgrd).
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <stdexcept>
+
+#include "trainer/atomic_file.hpp"
+#include "trainer/cli/commands.hpp"
+#include "trainer/collect.hpp"
+
+namespace fs = std::filesystem;
+
+namespace tdgr {
+
+namespace {
+
+struct Setting {
+  std::string name;  // the run's directory under --out
+  RunConfig cfg;
+};
+
+json::Value run_or_reuse(const Setting& s, const std::string& dir, bool quiet) {
+  const std::string metrics = dir + "/metrics.json";
+  if (fs::exists(metrics)) {
+    const json::Value m = json::parse_file(metrics);
+    if (m.at("complete").as_bool()) return m;
+  }
+  RunOptions o;
+  o.out_dir = dir;
+  o.quiet = quiet;
+  o.resume = fs::exists(dir + "/checkpoints") && !fs::is_empty(dir + "/checkpoints");
+  return run_training(o.resume ? RunConfig{} : s.cfg, o);
+}
+
+std::string pct(const json::Value& v) {
+  if (v.is_null() || !std::isfinite(v.as_double())) return "-";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.1f", 100 * v.as_double());
+  return buf;
+}
+
+std::string method_label(const std::string& m) {
+  if (m == "tdgr") return "t-DGR";
+  if (m == "dgr") return "DGR";
+  if (m == "cril") return "CRIL";
+  return m;
+}
+
+// "ddpm", "ddim:K" -> the config's sampler fields; throws for anything else.
+void apply_sampler(const std::string& spec, RunConfig& c) {
+  if (spec == "ddpm") {
+    c.sampler = "ddpm";
+    return;
+  }
+  if (spec.rfind("ddim:", 0) == 0) {
+    try {
+      c.ddim_steps = std::stoi(spec.substr(5));
+    } catch (const std::exception&) {
+      throw std::runtime_error("--samplers: '" + spec + "': expected ddim:K with a whole number K");
+    }
+    c.sampler = "ddim";
+    return;
+  }
+  throw std::runtime_error("--samplers: unknown sampler '" + spec + "'; expected ddpm or ddim:K");
+}
+
+}  // namespace
+
+int run_ablate(const AblateArgs& args) {
+  if (args.study != "replay-ratio" && args.study != "sampler")
+    throw std::runtime_error("ablate: unknown study '" + args.study + "'; valid: replay-ratio, sampler");
+  const std::string out = args.base.run.out_dir;
+  RunConfig base = resolve_run_config(args.base);
+  fs::create_directories(out);
+  if (base.data_path.empty()) {
+    base.data_path = out + "/demos.tdgrd";
+    if (!fs::exists(base.data_path)) {
+      std::fprintf(stderr, "tdgr ablate: collecting %d demonstrations per task into %s\n",
+                   base.demos_per_task, base.data_path.c_str());
+      CollectOptions co;
+      co.per_task = base.demos_per_task;
+      co.seed = base.data_seed;
+      co.threads = base.threads;
+      save_dataset(base.data_path, collect_demonstrations(co, nullptr));
+    }
+  }
+
+  std::vector<Setting> settings;
+  std::string table;
+  if (args.study == "replay-ratio") {
+    const std::vector<double> ratios =
+        args.ratios.empty() ? std::vector<double>{0.5, 0.6, 0.7, 0.8, 0.9} : args.ratios;
+    const std::vector<std::string> methods =
+        args.methods.empty() ? std::vector<std::string>{"tdgr", "dgr"} : args.methods;
+    for (double r : ratios)
+      for (const std::string& m : methods) {
+        Setting s;
+        s.cfg = base;
+        s.cfg.method = m;
+        s.cfg.replay_ratio = r;
+        char name[64];
+        std::snprintf(name, sizeof name, "%s-r%.2f", m.c_str(), r);
+        s.name = name;
+        validate(s.cfg);
+        settings.push_back(s);
+      }
+    std::vector<json::Value> results;
+    for (size_t i = 0; i < settings.size(); ++i) {
+      std::fprintf(stderr, "tdgr ablate: run %zu/%zu: %s\n", i + 1, settings.size(),
+                   settings[i].name.c_str());
+      results.push_back(run_or_reuse(settings[i], out + "/" + settings[i].name, args.base.run.quiet));
+    }
+    table = "Average success (%) by replay ratio r, " + base.benchmark + ", preset " + base.preset +
+            ", seed " + std::to_string(base.seed) + " (the paper's table d)\n\n| r |";
+    for (const std::string& m : methods) table += " " + method_label(m) + " |";
+    table += "\n|---|";
+    for (size_t k = 0; k < methods.size(); ++k) table += "---|";
+    table += "\n";
+    for (size_t i = 0; i < ratios.size(); ++i) {
+      char r[16];
+      std::snprintf(r, sizeof r, "%.2f", ratios[i]);
+      table += std::string("| ") + r + " |";
+      for (size_t k = 0; k < methods.size(); ++k)
+        table += " " + pct(results[i * methods.size() + k].at("average_success")) + " |";
+      table += "\n";
+    }
+  } else {
+    const std::vector<std::string> samplers =
+        args.samplers.empty() ? std::vector<std::string>{"ddpm", "ddim:10", "ddim:50", "ddim:100"}
+                              : args.samplers;
+    const std::string method = args.methods.empty() ? "tdgr" : args.methods.front();
+    for (const std::string& sp : samplers) {
+      Setting s;
+      s.cfg = base;
+      s.cfg.method = method;
+      apply_sampler(sp, s.cfg);
+      s.name = method + "-" +
+               (s.cfg.sampler == "ddpm" ? std::string("ddpm") : "ddim" + std::to_string(s.cfg.ddim_steps));
+      validate(s.cfg);
+      settings.push_back(s);
+    }
+    table =
+        method_label(method) + " by replay sampler, " + base.benchmark + ", preset " + base.preset +
+        ", seed " + std::to_string(base.seed) +
+        "\n\n| sampler | network evaluations per window | success % | forgetting % | replay s | total s |\n"
+        "|---|---|---|---|---|---|\n";
+    for (size_t i = 0; i < settings.size(); ++i) {
+      std::fprintf(stderr, "tdgr ablate: run %zu/%zu: %s\n", i + 1, settings.size(),
+                   settings[i].name.c_str());
+      const json::Value m = run_or_reuse(settings[i], out + "/" + settings[i].name, args.base.run.quiet);
+      const RunConfig& c = settings[i].cfg;
+      const int evals = c.sampler == "ddpm" ? c.diffusion_steps : c.ddim_steps;
+      char row[256];
+      std::snprintf(row, sizeof row, "| %s | %d | %s | %s | %.0f | %.0f |\n", settings[i].name.c_str(), evals,
+                    pct(m.at("average_success")).c_str(), pct(m.at("forgetting")).c_str(),
+                    m.at("timing_s").at("replay").as_double(), m.at("timing_s").at("total").as_double());
+      table += row;
+    }
+  }
+  std::printf("%s", table.c_str());
+  write_file_atomic(out + "/" + args.study + ".md", table);
+  return 0;
+}
+
+}  // namespace tdgr

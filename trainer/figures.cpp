@@ -1,0 +1,85 @@
+#include "trainer/figures.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <vector>
+
+namespace tdgr {
+
+namespace {
+// Ten distinguishable colours (the task lines, in one-hot order).
+const char* kColours[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd",
+                          "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"};
+
+std::string fmt(const char* f, double a, double b = 0, double c = 0, double d = 0) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, f, a, b, c, d);
+  return buf;
+}
+}  // namespace
+
+std::string generator_loss_svg(const json::Value& m) {
+  if (!m.contains("generator_loss_matrix") || m.at("generator_loss_matrix").is_null()) return "";
+  const auto& rows = m.at("generator_loss_matrix").as_array();
+  if (rows.empty()) return "";
+  const auto& tasks = m.at("tasks").as_array();
+  const auto& stage_names = m.at("stages").as_array();
+  const int S = static_cast<int>(stage_names.size()), done = static_cast<int>(rows.size());
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (const json::Value& r : rows)
+    for (const json::Value& x : r.as_array())
+      if (!x.is_null() && std::isfinite(x.as_double()))
+        lo = std::min(lo, x.as_double()), hi = std::max(hi, x.as_double());
+  if (!(hi >= lo)) return "";
+  const double pad = std::max(1e-3, 0.08 * (hi - lo));
+  lo -= pad;
+  hi += pad;
+  const double W = 760, H = 420, L = 70, R = 170, T = 40, B = 70;
+  auto X = [&](int s) { return L + (S > 1 ? (W - L - R) * s / (S - 1) : 0.0); };
+  auto Y = [&](double v) { return T + (H - T - B) * (hi - v) / (hi - lo); };
+  std::string svg =
+      fmt("<svg xmlns='http://www.w3.org/2000/svg' width='%.0f' height='%.0f' font-family='sans-serif' "
+          "font-size='12'>\n",
+          W, H);
+  svg += "<rect width='100%' height='100%' fill='white'/>\n";
+  svg += "<text x='" + fmt("%.0f", L) +
+         "' y='22' font-size='15'>Generator loss on each task's real data after each stage (" +
+         m.at("benchmark").as_string() + " " + m.at("method").as_string() + ", seed " +
+         std::to_string(m.at("seed").as_uint64()) + ")</text>\n";
+  svg += fmt("<line x1='%.1f' y1='%.1f' x2='%.1f' y2='%.1f' stroke='black'/>\n", L, H - B, W - R, H - B);
+  svg += fmt("<line x1='%.1f' y1='%.1f' x2='%.1f' y2='%.1f' stroke='black'/>\n", L, T, L, H - B);
+  for (int k = 0; k <= 4; ++k) {
+    const double v = lo + (hi - lo) * k / 4;
+    svg += fmt("<text x='%.1f' y='%.1f' text-anchor='end'>%.3f</text>\n", L - 6, Y(v) + 4, v);
+    svg += fmt("<line x1='%.1f' y1='%.1f' x2='%.1f' y2='%.1f' stroke='#ddd'/>\n", L, Y(v), W - R, Y(v));
+  }
+  for (int s = 0; s < S; ++s)
+    svg += fmt("<text x='%.1f' y='%.1f' text-anchor='end' transform='rotate(-35 %.1f %.1f)'>", X(s),
+               H - B + 16, X(s), H - B + 16) +
+           stage_names[s].as_string() + "</text>\n";
+  svg += fmt(
+      "<text x='20' y='%.1f' transform='rotate(-90 20 %.1f)' text-anchor='middle'>diffusion loss</text>\n",
+      (T + H - B) / 2, (T + H - B) / 2);
+  for (size_t t = 0; t < tasks.size() && t < 10; ++t) {
+    std::string pts;
+    int n = 0;
+    for (int s = 0; s < done; ++s) {
+      const json::Value& x = rows[s].at(t);
+      if (x.is_null() || !std::isfinite(x.as_double())) continue;
+      pts += fmt("%.1f,%.1f ", X(s), Y(x.as_double()));
+      ++n;
+    }
+    if (n == 0) continue;
+    svg += std::string("<polyline fill='none' stroke-width='2' stroke='") + kColours[t] + "' points='" + pts +
+           "'/>\n";
+    svg += fmt("<rect x='%.1f' y='%.1f' width='12' height='3' fill='", W - R + 14, T + 18 * t + 6) +
+           kColours[t] + "'/>" + fmt("<text x='%.1f' y='%.1f'>", W - R + 32, T + 18 * t + 12) +
+           tasks[t].as_string() + "</text>\n";
+  }
+  svg += "</svg>\n";
+  return svg;
+}
+
+}  // namespace tdgr
