@@ -6,6 +6,9 @@ add_library(tdgr_runtime STATIC
   task.cpp
   task_registry.cpp
   mlp.cpp
+  policy_model.cpp
+  policy_loop.cpp
+  generator_file.cpp
   ${TDGR_TASK_SOURCES})
 target_include_directories(tdgr_runtime PUBLIC "${PROJECT_SOURCE_DIR}")
 target_compile_definitions(tdgr_runtime

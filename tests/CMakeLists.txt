@@ -82,6 +82,28 @@ tdgr_cli_error_test(tdgr-ablate-unknown-study "unknown study 'bogus'" $<TARGET_F
 tdgr_cli_error_test(tdgr-ablate-bad-sampler "--samplers: unknown sampler 'dpm'" $<TARGET_FILE:tdgr> ablate sampler
                     --samplers dpm --data "${TDGR_CLI_TMP}/missing.tdgrd" --out "${TDGR_CLI_TMP}/never-ablate")
 
+# Exported models: tdgr export and tdgr-run --model / inspect.
+file(WRITE "${TDGR_CLI_TMP}/empty.tdgrp" "")
+file(MAKE_DIRECTORY "${TDGR_CLI_TMP}/a-directory.tdgrp")
+tdgr_cli_error_test(tdgr-export-no-run "export: --run DIR is required" $<TARGET_FILE:tdgr> export)
+tdgr_cli_error_test(tdgr-export-missing-run "nowhere: not a run directory" $<TARGET_FILE:tdgr> export
+                    --run "${TDGR_CLI_TMP}/nowhere")
+tdgr_cli_error_test(tdgr-export-bad-stage "--stage: Value 0 not in range" $<TARGET_FILE:tdgr> export --run x --stage 0)
+tdgr_cli_error_test(tdgr-run-model-missing "missing.tdgrp: cannot open" $<TARGET_FILE:tdgr-run> --task push
+                    --model "${TDGR_CLI_TMP}/missing.tdgrp")
+tdgr_cli_error_test(tdgr-run-model-directory "a-directory.tdgrp: is a directory" $<TARGET_FILE:tdgr-run> --task push
+                    --model "${TDGR_CLI_TMP}/a-directory.tdgrp")
+tdgr_cli_error_test(tdgr-run-model-empty "empty.tdgrp: empty file" $<TARGET_FILE:tdgr-run> --task push
+                    --model "${TDGR_CLI_TMP}/empty.tdgrp")
+tdgr_cli_error_test(tdgr-run-model-foreign "not-a-dataset.tdgrd: not a tdgr policy \\(expected file identifier 'TDGP'\\)"
+                    $<TARGET_FILE:tdgr-run> --task push --model "${TDGR_CLI_TMP}/not-a-dataset.tdgrd")
+tdgr_cli_error_test(tdgr-run-policy-needs-model "--controller policy needs --model" $<TARGET_FILE:tdgr-run> --task push
+                    --controller policy)
+tdgr_cli_error_test(tdgr-run-inspect-missing "missing.tdgrp: cannot open" $<TARGET_FILE:tdgr-run> inspect
+                    "${TDGR_CLI_TMP}/missing.tdgrp")
+tdgr_cli_error_test(tdgr-run-inspect-foreign "not a tdgr policy" $<TARGET_FILE:tdgr-run> inspect
+                    "${TDGR_CLI_TMP}/not-a-dataset.tdgrd")
+
 # CTest splits test names at ';' (doctest_discover_tests passes a list), and a doctest filter that
 # matches nothing passes: a TEST_CASE name with ';' would silently run nothing. Refuse them.
 add_test(NAME meta/no-semicolon-in-test-names

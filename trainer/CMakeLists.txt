@@ -30,7 +30,9 @@ add_library(tdgr_trainer STATIC
   toy.cpp
   cli/toy_command.cpp
   cli/ablate_command.cpp
-  diffusion/temporal_unet.cpp)
+  diffusion/temporal_unet.cpp
+  export.cpp
+  cli/export_command.cpp)
 target_include_directories(tdgr_trainer PUBLIC "${PROJECT_SOURCE_DIR}")
 find_package(Threads REQUIRED)
 target_link_libraries(tdgr_trainer PUBLIC tdgr_runtime tdgr_schema Threads::Threads PRIVATE tdgr_options)

@@ -13,6 +13,7 @@
 #include "trainer/checkpoint.hpp"
 #include "trainer/collect.hpp"
 #include "trainer/evaluate.hpp"
+#include "trainer/export.hpp"
 #include "trainer/figures.hpp"
 #include "trainer/methods/method.hpp"
 #include "trainer/metrics.hpp"
@@ -305,6 +306,12 @@ json::Value run_training(RunConfig cfg, const RunOptions& opt) {
     ++stages_timed;
   }
   log.finish_status();
+  if (static_cast<int>(matrix.size()) == n) {  // a finished run exports its last stage (trainer/export.hpp)
+    ExportOptions export_opt;
+    export_opt.run_dir = opt.out_dir;
+    export_opt.quiet = opt.quiet;
+    export_run(export_opt);
+  }
   return build_metrics(static_cast<int>(matrix.size()) == n);
 }
 

@@ -1,51 +1,103 @@
 // tdgr-run: run a controller on CW10 tasks through the runtime's control loop and report the results.
+//   tdgr-run --tasks cw10 --controller expert --episodes 100     the scripted experts
+//   tdgr-run --model policy.tdgrp --task push --episodes 100     an exported policy, in fixed memory
+//   tdgr-run inspect MODEL                                         what a model file holds and needs
 #include <CLI/CLI.hpp>
 
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "runtime/control_loop.hpp"
+#include "runtime/generator_file.hpp"
+#include "runtime/policy_loop.hpp"
+#include "runtime/policy_model.hpp"
 #include "runtime/rng.hpp"
 #include "runtime/task_registry.hpp"
 #include "runtime/version.hpp"
+#include "schema/generator_generated.h"
+#include "schema/policy_generated.h"
 
 namespace {
 
 struct Options {
   std::vector<std::string> tasks;
   std::string controller = "expert";
+  std::string model;
   int episodes = 100;
   int max_steps = 200;
   std::uint64_t seed = 1;
+  bool seed_given = false;
+  double deadline_us = 0;
 };
 
-int run_tasks(const Options& opt) {
-  std::vector<const tdgr::TaskEntry*> entries;
-  for (const std::string& name : opt.tasks) {
+struct AlignedFree {
+  void operator()(void* p) const { std::free(p); }
+};
+using Block = std::unique_ptr<void, AlignedFree>;
+
+// One block for the whole program's model buffer or arena, 64-byte aligned.
+Block reserve(std::size_t bytes) {
+  const std::size_t n = (bytes + tdgr::kArenaAlignment - 1) / tdgr::kArenaAlignment * tdgr::kArenaAlignment;
+  return Block(std::aligned_alloc(tdgr::kArenaAlignment, n ? n : tdgr::kArenaAlignment));
+}
+
+long long peak_rss_bytes() {
+  std::FILE* f = std::fopen("/proc/self/status", "r");
+  if (!f) return 0;
+  char line[256];
+  long long kb = 0;
+  while (std::fgets(line, sizeof line, f))
+    if (std::strncmp(line, "VmHWM:", 6) == 0) kb = std::atoll(line + 6);
+  std::fclose(f);
+  return kb * 1024;
+}
+
+int fail(const std::string& what) {
+  std::fprintf(stderr, "tdgr-run: error: %s\n", what.c_str());
+  return 1;
+}
+
+bool resolve_tasks(const std::vector<std::string>& names, std::vector<const tdgr::TaskEntry*>* entries) {
+  for (const std::string& name : names) {
     if (name == "cw10") {
-      for (int i = 0; i < tdgr::task_count(); ++i) entries.push_back(&tdgr::task_entry(i));
+      for (int i = 0; i < tdgr::task_count(); ++i) entries->push_back(&tdgr::task_entry(i));
       continue;
     }
     const tdgr::TaskEntry* e = tdgr::find_task(name);
     if (!e) {
       std::fprintf(stderr, "tdgr-run: error: --task: unknown task '%s'; valid tasks: %s, or cw10\n",
                    name.c_str(), tdgr::task_names().c_str());
-      return 2;
+      return false;
     }
-    entries.push_back(e);
+    entries->push_back(e);
   }
+  return true;
+}
+
+// Reads a model file into one aligned block the program owns.
+tdgr::Status read_model(const std::string& path, Block* block, std::size_t* size) {
+  tdgr::Status s = tdgr::file_size(path.c_str(), size);
+  if (!s) return s;
+  *block = reserve(*size);
+  if (!*block)
+    return tdgr::Status::error(tdgr::StatusCode::io_error, "%s: cannot reserve %zu bytes", path.c_str(),
+                               *size);
+  return tdgr::read_file_into(path.c_str(), block->get(), *size, size);
+}
+
+int run_experts(const Options& opt, const std::vector<const tdgr::TaskEntry*>& entries) {
   std::printf("%-18s %8s %9s %5s %5s %7s %12s\n", "task", "success", "mean len", "min", "max", "faults",
               "env steps/s");
   double success_sum = 0;
   for (const tdgr::TaskEntry* e : entries) {
     tdgr::Status status;
     auto task = e->create(e->info, &status);
-    if (!task) {
-      std::fprintf(stderr, "tdgr-run: error: %s\n", status.what());
-      return 1;
-    }
+    if (!task) return fail(status.what());
     tdgr::ExpertController controller(e->expert);
     tdgr::EpisodeOptions eo;
     eo.max_steps = opt.max_steps;
@@ -76,19 +128,240 @@ int run_tasks(const Options& opt) {
   return 0;
 }
 
+void print_policy_header(const std::string& path, const tdgr::PolicyModel& m) {
+  std::printf("policy %s: %s, %d layers, %lld parameters, %zu weight bytes, file %zu bytes\n", path.c_str(),
+              m.producer(), m.mlp.num_layers, m.num_params, m.weight_bytes, m.file_bytes);
+  if (const tdgr::fb::Provenance* p = m.root->provenance())
+    std::printf("  from %s: %s %s (preset %s, seed %llu), stage %u%s%s%s\n",
+                p->run_dir() ? p->run_dir()->c_str() : "?", p->benchmark() ? p->benchmark()->c_str() : "?",
+                p->method() ? p->method()->c_str() : "?", p->preset() ? p->preset()->c_str() : "?",
+                static_cast<unsigned long long>(p->run_seed()), p->stage(), p->stage_name() ? " (" : "",
+                p->stage_name() ? p->stage_name()->c_str() : "", p->stage_name() ? ")" : "");
+}
+
+struct TaskRun {
+  const char* name;
+  double rate = 0, trainer = -1, mean_len = 0;
+  long faults = 0;
+  tdgr::RunPlan plan;
+  std::size_t arena_used = 0;
+  long stack_used = 0, stack_size = 0;
+  tdgr::LatencySummary policy, step;
+  double deadline_us = 0;
+};
+
+int run_model(const Options& opt, const std::vector<const tdgr::TaskEntry*>& entries) {
+  // Start-up: every reservation happens here, before the first episode.
+  Block file;
+  std::size_t size = 0;
+  tdgr::Status s = read_model(opt.model, &file, &size);
+  if (!s) return fail(s.what());
+  tdgr::PolicyModel model;
+  s = tdgr::load_policy(file.get(), size, &model);
+  if (!s) return fail(opt.model + ": " + s.what());
+  std::uint64_t seed = opt.seed;
+  if (!opt.seed_given && model.root->provenance()) seed = model.root->provenance()->run_seed();
+  print_policy_header(opt.model, model);
+  std::printf("  %d episodes per task, at most %d steps, evaluation seed %llu (the trainer's seeds)\n\n",
+              opt.episodes, opt.max_steps, static_cast<unsigned long long>(seed));
+
+  tdgr::LoopOptions lo;
+  lo.max_steps = opt.max_steps;
+  lo.latency_capacity = static_cast<std::size_t>(opt.episodes) * static_cast<std::size_t>(opt.max_steps);
+  if (lo.latency_capacity > 1000000) lo.latency_capacity = 1000000;
+  lo.deadline_s = opt.deadline_us * 1e-6;
+
+  std::vector<TaskRun> runs;
+  runs.reserve(entries.size());
+  std::printf("%-18s %8s %8s %9s %7s\n", "task", "success", "trainer", "mean len", "faults");
+  double sum = 0, trainer_sum = 0;
+  int trainer_n = 0;
+  for (const tdgr::TaskEntry* e : entries) {
+    if (model.task_index(e->info.name) < 0)
+      return fail(opt.model + ": the policy was not trained on task '" + e->info.name + "'");
+    tdgr::Status st;
+    auto task = e->create(e->info, &st);
+    if (!task) return fail(st.what());
+    TaskRun r;
+    r.name = e->info.name;
+    st = tdgr::plan_policy_run(model, task->model(), lo, &r.plan);
+    if (!st) return fail(st.what());
+    Block arena = reserve(r.plan.arena_bytes);
+    if (!arena) return fail("cannot reserve the arena");
+    tdgr::PolicyLoop loop;
+    st = loop.init(model, *task, lo, arena.get(), r.plan.arena_bytes);
+    if (!st) return fail(st.what());
+    // The loop: nothing below allocates until the episodes are done.
+    int successes = 0;
+    long success_steps = 0, faulted = 0;
+    for (int ep = 0; ep < opt.episodes; ++ep) {
+      const tdgr::EpisodeResult er = loop.run_episode(tdgr::policy_episode_seed(seed, e->info.name, ep));
+      if (er.success) {
+        ++successes;
+        success_steps += er.steps;
+      }
+      faulted += er.faults != 0;
+    }
+    r.rate = double(successes) / opt.episodes;
+    r.mean_len = successes ? double(success_steps) / successes : 0;
+    r.trainer = model.trainer_success(model.task_index(e->info.name));
+    r.faults = loop.faults().non_finite_action + loop.faults().faulted_episodes;
+    r.arena_used = loop.arena().high_water();
+    r.stack_used = task->data()->maxuse_stack;
+    r.stack_size = task->data()->nstack;
+    r.policy = loop.policy_latency();
+    r.step = loop.step_latency();
+    r.deadline_us = loop.deadline_s() * 1e6;
+    sum += r.rate;
+    char trainer[16] = "-";
+    if (r.trainer >= 0) {
+      std::snprintf(trainer, sizeof trainer, "%.3f", r.trainer);
+      trainer_sum += r.trainer;
+      ++trainer_n;
+    }
+    std::printf("%-18s %8.3f %8s %9.1f %7ld\n", r.name, r.rate, trainer, r.mean_len, r.faults);
+    std::fflush(stdout);
+    runs.push_back(r);
+  }
+  if (runs.size() > 1) {
+    std::printf("%-18s %8.3f", "average", sum / runs.size());
+    if (trainer_n == static_cast<int>(runs.size())) std::printf(" %8.3f", trainer_sum / trainer_n);
+    std::printf("\n");
+  }
+
+  std::printf("\nmemory (bytes)     %10s %10s %10s %10s %14s %12s\n", "arena plan", "arena used",
+              "MuJoCo mdl", "MuJoCo data", "stack used", "total plan");
+  for (const TaskRun& r : runs)
+    std::printf("%-18s %10zu %10zu %10zu %11zu %7ld/%-6ld %12zu\n", r.name, r.plan.arena_bytes, r.arena_used,
+                r.plan.mujoco.model_bytes, r.plan.mujoco.data_bytes, r.stack_used * 8, r.stack_size * 8,
+                r.plan.total());
+  std::printf(
+      "  total plan = arena + model file (%zu, weights used in place) + MuJoCo model + data + loop object "
+      "(%zu); peak resident %lld\n",
+      model.file_bytes, sizeof(tdgr::PolicyLoop), peak_rss_bytes());
+
+  std::printf("\nlatency (us)       %8s %8s %8s %8s %8s %8s %10s\n", "steps", "p50", "p99", "p99.9", "max",
+              "mean", "misses");
+  for (TaskRun& r : runs) {
+    std::printf("%-18s %8ld %8.1f %8.1f %8.1f %8.1f %8.1f %10ld\n", r.name, r.policy.total, r.policy.p50_us,
+                r.policy.p99_us, r.policy.p999_us, r.policy.max_us, r.policy.mean_us,
+                r.policy.deadline_misses);
+    std::printf("%-18s %8ld %8.1f %8.1f %8.1f %8.1f %8.1f\n", "  + physics", r.step.total, r.step.p50_us,
+                r.step.p99_us, r.step.p999_us, r.step.max_us, r.step.mean_us);
+  }
+  if (!runs.empty())
+    std::printf(
+        "  policy = observation -> action; + physics = with the %d MuJoCo steps; misses: policy above the "
+        "%.0f us deadline\n",
+        tdgr::kSubsteps, runs[0].deadline_us);
+  return 0;
+}
+
+int inspect(const std::string& path) {
+  Block file;
+  std::size_t size = 0;
+  tdgr::Status s = read_model(path, &file, &size);
+  if (!s) return fail(s.what());
+  const auto* bytes = static_cast<const std::uint8_t*>(file.get());
+  if (size >= 12 && tdgr::fb::SizePrefixedGeneratorBufferHasIdentifier(bytes)) {
+    tdgr::GeneratorInfo g;
+    s = tdgr::load_generator(file.get(), size, &g);
+    if (!s) return fail(path + ": " + s.what());
+    const tdgr::fb::Generator* r = g.root;
+    std::printf("generator %s: %s, %s, %lld parameters in %d tensors, %zu weight bytes, file %zu bytes\n",
+                path.c_str(), r->producer() ? r->producer()->c_str() : "", r->architecture()->c_str(),
+                g.num_params, g.num_tensors, g.weight_bytes, size);
+    const tdgr::fb::UnetConfig* u = r->unet();
+    std::printf("  U-net %s: H %u, dim %u, mults", u->layout() ? u->layout()->c_str() : "", u->horizon(),
+                u->dim());
+    for (auto m : *u->dim_mults()) std::printf(" %u", m);
+    std::printf(", attention %s, trajectory time %s\n", u->attention() ? "yes" : "no",
+                u->traj_time() ? "yes" : "no");
+    const tdgr::fb::Schedule* sc = r->schedule();
+    std::printf("  schedule %s, T %u, %s prediction, loss %s, sampler %s",
+                sc->kind() ? sc->kind()->c_str() : "", sc->timesteps(),
+                sc->prediction() ? sc->prediction()->c_str() : "", sc->loss() ? sc->loss()->c_str() : "",
+                sc->sampler() ? sc->sampler()->c_str() : "");
+    if (sc->sampler() && std::strcmp(sc->sampler()->c_str(), "ddim") == 0)
+      std::printf(" (%u steps)", sc->ddim_steps());
+    std::printf("; %lld training steps, EMA %.3f\n", static_cast<long long>(r->training_steps()),
+                r->ema_decay());
+    std::printf("  longest trajectory per task:");
+    for (flatbuffers::uoffset_t i = 0; i < r->tasks()->size(); ++i)
+      std::printf(" %s %u", r->tasks()->Get(i)->c_str(), r->max_trajectory_length()->Get(i));
+    std::printf("\n");
+    return 0;
+  }
+  tdgr::PolicyModel m;
+  s = tdgr::load_policy(file.get(), size, &m);
+  if (!s) return fail(path + ": " + s.what());
+  print_policy_header(path, m);
+  std::printf("  input %d (observation %d, one-hot of %d tasks at %d) -> action %d%s%s\n", m.input_dim(),
+              m.obs_dim, m.num_tasks, m.onehot_offset, m.action_dim, m.action_low ? ", clipped" : "",
+              m.input_scale ? ", input normalised" : "");
+  for (int i = 0; i < m.mlp.num_layers; ++i) {
+    static const char* names[] = {"linear", "relu", "tanh"};
+    const tdgr::DenseLayerView& l = m.mlp.layers[i];
+    std::printf("  layer %d: %d -> %d, %s\n", i, l.in, l.out, names[static_cast<int>(l.activation)]);
+  }
+  tdgr::LoopOptions lo;
+  lo.latency_capacity = 100 * static_cast<std::size_t>(lo.max_steps);
+  std::printf("\nplan for the control loop (bytes; latency rings for %zu steps)\n", lo.latency_capacity);
+  std::printf("%-18s %8s %8s %8s %10s %10s %10s %10s\n", "task", "trainer", "arena", "of which", "model file",
+              "MuJoCo mdl", "MuJoCo data", "total");
+  for (int i = 0; i < tdgr::task_count(); ++i) {
+    const tdgr::TaskEntry& e = tdgr::task_entry(i);
+    const int k = m.task_index(e.info.name);
+    if (k < 0) continue;
+    // The scene is compiled to know MuJoCo's sizes; no mjData is made.
+    char err[512] = {0};
+    char scene[1024];
+    std::snprintf(scene, sizeof scene, "%s/%s", tdgr::models_dir(), e.info.scene_file);
+    tdgr::install_mujoco_handlers();
+    mjModel* mm = mj_loadXML(scene, nullptr, err, sizeof err);
+    if (!mm) return fail(std::string(scene) + ": " + err);
+    tdgr::RunPlan plan;
+    s = tdgr::plan_policy_run(m, mm, lo, &plan);
+    mj_deleteModel(mm);
+    if (!s) return fail(s.what());
+    char trainer[16] = "-";
+    if (m.trainer_success(k) >= 0) std::snprintf(trainer, sizeof trainer, "%.3f", m.trainer_success(k));
+    std::size_t activations = 0;
+    for (int p = 0; p < plan.num_parts; ++p)
+      if (std::strncmp(plan.parts[p].tag, "activations", 11) == 0) activations += plan.parts[p].bytes;
+    std::printf("%-18s %8s %8zu %8zu %10zu %10zu %10zu %10zu\n", e.info.name, trainer, plan.arena_bytes,
+                activations, plan.model_file_bytes, plan.mujoco.model_bytes, plan.mujoco.data_bytes,
+                plan.total());
+  }
+  std::printf("  arena = latency rings + activations (\"of which\"); total adds the loop object (%zu)\n",
+              sizeof(tdgr::PolicyLoop));
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"tdgr-run: run a controller on the CW10 tasks in the fixed-memory runtime"};
   app.set_version_flag("--version", tdgr::version_report("tdgr-run"));
+  app.require_subcommand(0, 1);
   Options opt;
   app.add_option("--task,--tasks", opt.tasks, "task names (push, push-v2, ...) or cw10 for all ten; required")
       ->delimiter(',');
-  app.add_option("--controller", opt.controller, "who acts: expert (the scripted policy)")
-      ->check(CLI::IsMember({"expert"}));
+  app.add_option("--controller", opt.controller,
+                 "who acts: expert (the scripted policy); --model implies policy")
+      ->check(CLI::IsMember({"expert", "policy"}));
+  app.add_option("--model", opt.model, "an exported policy (.tdgrp) to run in the fixed-memory control loop");
   app.add_option("--episodes", opt.episodes, "episodes per task")->check(CLI::Range(1, 1000000));
   app.add_option("--max-steps", opt.max_steps, "step limit per episode")->check(CLI::Range(1, 100000));
-  app.add_option("--seed", opt.seed, "seed of the episode placements");
+  CLI::Option* seed_opt = app.add_option("--seed", opt.seed,
+                                         "seed of the episode placements (--model: default the "
+                                         "run seed it was trained with)");
+  app.add_option("--deadline-us", opt.deadline_us, "policy compute deadline (default: the control period)")
+      ->check(CLI::Range(0.0, 1e9));
+  std::string inspect_path;
+  CLI::App* ins =
+      app.add_subcommand("inspect", "verify a model file and print what it holds and the memory plan");
+  ins->add_option("MODEL", inspect_path, "a policy (.tdgrp) or generator (.tdgrg) file")->required();
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {
@@ -97,10 +370,18 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "tdgr-run: error: %s (see tdgr-run --help)\n", e.what());
     return 2;
   }
+  if (*ins) return inspect(inspect_path);
+  opt.seed_given = seed_opt->count() > 0;
   // Checked after parsing so that an unknown flag is reported first.
   if (opt.tasks.empty()) {
     std::fprintf(stderr, "tdgr-run: error: --task NAME is required (see tdgr-run --help)\n");
     return 2;
   }
-  return run_tasks(opt);
+  if (opt.controller == "policy" && opt.model.empty()) {
+    std::fprintf(stderr, "tdgr-run: error: --controller policy needs --model FILE (see tdgr-run --help)\n");
+    return 2;
+  }
+  std::vector<const tdgr::TaskEntry*> entries;
+  if (!resolve_tasks(opt.tasks, &entries)) return 2;
+  return opt.model.empty() ? run_experts(opt, entries) : run_model(opt, entries);
 }

@@ -7,7 +7,7 @@
 #include <new>
 
 namespace {
-std::atomic<long> g_new{0}, g_delete{0}, g_mj_malloc{0}, g_mj_free{0};
+std::atomic<long> g_new{0}, g_delete{0}, g_mj_malloc{0}, g_mj_free{0}, g_mj_bytes{0};
 
 void* counted_alloc(std::size_t n, std::size_t align) {
   g_new.fetch_add(1, std::memory_order_relaxed);
@@ -25,6 +25,7 @@ void counted_free(void* p) {
 
 void* mujoco_malloc(std::size_t n) {
   g_mj_malloc.fetch_add(1, std::memory_order_relaxed);
+  g_mj_bytes.fetch_add(static_cast<long>(n), std::memory_order_relaxed);
   // MuJoCo asks for 64-byte alignment of its buffers.
   return std::aligned_alloc(64, (n + 63) / 64 * 64);
 }
@@ -73,6 +74,7 @@ AllocCounts alloc_counts() {
   c.cpp_delete = g_delete.load();
   c.mujoco_malloc = g_mj_malloc.load();
   c.mujoco_free = g_mj_free.load();
+  c.mujoco_bytes = g_mj_bytes.load();
   return c;
 }
 

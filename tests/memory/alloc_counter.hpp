@@ -10,6 +10,7 @@ struct AllocCounts {
   long cpp_delete = 0;
   long mujoco_malloc = 0;
   long mujoco_free = 0;
+  long mujoco_bytes = 0;  // bytes requested from mju_user_malloc
   long total() const { return cpp_new + cpp_delete + mujoco_malloc + mujoco_free; }
 };
 

@@ -8,6 +8,7 @@
 
 #include "runtime/version.hpp"
 #include "trainer/cli/commands.hpp"
+#include "trainer/export.hpp"
 
 namespace {
 int usage_error(const char* what) {
@@ -113,6 +114,14 @@ int main(int argc, char** argv) {
   ty->add_option("--threads", toy.options.threads, "sampling threads (results do not depend on it)")
       ->check(CLI::Range(1, 256));
 
+  tdgr::ExportOptions exp;
+  CLI::App* ex = app.add_subcommand(
+      "export", "write a run's policy (policy.tdgrp) and generator (generator.tdgrg) for the runtime");
+  ex->add_option("--run", exp.run_dir, "run directory (required)");
+  ex->add_option("--stage", exp.stage, "stages done of the checkpoint to export (default: the newest)")
+      ->check(CLI::Range(1, 100000));
+  ex->add_option("--out", exp.out_dir, "directory for the files (default: RUN/export)");
+
   // CLI11 reports a misspelt subcommand as "a subcommand is required": name the culprit instead.
   if (argc > 1) {
     const std::string first = argv[1];
@@ -141,6 +150,7 @@ int main(int argc, char** argv) {
   if (*tr && train.run.out_dir.empty()) return usage_error("train: --out DIR is required");
   if (*ty && toy.out.empty()) return usage_error("toy: --out DIR is required");
   if (*ab && ablate.base.run.out_dir.empty()) return usage_error("ablate: --out DIR is required");
+  if (*ex && exp.run_dir.empty()) return usage_error("export: --run DIR is required");
   for (CLI::Option* o : ablate_flags)
     if (o->count()) ablate.base.overrides.push_back(o->get_name());
   for (CLI::Option* o : train_flags)
@@ -152,6 +162,7 @@ int main(int argc, char** argv) {
     if (*ty) return tdgr::run_toy(toy);
     if (*ab) return tdgr::run_ablate(ablate);
     if (*rep) return tdgr::run_report(report_runs, report_reference);
+    if (*ex) return tdgr::run_export(exp);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "tdgr: error: %s\n", e.what());
     return 1;

@@ -1,0 +1,244 @@
+#include "runtime/policy_model.hpp"
+
+#include <sys/stat.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+
+#include "schema/policy_generated.h"
+
+namespace tdgr {
+
+namespace {
+
+using FloatVec = flatbuffers::Vector<float>;
+
+// Index of the first non-finite number, or -1.
+long first_non_finite(const FloatVec* v) {
+  const float* p = v->data();
+  for (flatbuffers::uoffset_t i = 0; i < v->size(); ++i)
+    if (!std::isfinite(p[i])) return static_cast<long>(i);
+  return -1;
+}
+
+Status invalid(const char* fmt, ...) __attribute__((format(printf, 1, 2)));
+Status invalid(const char* fmt, ...) {
+  Status s;
+  s.code = StatusCode::invalid_model;
+  va_list args;
+  va_start(args, fmt);
+  std::vsnprintf(s.message, sizeof s.message, fmt, args);
+  va_end(args);
+  return s;
+}
+
+// A vector of exactly n finite numbers.
+Status check_floats(const FloatVec* v, long n, const char* field) {
+  if (!v) return invalid("%s: missing", field);
+  if (static_cast<long>(v->size()) != n)
+    return invalid("%s: expected %ld numbers, found %u", field, n, static_cast<unsigned>(v->size()));
+  const long bad = first_non_finite(v);
+  if (bad >= 0) return invalid("%s[%ld]: not a finite number", field, bad);
+  return Status::success();
+}
+
+Status check_affine(const fb::Affine* a, long n, const char* field) {
+  if (!a) return Status::success();
+  char name[64];
+  std::snprintf(name, sizeof name, "%s.scale", field);
+  Status s = check_floats(a->scale(), n, name);
+  if (!s) return s;
+  std::snprintf(name, sizeof name, "%s.offset", field);
+  return check_floats(a->offset(), n, name);
+}
+
+bool same_name(const char* model_name, const char* name) {
+  const std::size_t n = std::strlen(name);
+  if (std::strcmp(model_name, name) == 0) return true;
+  return n > 3 && std::strcmp(name + n - 3, "-v2") == 0 && std::strlen(model_name) == n - 3 &&
+         std::strncmp(model_name, name, n - 3) == 0;
+}
+
+}  // namespace
+
+int PolicyModel::task_index(const char* name) const {
+  if (!root) return -1;
+  for (int i = 0; i < num_tasks; ++i)
+    if (same_name(root->tasks()->Get(static_cast<flatbuffers::uoffset_t>(i))->c_str(), name)) return i;
+  return -1;
+}
+
+const char* PolicyModel::task_name(int i) const {
+  if (!root || i < 0 || i >= num_tasks) return "";
+  return root->tasks()->Get(static_cast<flatbuffers::uoffset_t>(i))->c_str();
+}
+
+const char* PolicyModel::producer() const {
+  return root && root->producer() ? root->producer()->c_str() : "";
+}
+
+double PolicyModel::trainer_success(int i) const {
+  if (!root || !root->provenance() || !root->provenance()->trainer_success()) return -1;
+  const auto* v = root->provenance()->trainer_success();
+  if (i < 0 || static_cast<flatbuffers::uoffset_t>(i) >= v->size()) return -1;
+  return v->Get(static_cast<flatbuffers::uoffset_t>(i));
+}
+
+Status load_policy(const void* data, std::size_t size, PolicyModel* out) {
+  *out = PolicyModel{};
+  if (!data && size > 0) return Status::error(StatusCode::invalid_argument, "no buffer");
+  if (size == 0) return invalid("empty file: not a tdgr policy");
+  if (reinterpret_cast<std::uintptr_t>(data) % 8 != 0)
+    return Status::error(StatusCode::invalid_argument, "the model buffer must be 8-byte aligned");
+  const auto* bytes = static_cast<const std::uint8_t*>(data);
+  // Size-prefixed: [uint32 size][root offset][identifier]... so a cut anywhere, even in trailing
+  // alignment padding, is detected.
+  if (size < 12 || !fb::SizePrefixedPolicyBufferHasIdentifier(bytes))
+    return invalid("not a tdgr policy (expected file identifier '%s')", fb::PolicyIdentifier());
+  const std::uint64_t expected = 4ull + flatbuffers::ReadScalar<flatbuffers::uoffset_t>(bytes);
+  if (expected != size)
+    return invalid("%s: the file holds %zu bytes, its header says %llu",
+                   size < expected ? "truncated" : "trailing data", size,
+                   static_cast<unsigned long long>(expected));
+  if (size >= FLATBUFFERS_MAX_BUFFER_SIZE) return invalid("file too large for a FlatBuffer");
+  flatbuffers::Verifier verifier(bytes, size);
+  if (!fb::VerifySizePrefixedPolicyBuffer(verifier))
+    return invalid("corrupt policy (FlatBuffers verification failed)");
+  const fb::Policy* p = fb::GetSizePrefixedPolicy(bytes);
+  if (p->schema_version() != kPolicySchemaVersion)
+    return invalid("schema_version: expected %u, found %u", kPolicySchemaVersion, p->schema_version());
+
+  PolicyModel m;
+  m.root = p;
+  m.file_bytes = size;
+  const auto* tasks = p->tasks();
+  if (tasks->size() > static_cast<flatbuffers::uoffset_t>(kMaxPolicyTasks))
+    return invalid("tasks: at most %d, found %u", kMaxPolicyTasks, static_cast<unsigned>(tasks->size()));
+  for (flatbuffers::uoffset_t i = 0; i < tasks->size(); ++i)
+    if (!tasks->Get(i) || tasks->Get(i)->size() == 0) return invalid("tasks[%u]: empty name", i);
+  m.num_tasks = static_cast<int>(tasks->size());
+  if (p->obs_dim() < 1 || p->obs_dim() > static_cast<std::uint32_t>(kMaxPolicyDim))
+    return invalid("obs_dim: expected 1 .. %d, found %u", kMaxPolicyDim, p->obs_dim());
+  if (p->action_dim() < 1 || p->action_dim() > static_cast<std::uint32_t>(kMaxPolicyActionDim))
+    return invalid("action_dim: expected 1 .. %d, found %u", kMaxPolicyActionDim, p->action_dim());
+  m.obs_dim = static_cast<int>(p->obs_dim());
+  m.action_dim = static_cast<int>(p->action_dim());
+
+  const auto* layers = p->layers();
+  if (layers->size() < 1 || layers->size() > static_cast<flatbuffers::uoffset_t>(kMaxMlpLayers))
+    return invalid("layers: expected 1 .. %d, found %u", kMaxMlpLayers,
+                   static_cast<unsigned>(layers->size()));
+  m.mlp.num_layers = static_cast<int>(layers->size());
+  char field[64];
+  for (flatbuffers::uoffset_t i = 0; i < layers->size(); ++i) {
+    const fb::DenseLayer* l = layers->Get(i);
+    if (!l) return invalid("layers[%u]: missing", i);
+    if (l->in_dim() < 1 || l->in_dim() > static_cast<std::uint32_t>(kMaxPolicyDim) || l->out_dim() < 1 ||
+        l->out_dim() > static_cast<std::uint32_t>(kMaxPolicyDim))
+      return invalid("layers[%u]: dimensions %u x %u out of range 1 .. %d", i, l->out_dim(), l->in_dim(),
+                     kMaxPolicyDim);
+    if (i > 0 && l->in_dim() != layers->Get(i - 1)->out_dim())
+      return invalid("layers[%u].in_dim: expected %u (the previous layer's out_dim), found %u", i,
+                     layers->Get(i - 1)->out_dim(), l->in_dim());
+    const auto act = l->activation();
+    if (act != fb::Activation::none && act != fb::Activation::relu && act != fb::Activation::tanh)
+      return invalid("layers[%u].activation: unknown value %d", i, static_cast<int>(act));
+    std::snprintf(field, sizeof field, "layers[%u].weight", i);
+    Status s = check_floats(l->weight(), static_cast<long>(l->in_dim()) * l->out_dim(), field);
+    if (!s) return s;
+    std::snprintf(field, sizeof field, "layers[%u].bias", i);
+    s = check_floats(l->bias(), static_cast<long>(l->out_dim()), field);
+    if (!s) return s;
+    DenseLayerView& v = m.mlp.layers[i];
+    v.in = static_cast<int>(l->in_dim());
+    v.out = static_cast<int>(l->out_dim());
+    v.weight = l->weight()->data();
+    v.bias = l->bias()->data();
+    v.activation = static_cast<Activation>(static_cast<int>(act));
+    m.num_params += static_cast<long long>(v.in) * v.out + v.out;
+  }
+  m.weight_bytes = static_cast<std::size_t>(m.num_params) * sizeof(float);
+  const long input_dim = m.mlp.input_dim();
+  if (input_dim != m.obs_dim + m.num_tasks)
+    return invalid("layers[0].in_dim: expected obs_dim + tasks = %d, found %ld", m.obs_dim + m.num_tasks,
+                   input_dim);
+  if (m.mlp.output_dim() != m.action_dim)
+    return invalid("layers[%d].out_dim: expected action_dim = %d, found %d", m.mlp.num_layers - 1,
+                   m.action_dim, m.mlp.output_dim());
+  if (p->onehot_offset() > static_cast<std::uint32_t>(input_dim - m.num_tasks) ||
+      p->onehot_offset() < static_cast<std::uint32_t>(m.obs_dim))
+    return invalid("onehot_offset: expected %d (after the observation), found %u", m.obs_dim,
+                   p->onehot_offset());
+  m.onehot_offset = static_cast<int>(p->onehot_offset());
+
+  Status s = check_affine(p->input_normalization(), input_dim, "input_normalization");
+  if (!s) return s;
+  s = check_affine(p->output_normalization(), m.action_dim, "output_normalization");
+  if (!s) return s;
+  if (p->input_normalization()) {
+    m.input_scale = p->input_normalization()->scale()->data();
+    m.input_offset = p->input_normalization()->offset()->data();
+  }
+  if (p->output_normalization()) {
+    m.output_scale = p->output_normalization()->scale()->data();
+    m.output_offset = p->output_normalization()->offset()->data();
+  }
+  if ((p->action_low() != nullptr) != (p->action_high() != nullptr))
+    return invalid("action_low and action_high: give both or neither");
+  if (p->action_low()) {
+    s = check_floats(p->action_low(), m.action_dim, "action_low");
+    if (s) s = check_floats(p->action_high(), m.action_dim, "action_high");
+    if (!s) return s;
+    for (int i = 0; i < m.action_dim; ++i)
+      if (!(p->action_low()->Get(i) <= p->action_high()->Get(i)))
+        return invalid("action_low[%d] > action_high[%d]", i, i);
+    m.action_low = p->action_low()->data();
+    m.action_high = p->action_high()->data();
+  }
+  if (const fb::Provenance* pr = p->provenance()) {
+    if (const auto* ts = pr->trainer_success()) {
+      if (ts->size() != tasks->size())
+        return invalid("provenance.trainer_success: expected %d numbers (one per task), found %u",
+                       m.num_tasks, static_cast<unsigned>(ts->size()));
+      for (flatbuffers::uoffset_t i = 0; i < ts->size(); ++i) {
+        const float v = ts->Get(i);
+        if (!(v == -1.0f || (v >= 0.0f && v <= 1.0f)))
+          return invalid("provenance.trainer_success[%u]: expected a rate in [0, 1] or -1", i);
+      }
+    }
+  }
+  *out = m;
+  return Status::success();
+}
+
+Status file_size(const char* path, std::size_t* size) {
+  *size = 0;
+  struct stat st;
+  if (::stat(path, &st) != 0)
+    return Status::error(StatusCode::not_found, "%s: cannot open (%s)", path, std::strerror(errno));
+  if (S_ISDIR(st.st_mode))
+    return Status::error(StatusCode::io_error, "%s: is a directory, not a model file", path);
+  if (!S_ISREG(st.st_mode)) return Status::error(StatusCode::io_error, "%s: not a regular file", path);
+  if (st.st_size == 0)
+    return Status::error(StatusCode::invalid_model, "%s: empty file, not a tdgr model", path);
+  *size = static_cast<std::size_t>(st.st_size);
+  return Status::success();
+}
+
+Status read_file_into(const char* path, void* buffer, std::size_t capacity, std::size_t* size) {
+  Status s = file_size(path, size);
+  if (!s) return s;
+  if (*size > capacity)
+    return Status::error(StatusCode::invalid_argument, "%s: %zu bytes do not fit the %zu-byte buffer", path,
+                         *size, capacity);
+  std::FILE* f = std::fopen(path, "rb");
+  if (!f) return Status::error(StatusCode::io_error, "%s: cannot open (%s)", path, std::strerror(errno));
+  const std::size_t got = std::fread(buffer, 1, *size, f);
+  std::fclose(f);
+  if (got != *size) return Status::error(StatusCode::io_error, "%s: read %zu of %zu bytes", path, got, *size);
+  return Status::success();
+}
+
+}  // namespace tdgr

@@ -1,0 +1,59 @@
+#pragma once
+// An exported policy (schema/policy.fbs, identifier TDGP, size-prefixed), loaded from a buffer the caller owns (a file
+// read into it, or a mapped file) and verified in full: the FlatBuffers Verifier, the identifier, the
+// schema version, every shape and dimension, the activations, and that every weight, bias,
+// normalisation and clip value is finite. The result is a set of views into the buffer (the weights are
+// used in place, never copied), valid while the buffer lives. Loading never throws, aborts or allocates.
+#include <cstddef>
+#include <cstdint>
+
+#include "runtime/mlp.hpp"
+#include "runtime/status.hpp"
+
+namespace tdgr {
+
+namespace fb {
+struct Policy;
+}
+
+constexpr std::uint32_t kPolicySchemaVersion = 1;
+constexpr int kMaxPolicyTasks = 64;
+constexpr int kMaxPolicyDim = 1 << 16;  // any layer width or input/output size
+constexpr int kMaxPolicyActionDim = 16;
+
+struct PolicyModel {
+  const fb::Policy* root = nullptr;  // the verified table (for names and provenance)
+  MlpView mlp;
+  int obs_dim = 0, action_dim = 0, num_tasks = 0, onehot_offset = 0;
+  // Normalisation and clipping: nullptr where the file has none.
+  const float* input_scale = nullptr;
+  const float* input_offset = nullptr;
+  const float* output_scale = nullptr;
+  const float* output_offset = nullptr;
+  const float* action_low = nullptr;
+  const float* action_high = nullptr;
+  std::size_t file_bytes = 0;
+  std::size_t weight_bytes = 0;  // bytes of weights and biases one forward reads
+  long long num_params = 0;
+
+  int input_dim() const { return mlp.input_dim(); }
+  // The model's one-hot index of a task name (with or without -v2); -1 if the model does not know it.
+  int task_index(const char* name) const;
+  const char* task_name(int i) const;
+  const char* producer() const;
+  // The trainer's measured success of task i after the exported stage; negative if unknown.
+  double trainer_success(int i) const;
+};
+
+// Verifies data[0 .. size) as a policy and fills *out. `data` must be 8-byte aligned and stay alive and
+// unchanged while the model is used. On failure *out is left empty and the status says what is wrong
+// ("not a tdgr policy", "layers[2].weight: expected 262144 numbers, found 12", ...).
+Status load_policy(const void* data, std::size_t size, PolicyModel* out);
+
+// Reads a whole file into a caller-owned buffer of `capacity` bytes. *size gets the file's size (also
+// when it does not fit, with an error), so a caller can ask for the size first with capacity 0.
+Status read_file_into(const char* path, void* buffer, std::size_t capacity, std::size_t* size);
+// The size of a regular file, with a clear error for a missing file, a directory or an empty file.
+Status file_size(const char* path, std::size_t* size);
+
+}  // namespace tdgr

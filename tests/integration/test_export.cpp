@@ -1,0 +1,170 @@
+// Export at the end of a training run, and the exported files back in the runtime: the policy reaches
+// exactly the success the trainer measured (same seeds, same forward), the generator file holds the
+// EMA weights of the layout it names, and `tdgr export` picks stages and reports bad input clearly.
+#include <doctest/doctest.h>
+
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+
+#include "runtime/generator_file.hpp"
+#include "runtime/policy_loop.hpp"
+#include "runtime/policy_model.hpp"
+#include "runtime/task_registry.hpp"
+#include "schema/generator_generated.h"
+#include "schema/policy_generated.h"
+#include "trainer/atomic_file.hpp"
+#include "trainer/collect.hpp"
+#include "trainer/diffusion/temporal_unet.hpp"
+#include "trainer/export.hpp"
+#include "trainer/json.hpp"
+#include "trainer/replay/window_generator.hpp"
+#include "trainer/run.hpp"
+
+using namespace tdgr;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string& demos() {
+  static const std::string path = [] {
+    const std::string d = std::string(TDGR_TEST_TMP) + "/export";
+    fs::remove_all(d);
+    fs::create_directories(d);
+    CollectOptions co;
+    co.per_task = 2;
+    save_dataset(d + "/demos.tdgrd", collect_demonstrations(co, nullptr));
+    return d + "/demos.tdgrd";
+  }();
+  return path;
+}
+
+RunConfig smoke(const std::string& method) {
+  RunConfig c = preset_config("smoke");
+  c.method = method;
+  c.data_path = demos();
+  c.hidden = {32, 32};
+  c.eval_episodes = 3;
+  c.eval_max_steps = 50;
+  c.epochs_per_stage = 2;
+  c.unet = "tiny";
+  c.gen_steps = 8;
+  c.gen_warmup_steps = 4;
+  return c;
+}
+
+struct File {
+  std::vector<std::uint64_t> words;
+  std::size_t size = 0;
+  explicit File(const std::string& path) {
+    const std::string bytes = read_file(path);
+    words.resize(bytes.size() / 8 + 1);
+    std::memcpy(words.data(), bytes.data(), bytes.size());
+    size = bytes.size();
+  }
+};
+
+}  // namespace
+
+TEST_CASE("export: a finished run exports its policy, which reaches the trainer's success in the runtime") {
+  const std::string dir = std::string(TDGR_TEST_TMP) + "/export/finetune";
+  const RunConfig cfg = smoke("finetune");
+  // Trained once, although doctest runs this body once per subcase.
+  static const json::Value metrics = [&] {
+    fs::remove_all(dir);
+    return run_training(cfg, RunOptions{dir, false, true, 0});
+  }();
+  REQUIRE(fs::exists(dir + "/export/policy.tdgrp"));
+  CHECK(!fs::exists(dir + "/export/generator.tdgrg"));  // finetune has no generator
+
+  File file(dir + "/export/policy.tdgrp");
+  PolicyModel model;
+  const Status s = load_policy(file.words.data(), file.size, &model);
+  REQUIRE_MESSAGE(s.ok(), s.what());
+  CHECK(model.mlp.num_layers == 3);
+  const fb::Provenance* p = model.root->provenance();
+  REQUIRE(p);
+  CHECK(p->stage() == 10);
+  CHECK(p->method()->str() == "finetune");
+  CHECK(p->stage_name()->str() == "peg-unplug-side");
+
+  const json::Value& last = metrics.at("success_matrix").at(9);
+  LoopOptions lo;
+  lo.max_steps = cfg.eval_max_steps;
+  lo.latency_capacity = 1000;
+  for (int t = 0; t < task_count(); ++t) {
+    const char* name = task_entry(t).info.name;
+    CAPTURE(std::string(name));
+    Status st;
+    auto task = create_task(name, &st);
+    REQUIRE(task);
+    RunPlan plan;
+    REQUIRE(plan_policy_run(model, task->model(), lo, &plan).ok());
+    std::vector<std::uint64_t> arena(plan.arena_bytes / 8 + 16);
+    auto* base = reinterpret_cast<unsigned char*>(arena.data());
+    base += (64 - reinterpret_cast<std::uintptr_t>(base) % 64) % 64;
+    PolicyLoop loop;
+    REQUIRE(loop.init(model, *task, lo, base, plan.arena_bytes).ok());
+    int successes = 0;
+    for (int e = 0; e < cfg.eval_episodes; ++e)
+      successes += loop.run_episode(policy_episode_seed(p->run_seed(), name, e)).success;
+    const double rate = double(successes) / cfg.eval_episodes;
+    CHECK(rate == doctest::Approx(last.at(static_cast<std::size_t>(t)).as_double()));
+    CHECK(model.trainer_success(t) == doctest::Approx(last.at(static_cast<std::size_t>(t)).as_double()));
+  }
+
+  SUBCASE("tdgr export picks a stage and an output directory") {
+    ExportOptions eo;
+    eo.run_dir = dir;
+    eo.stage = 3;
+    eo.out_dir = dir + "/stage-3";
+    eo.quiet = true;
+    const ExportResult r = export_run(eo);
+    CHECK(r.stage == 3);
+    File f(r.policy_path);
+    PolicyModel m3;
+    REQUIRE(load_policy(f.words.data(), f.size, &m3).ok());
+    CHECK(m3.root->provenance()->stage_name()->str() == "faucet-close");
+    CHECK(m3.trainer_success(2) == doctest::Approx(metrics.at("success_matrix").at(2).at(2).as_double()));
+  }
+  SUBCASE("clear errors") {
+    ExportOptions eo;
+    eo.quiet = true;
+    eo.run_dir = dir + "/nowhere";
+    CHECK_THROWS_WITH_AS(export_run(eo), doctest::Contains("nowhere: not a run directory"),
+                         std::runtime_error);
+    eo.run_dir = dir;
+    eo.stage = 11;
+    CHECK_THROWS_WITH_AS(export_run(eo), doctest::Contains("no checkpoint for --stage 11"),
+                         std::runtime_error);
+  }
+}
+
+TEST_CASE("export: a t-DGR run exports its generator's EMA weights with its layout and lengths") {
+  const std::string dir = std::string(TDGR_TEST_TMP) + "/export/tdgr";
+  fs::remove_all(dir);
+  RunConfig cfg = smoke("tdgr");
+  cfg.benchmark = "cw10";
+  run_training(cfg, RunOptions{dir, false, true, 0});
+  REQUIRE(fs::exists(dir + "/export/policy.tdgrp"));
+  REQUIRE(fs::exists(dir + "/export/generator.tdgrg"));
+  File file(dir + "/export/generator.tdgrg");
+  GeneratorInfo g;
+  const Status s = load_generator(file.words.data(), file.size, &g);
+  REQUIRE_MESSAGE(s.ok(), s.what());
+  diffusion::TemporalUnetConfig u = unet_layout("tiny").with_traj_time(true);
+  u.horizon = cfg.horizon;
+  CHECK(g.num_params == u.parameter_count());
+  CHECK(g.root->unet()->traj_time());
+  CHECK(g.root->unet()->layout()->str() == "tiny");
+  CHECK(g.root->schedule()->timesteps() == static_cast<unsigned>(cfg.diffusion_steps));
+  CHECK(g.root->training_steps() == cfg.gen_warmup_steps + 10 * cfg.gen_steps);
+  for (unsigned k = 0; k < 10; ++k) CHECK(g.root->max_trajectory_length()->Get(k) > 0);  // all ten seen
+  // Truncated and foreign generator files are refused with a clear message.
+  GeneratorInfo bad;
+  CHECK(std::string(load_generator(file.words.data(), file.size - 1, &bad).what()).find("truncated") !=
+        std::string::npos);
+  File policy(dir + "/export/policy.tdgrp");
+  CHECK(std::string(load_generator(policy.words.data(), policy.size, &bad).what())
+            .find("not a tdgr generator") != std::string::npos);
+}

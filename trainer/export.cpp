@@ -1,0 +1,240 @@
+#include "trainer/export.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <stdexcept>
+
+#include "runtime/generator_file.hpp"
+#include "runtime/policy_model.hpp"
+#include "runtime/task_registry.hpp"
+#include "runtime/version.hpp"
+#include "schema/generator_generated.h"
+#include "schema/policy_generated.h"
+#include "trainer/atomic_file.hpp"
+#include "trainer/checkpoint.hpp"
+#include "trainer/json.hpp"
+#include "trainer/learner.hpp"
+#include "trainer/methods/replay_common.hpp"
+#include "trainer/replay/window_generator.hpp"
+#include "trainer/run_config.hpp"
+
+namespace fs = std::filesystem;
+
+namespace tdgr {
+
+namespace {
+
+std::string producer() { return std::string("tdgr ") + version(); }
+
+std::string stage_checkpoint(const std::string& run_dir, int stage) {
+  char name[64];
+  std::snprintf(name, sizeof name, "stage-%03d.tdgrc", stage);
+  return run_dir + "/checkpoints/" + name;
+}
+
+// The requested checkpoint, or the newest that loads (a torn newest file falls back to the one before).
+CheckpointData find_checkpoint(const ExportOptions& opt, std::string* path) {
+  if (!fs::is_directory(opt.run_dir)) throw std::runtime_error(opt.run_dir + ": not a run directory");
+  if (opt.stage > 0) {
+    *path = stage_checkpoint(opt.run_dir, opt.stage);
+    if (!fs::exists(*path))
+      throw std::runtime_error(*path + ": no checkpoint for --stage " + std::to_string(opt.stage));
+    return load_checkpoint(*path);
+  }
+  std::vector<std::string> files;
+  if (fs::is_directory(opt.run_dir + "/checkpoints"))
+    for (const auto& e : fs::directory_iterator(opt.run_dir + "/checkpoints"))
+      if (e.path().extension() == ".tdgrc") files.push_back(e.path().string());
+  std::sort(files.rbegin(), files.rend());
+  for (const std::string& f : files) {
+    try {
+      CheckpointData c = load_checkpoint(f);
+      *path = f;
+      return c;
+    } catch (const std::runtime_error& e) {
+      std::fprintf(stderr, "tdgr: warning: skipping %s\n", e.what());
+    }
+  }
+  throw std::runtime_error(opt.run_dir + ": no checkpoint to export (checkpoints/stage-NNN.tdgrc)");
+}
+
+const ModelState* find_model(const CheckpointData& c, const std::string& name) {
+  for (const ModelState& m : c.models)
+    if (m.name == name) return &m;
+  return nullptr;
+}
+
+std::vector<std::string> cw10_names() {
+  std::vector<std::string> n;
+  for (int i = 0; i < task_count(); ++i) n.push_back(task_entry(i).info.name);
+  return n;
+}
+
+std::string generator_file_bytes(const RunConfig& cfg, const ModelState& state, int stage,
+                                 const std::string& run_dir, const std::string& source, long long* params) {
+  const bool time_conditioned = cfg.method == "tdgr";
+  const GeneratorTraining training = replay_generator_training(cfg);
+  // Rebuilding the generator and loading the state checks every name and shape against the layout.
+  WindowGenerator gen = make_unet_generator(cfg.unet, cfg.horizon, time_conditioned, training, cfg.seed);
+  gen.load_state(state, source);
+  diffusion::TemporalUnetConfig u = unet_layout(cfg.unet).with_traj_time(time_conditioned);
+  u.horizon = cfg.horizon;
+
+  flatbuffers::FlatBufferBuilder b(1 << 20);
+  std::vector<flatbuffers::Offset<fb::GeneratorTensor>> weights;
+  *params = 0;
+  for (const TensorData& t : state.buffers) {
+    if (t.name.rfind("ema/", 0) != 0) continue;
+    auto name = b.CreateString(t.name.substr(4));
+    auto data = b.CreateVector(t.data);
+    weights.push_back(fb::CreateGeneratorTensor(b, name, static_cast<std::uint32_t>(t.rows),
+                                                static_cast<std::uint32_t>(t.cols), data));
+    *params += static_cast<long long>(t.data.size());
+  }
+  std::vector<std::uint32_t> mults(u.dim_mults.begin(), u.dim_mults.end());
+  auto unet = fb::CreateUnetConfig(
+      b, b.CreateString(cfg.unet), static_cast<std::uint32_t>(u.horizon),
+      static_cast<std::uint32_t>(u.state_channels), static_cast<std::uint32_t>(u.cond_channels),
+      static_cast<std::uint32_t>(u.dim), b.CreateVector(mults), u.attention, u.traj_time);
+  const diffusion::DiffusionConfig& d = training.diffusion;
+  auto schedule = fb::CreateSchedule(b, b.CreateString("cosine"), static_cast<std::uint32_t>(d.timesteps),
+                                     d.cosine_s, d.max_beta, b.CreateString("epsilon"),
+                                     b.CreateString(diffusion::loss_name(d.loss)), d.clip_denoised,
+                                     b.CreateString(cfg.sampler), static_cast<std::uint32_t>(cfg.ddim_steps));
+  // The trainer's generators run without a normaliser (trainer/diffusion/gaussian_diffusion.hpp).
+  auto norm = fb::CreateNormalization(b, false);
+  std::vector<flatbuffers::Offset<flatbuffers::String>> tasks;
+  for (const std::string& n : cw10_names()) tasks.push_back(b.CreateString(n));
+  std::vector<std::uint32_t> lengths;
+  for (int k = 0; k < kNumTasks; ++k) lengths.push_back(static_cast<std::uint32_t>(gen.max_length(k)));
+  auto root = fb::CreateGenerator(b, kGeneratorSchemaVersion, b.CreateString(producer()),
+                                  b.CreateString("temporal_unet"), unet, schedule, norm,
+                                  b.CreateVector(tasks), b.CreateVector(lengths), state.optimizer_steps,
+                                  training.ema.decay, b.CreateVector(weights), b.CreateString(run_dir),
+                                  b.CreateString(cfg.method), static_cast<std::uint32_t>(stage));
+  fb::FinishSizePrefixedGeneratorBuffer(b, root);
+  return std::string(reinterpret_cast<const char*>(b.GetBufferPointer()), b.GetSize());
+}
+
+// Verifies bytes with the runtime's loader before anything is written: an export that the runtime
+// would refuse is a bug, reported as one.
+void check_policy(const std::string& bytes, const std::string& path) {
+  std::vector<std::uint64_t> aligned((bytes.size() + 7) / 8);
+  std::copy(bytes.begin(), bytes.end(), reinterpret_cast<char*>(aligned.data()));
+  PolicyModel m;
+  const Status s = load_policy(aligned.data(), bytes.size(), &m);
+  if (!s) throw std::runtime_error(path + ": the exported policy does not verify: " + s.what());
+}
+void check_generator(const std::string& bytes, const std::string& path) {
+  std::vector<std::uint64_t> aligned((bytes.size() + 7) / 8);
+  std::copy(bytes.begin(), bytes.end(), reinterpret_cast<char*>(aligned.data()));
+  GeneratorInfo g;
+  const Status s = load_generator(aligned.data(), bytes.size(), &g);
+  if (!s) throw std::runtime_error(path + ": the exported generator does not verify: " + s.what());
+}
+
+}  // namespace
+
+std::string policy_file_bytes(const MlpView& mlp, const PolicyProvenance& p) {
+  flatbuffers::FlatBufferBuilder b(1 << 20);
+  std::vector<flatbuffers::Offset<fb::DenseLayer>> layers;
+  for (int i = 0; i < mlp.num_layers; ++i) {
+    const DenseLayerView& l = mlp.layers[i];
+    // Align every weight block to 64 bytes from the end of the buffer (FlatBuffers builds back to
+    // front), so that in a 64-byte aligned buffer the rows start on cache lines.
+    b.ForceVectorAlignment(static_cast<std::size_t>(l.in) * l.out, sizeof(float), 64);
+    auto w = b.CreateVector(l.weight, static_cast<std::size_t>(l.in) * l.out);
+    auto bias = b.CreateVector(l.bias, static_cast<std::size_t>(l.out));
+    layers.push_back(
+        fb::CreateDenseLayer(b, static_cast<std::uint32_t>(l.in), static_cast<std::uint32_t>(l.out),
+                             static_cast<fb::Activation>(static_cast<int>(l.activation)), w, bias));
+  }
+  auto layer_vec = b.CreateVector(layers);
+  std::vector<flatbuffers::Offset<flatbuffers::String>> tasks;
+  for (const std::string& n : cw10_names()) tasks.push_back(b.CreateString(n));
+  auto task_vec = b.CreateVector(tasks);
+  const std::vector<float> low(kActionDim, -1.0f), high(kActionDim, 1.0f);
+  auto low_vec = b.CreateVector(low);
+  auto high_vec = b.CreateVector(high);
+  flatbuffers::Offset<flatbuffers::Vector<float>> success = 0;
+  if (!p.trainer_success.empty()) {
+    std::vector<float> s;
+    for (double v : p.trainer_success) s.push_back(v >= 0 ? static_cast<float>(v) : -1.0f);
+    success = b.CreateVector(s);
+  }
+  auto prov = fb::CreateProvenance(
+      b, b.CreateString(p.run_dir), b.CreateString(p.benchmark), b.CreateString(p.method),
+      b.CreateString(p.preset), p.run_seed, static_cast<std::uint32_t>(p.stage), b.CreateString(p.stage_name),
+      static_cast<std::uint32_t>(p.eval_episodes), static_cast<std::uint32_t>(p.eval_max_steps), success);
+  auto root = fb::CreatePolicy(b, kPolicySchemaVersion, b.CreateString(producer()), kObsDim, kActionDim,
+                               task_vec, kObsDim, layer_vec, 0, 0, low_vec, high_vec, prov);
+  fb::FinishSizePrefixedPolicyBuffer(b, root);
+  return std::string(reinterpret_cast<const char*>(b.GetBufferPointer()), b.GetSize());
+}
+
+ExportResult export_run(const ExportOptions& opt) {
+  ExportResult r;
+  const CheckpointData ck = find_checkpoint(opt, &r.checkpoint);
+  r.stage = static_cast<int>(ck.stages_done);
+  const RunConfig cfg = config_from_json(json::parse(ck.config_json, r.checkpoint + ": config_json"));
+  const json::Value metrics = json::parse(ck.metrics_json, r.checkpoint + ": metrics_json");
+
+  const ModelState* learner_state = find_model(ck, "learner");
+  if (!learner_state) throw std::runtime_error(r.checkpoint + ": no model 'learner'");
+  LearnerConfig lc;
+  lc.hidden = cfg.hidden;
+  lc.lr = cfg.lr;
+  Learner learner(lc, 0);
+  restore_model(*learner_state, learner.params(), nullptr, r.checkpoint);
+  r.policy_params = learner.num_params();
+
+  PolicyProvenance p;
+  p.run_dir = opt.run_dir;
+  p.benchmark = cfg.benchmark;
+  p.method = cfg.method;
+  p.preset = cfg.preset;
+  p.run_seed = cfg.seed;
+  p.stage = r.stage;
+  p.eval_episodes = cfg.eval_episodes;
+  p.eval_max_steps = cfg.eval_max_steps;
+  if (const json::Value* st = metrics.find("stages");
+      st && st->is_array() && r.stage >= 1 && static_cast<std::size_t>(r.stage) <= st->size())
+    p.stage_name = st->at(static_cast<std::size_t>(r.stage - 1)).as_string();
+  if (const json::Value* m = metrics.find("success_matrix");
+      m && m->is_array() && static_cast<std::size_t>(r.stage) <= m->size() && r.stage >= 1) {
+    const json::Value& row = m->at(static_cast<std::size_t>(r.stage - 1));
+    for (std::size_t i = 0; i < row.size(); ++i)
+      p.trainer_success.push_back(row.at(i).is_number() ? row.at(i).as_double() : -1.0);
+    if (p.trainer_success.size() != static_cast<std::size_t>(kNumTasks)) p.trainer_success.clear();
+  }
+
+  const std::string out = opt.out_dir.empty() ? opt.run_dir + "/export" : opt.out_dir;
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  if (ec || !fs::is_directory(out)) throw std::runtime_error(out + ": cannot create directory");
+
+  r.policy_path = out + "/policy.tdgrp";
+  const std::string policy = policy_file_bytes(learner.view(), p);
+  check_policy(policy, r.policy_path);
+
+  std::string generator;
+  if (const ModelState* g = find_model(ck, "generator"); g && (cfg.method == "tdgr" || cfg.method == "dgr")) {
+    r.generator_path = out + "/generator.tdgrg";
+    generator = generator_file_bytes(cfg, *g, r.stage, opt.run_dir, r.checkpoint, &r.generator_params);
+    check_generator(generator, r.generator_path);
+  }
+  write_file_atomic(r.policy_path, policy);
+  if (!generator.empty()) write_file_atomic(r.generator_path, generator);
+  if (!opt.quiet) {
+    std::printf("exported stage %d (%s) of %s\n", r.stage, p.stage_name.c_str(), opt.run_dir.c_str());
+    std::printf("  %s: policy, %lld parameters, %zu bytes\n", r.policy_path.c_str(), r.policy_params,
+                policy.size());
+    if (!generator.empty())
+      std::printf("  %s: generator (EMA weights), %lld parameters, %zu bytes\n", r.generator_path.c_str(),
+                  r.generator_params, generator.size());
+  }
+  return r;
+}
+
+}  // namespace tdgr
