@@ -19,6 +19,16 @@ tdgr_test_executable(tdgr_unit_tests unit ${TDGR_UNIT_TESTS})
 # Memory-bound tests replace the global operator new, so they live in an executable of their own.
 file(GLOB TDGR_MEMORY_TESTS CONFIGURE_DEPENDS memory/*.cpp)
 tdgr_test_executable(tdgr_memory_tests memory ${TDGR_MEMORY_TESTS})
+target_compile_definitions(tdgr_unit_tests PRIVATE TDGR_FUZZ_CORPUS="${CMAKE_CURRENT_SOURCE_DIR}/runtime/fuzz_corpus")
+
+# The model loaders' libFuzzer target: an opt-in clang build of its own (tests/runtime/fuzz_loader.sh).
+option(TDGR_FUZZ "Build the libFuzzer target of the model loaders (clang; CMAKE_CXX_FLAGS with fuzzer-no-link)" OFF)
+if(TDGR_FUZZ)
+  add_executable(tdgr_fuzz_loader runtime/fuzz_loader.cpp)
+  target_include_directories(tdgr_fuzz_loader PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+  target_link_libraries(tdgr_fuzz_loader PRIVATE tdgr_runtime tdgr_options)
+  target_link_options(tdgr_fuzz_loader PRIVATE -fsanitize=fuzzer,address,undefined)
+endif()
 
 file(GLOB TDGR_INTEGRATION_TESTS CONFIGURE_DEPENDS integration/*.cpp)
 tdgr_test_executable(tdgr_integration_tests integration ${TDGR_INTEGRATION_TESTS})
