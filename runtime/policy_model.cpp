@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <string_view>
 
 #include "schema/policy_generated.h"
 
@@ -54,11 +55,11 @@ Status check_affine(const fb::Affine* a, long n, const char* field) {
   return check_floats(a->offset(), n, name);
 }
 
-bool same_name(const char* model_name, const char* name) {
-  const std::size_t n = std::strlen(name);
-  if (std::strcmp(model_name, name) == 0) return true;
-  return n > 3 && std::strcmp(name + n - 3, "-v2") == 0 && std::strlen(model_name) == n - 3 &&
-         std::strncmp(model_name, name, n - 3) == 0;
+// "push" matches "push" and "push-v2".
+bool same_name(std::string_view model_name, std::string_view name) {
+  if (model_name == name) return true;
+  return name.size() > 3 && name.substr(name.size() - 3) == "-v2" &&
+         model_name == name.substr(0, name.size() - 3);
 }
 
 }  // namespace
@@ -66,7 +67,7 @@ bool same_name(const char* model_name, const char* name) {
 int PolicyModel::task_index(const char* name) const {
   if (!root) return -1;
   for (int i = 0; i < num_tasks; ++i)
-    if (same_name(root->tasks()->Get(static_cast<flatbuffers::uoffset_t>(i))->c_str(), name)) return i;
+    if (same_name(root->tasks()->Get(static_cast<flatbuffers::uoffset_t>(i))->string_view(), name)) return i;
   return -1;
 }
 

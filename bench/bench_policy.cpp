@@ -1,0 +1,181 @@
+// Policy inference for one observation (the control loop's case): the runtime's mlp_forward on an
+// exported policy of the paper's learner (49 -> 512 x 4 -> 4, 815,620 parameters, weights used in place
+// from a 64-byte aligned file buffer). Each call is timed on its own; the table gives the median, p99,
+// p99.9 and max per call:
+//   hot    calls back to back: the weights stay in the caches
+//   cold   the weights are flushed from every cache level (clflush) before each call, so they come from
+//          DRAM (a control loop that does a lot of other work between steps)
+// against the memory-bandwidth floor of the weight bytes one call must read (measured here: one thread
+// summing a buffer of the weights' size repeatedly, in cache; and a 512 MiB buffer once, from DRAM), and,
+// with --torch, against PyTorch's batch-1 forward of the same network on this machine
+// (../shared/bench/torch_peer.sh torch_mlp_peer.py --threads 1: its median; it reports no p99).
+// usage: tdgr_bench_policy [--calls N] [--torch] [--peer PATH]      Never run by CI.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
+
+#include "runtime/policy_model.hpp"
+#include "runtime/rng.hpp"
+#include "trainer/export.hpp"
+#include "trainer/learner.hpp"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct Stats {
+  double p50, p99, p999, max;
+};
+
+Stats stats(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  auto q = [&](double p) {
+    const std::size_t k = static_cast<std::size_t>(std::ceil(p * v.size())) - 1;
+    return v[std::min(k, v.size() - 1)];
+  };
+  return {q(0.5), q(0.99), q(0.999), v.back()};
+}
+
+// Best-of-5 single-thread read bandwidth (bytes/s) over a buffer of n bytes, read `reps` times per trial
+// with Eigen's vectorised sum (the same SIMD loads as the forward's products).
+double read_bandwidth(std::size_t n, int reps) {
+  Eigen::VectorXf buf = Eigen::VectorXf::Ones(static_cast<Eigen::Index>(n / sizeof(float)));
+  volatile float sink = 0;
+  double best = 0;
+  for (int trial = 0; trial < 5; ++trial) {
+    const auto t0 = Clock::now();
+    for (int r = 0; r < reps; ++r) sink = sink + buf.sum();
+    const double s = std::chrono::duration<double>(Clock::now() - t0).count();
+    best = std::max(best, double(n) * reps / s);
+  }
+  return best;
+}
+
+// Evicts [p, p + n) from every cache level.
+void flush(const void* p, std::size_t n) {
+#if defined(__x86_64__)
+  const char* c = static_cast<const char*>(p);
+  for (std::size_t i = 0; i < n; i += 64) _mm_clflush(c + i);
+  _mm_mfence();
+#else
+  static std::vector<char> evict(512u << 20);
+  std::memset(evict.data(), static_cast<int>(n), evict.size());
+  (void)p;
+#endif
+}
+
+double torch_batch1_us(const std::string& peer) {
+  const std::string cmd = peer + " torch_mlp_peer.py --threads 1 --steps 1000 2>/dev/null";
+  std::FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return -1;
+  char line[4096];
+  double us = -1;
+  while (std::fgets(line, sizeof line, p))
+    if (const char* k = std::strstr(line, "\"fwd_b1_us\": ")) us = std::atof(k + 13);
+  pclose(p);
+  return us;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  long calls = 20000;
+  bool torch = false;
+  std::string peer = "../shared/bench/torch_peer.sh";
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--calls" && i + 1 < argc) {
+      calls = std::atol(argv[++i]);
+    } else if (a == "--torch") {
+      torch = true;
+    } else if (a == "--peer" && i + 1 < argc) {
+      peer = argv[++i];
+      torch = true;
+    } else {
+      std::fprintf(stderr, "usage: %s [--calls N] [--torch] [--peer PATH]\n", argv[0]);
+      return 2;
+    }
+  }
+  tdgr::LearnerConfig lc;
+  tdgr::Learner learner(lc, 1);
+  const std::string bytes = tdgr::policy_file_bytes(learner.view(), tdgr::PolicyProvenance{});
+  void* buffer = std::aligned_alloc(64, (bytes.size() + 63) / 64 * 64);
+  std::memcpy(buffer, bytes.data(), bytes.size());
+  tdgr::PolicyModel model;
+  const tdgr::Status s = tdgr::load_policy(buffer, bytes.size(), &model);
+  if (!s) {
+    std::fprintf(stderr, "bench_policy: %s\n", s.what());
+    return 1;
+  }
+  std::vector<float> scratch(model.mlp.scratch_floats()), out(4);
+  constexpr int kInputs = 1024;
+  std::vector<float> inputs(static_cast<std::size_t>(kInputs) * 49);
+  tdgr::Rng rng(3);
+  for (int i = 0; i < kInputs; ++i)
+    for (int c = 0; c < 49; ++c)
+      inputs[static_cast<std::size_t>(i) * 49 + c] =
+          c < 39 ? static_cast<float>(rng.uniform(-1, 1)) : (c - 39 == i % 10);
+
+  auto run = [&](long n, bool cold) {
+    std::vector<double> us;
+    us.reserve(static_cast<std::size_t>(n));
+    for (long i = 0; i < n; ++i) {
+      if (cold)
+        for (int l = 0; l < model.mlp.num_layers; ++l) {
+          const tdgr::DenseLayerView& d = model.mlp.layers[l];
+          flush(d.weight, sizeof(float) * static_cast<std::size_t>(d.in) * d.out);
+          flush(d.bias, sizeof(float) * static_cast<std::size_t>(d.out));
+        }
+      const auto t0 = Clock::now();
+      tdgr::mlp_forward(model.mlp, &inputs[static_cast<std::size_t>(i % kInputs) * 49], out.data(),
+                        scratch.data());
+      us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
+    }
+    return us;
+  };
+  run(2000, false);  // warm-up
+  const Stats hot = stats(run(calls, false));
+  const Stats cold = stats(run(std::max(200l, calls / 50), true));
+
+  const double weight_bytes = static_cast<double>(model.weight_bytes);
+  const double bw_cache = read_bandwidth(model.weight_bytes, 200);
+  const double bw_dram = read_bandwidth(512u << 20, 1);
+  const double floor_cache_us = weight_bytes / bw_cache * 1e6, floor_dram_us = weight_bytes / bw_dram * 1e6;
+  const double flops = 2.0 * static_cast<double>(model.num_params);
+
+  std::printf("policy inference, batch 1, one thread: %lld parameters, %.0f weight bytes (file %zu bytes)\n",
+              model.num_params, weight_bytes, model.file_bytes);
+  std::printf(
+      "read bandwidth, one thread: %.1f GB/s over a weights-sized buffer (in cache), %.1f GB/s from DRAM\n",
+      bw_cache / 1e9, bw_dram / 1e9);
+  std::printf("\n%-22s %9s %9s %9s %9s %11s %9s\n", "case", "p50 us", "p99 us", "p99.9 us", "max us",
+              "floor us", "p50/floor");
+  std::printf("%-22s %9.1f %9.1f %9.1f %9.1f %11.1f %8.2fx\n", "hot (back to back)", hot.p50, hot.p99,
+              hot.p999, hot.max, floor_cache_us, hot.p50 / floor_cache_us);
+  std::printf("%-22s %9.1f %9.1f %9.1f %9.1f %11.1f %8.2fx\n", "cold (weights flushed)", cold.p50, cold.p99,
+              cold.p999, cold.max, floor_dram_us, cold.p50 / floor_dram_us);
+  std::printf("(%ld hot calls, %ld cold; floor = weight bytes / read bandwidth; hot p50 = %.1f GFLOP/s)\n",
+              calls, std::max(200l, calls / 50), flops / (hot.p50 * 1e3));
+  if (torch) {
+    const double t = torch_batch1_us(peer);
+    if (t > 0)
+      std::printf(
+          "\nPyTorch batch-1 forward (same network, 1 thread, hot, median): %.1f us; tdgr hot p50 is %.2fx "
+          "faster\n",
+          t, t / hot.p50);
+    else
+      std::printf("\nPyTorch peer failed (%s)\n", peer.c_str());
+  }
+  std::free(buffer);
+  return 0;
+}
