@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <string_view>
+#include <thread>
 
 #include "runtime/rng.hpp"
 
@@ -123,6 +124,7 @@ Status PolicyLoop::init(const PolicyModel& model, Task& task, const LoopOptions&
   onehot_index_ = index;
   deadline_s_ = opt.deadline_s > 0 ? opt.deadline_s : control_period_s(task.model());
   deadline_ns_ = static_cast<std::uint32_t>(std::min(4.0e9, deadline_s_ * 1e9));
+  period_ns_ = static_cast<std::int64_t>(control_period_s(task.model()) * 1e9);
   input_ = l.input;
   output_ = l.output;
   scratch_ = l.scratch;
@@ -208,7 +210,18 @@ EpisodeResult PolicyLoop::run_episode(std::uint64_t seed) {
   for (double& x : safe_action_) x = 0;
   r.faults = task.episode_faults();
   double action[kActionDim];
+  Clock::time_point tick = Clock::now();
   for (int t = 0; t < opt_.max_steps && !task.frozen(); ++t) {
+    if (opt_.realtime) {
+      const Clock::time_point now = Clock::now();
+      if (t > 0 && now > tick) {
+        ++faults_.overruns;
+        tick = now;
+      } else if (t > 0) {
+        std::this_thread::sleep_until(tick);
+      }
+      tick += std::chrono::nanoseconds(period_ns_);
+    }
     const Clock::time_point t0 = Clock::now();
     act(task, action);
     const Clock::time_point t1 = Clock::now();

@@ -16,7 +16,9 @@
 //    the episode (runtime/task.hpp), the loop counts it per kind and ends the episode as a failure; the
 //    next reset starts clean;
 //  - a deadline miss (the step's compute latency above the deadline, by default the control period):
-//    counted; the late action is still applied (in simulation nothing waits for a wall clock).
+//    counted; the late action is still applied (the freshest one there is);
+//  - with LoopOptions::realtime, an overrun (policy + physics longer than the period): counted, and the
+//    next step starts at once instead of waiting for a tick already past.
 #include <cstddef>
 #include <cstdint>
 
@@ -39,6 +41,9 @@ struct LoopOptions {
   bool stop_at_success = true;
   std::size_t latency_capacity = 20000;  // samples kept per latency series (the newest, as a ring)
   double deadline_s = 0;                 // <= 0: the task's control period
+  // Pace the loop on the wall clock: each step starts one control period after the previous one (sleeping
+  // in between). A step that ends after its successor's start is an overrun; the schedule restarts then.
+  bool realtime = false;
 };
 
 // MuJoCo's bytes for a compiled scene, computed from the model alone (mj_makeData's layout): the model
@@ -78,8 +83,10 @@ struct FaultCounts {
   long bad_qacc = 0, contact_full = 0, constraint_full = 0, bad_state = 0;
   long faulted_episodes = 0;  // episodes ended by a MuJoCo fault
   long deadline_misses = 0;
+  long overruns = 0;  // realtime only: steps (policy + physics) longer than the control period
   long total() const {
-    return non_finite_action + bad_qacc + contact_full + constraint_full + bad_state + deadline_misses;
+    return non_finite_action + bad_qacc + contact_full + constraint_full + bad_state + deadline_misses +
+           overruns;
   }
 };
 
@@ -130,6 +137,7 @@ class PolicyLoop final : public Controller {
   int onehot_index_ = -1;
   double deadline_s_ = 0;
   std::uint32_t deadline_ns_ = 0;
+  std::int64_t period_ns_ = 0;
   float* input_ = nullptr;
   float* output_ = nullptr;
   float* scratch_ = nullptr;

@@ -71,8 +71,17 @@ std::vector<std::string> cw10_names() {
   return n;
 }
 
-std::string generator_file_bytes(const RunConfig& cfg, const ModelState& state, int stage,
-                                 const std::string& run_dir, const std::string& source, long long* params) {
+// The generator's training target as the run's config.json records it ("replay": {"prediction": ...});
+// runs from before the x0 option trained on epsilon.
+std::string prediction_of(const json::Value& config) {
+  if (const json::Value* r = config.find("replay"))
+    if (const json::Value* p = r->find("prediction"); p && p->is_string()) return p->as_string();
+  return "epsilon";
+}
+
+std::string generator_file_bytes(const RunConfig& cfg, const std::string& prediction, const ModelState& state,
+                                 int stage, const std::string& run_dir, const std::string& source,
+                                 long long* params) {
   const bool time_conditioned = cfg.method == "tdgr";
   const GeneratorTraining training = replay_generator_training(cfg);
   // Rebuilding the generator and loading the state checks every name and shape against the layout.
@@ -99,7 +108,7 @@ std::string generator_file_bytes(const RunConfig& cfg, const ModelState& state, 
       static_cast<std::uint32_t>(u.dim), b.CreateVector(mults), u.attention, u.traj_time);
   const diffusion::DiffusionConfig& d = training.diffusion;
   auto schedule = fb::CreateSchedule(b, b.CreateString("cosine"), static_cast<std::uint32_t>(d.timesteps),
-                                     d.cosine_s, d.max_beta, b.CreateString("epsilon"),
+                                     d.cosine_s, d.max_beta, b.CreateString(prediction),
                                      b.CreateString(diffusion::loss_name(d.loss)), d.clip_denoised,
                                      b.CreateString(cfg.sampler), static_cast<std::uint32_t>(cfg.ddim_steps));
   // The trainer's generators run without a normaliser (trainer/diffusion/gaussian_diffusion.hpp).
@@ -177,7 +186,8 @@ ExportResult export_run(const ExportOptions& opt) {
   ExportResult r;
   const CheckpointData ck = find_checkpoint(opt, &r.checkpoint);
   r.stage = static_cast<int>(ck.stages_done);
-  const RunConfig cfg = config_from_json(json::parse(ck.config_json, r.checkpoint + ": config_json"));
+  const json::Value config = json::parse(ck.config_json, r.checkpoint + ": config_json");
+  const RunConfig cfg = config_from_json(config);
   const json::Value metrics = json::parse(ck.metrics_json, r.checkpoint + ": metrics_json");
 
   const ModelState* learner_state = find_model(ck, "learner");
@@ -221,7 +231,8 @@ ExportResult export_run(const ExportOptions& opt) {
   std::string generator;
   if (const ModelState* g = find_model(ck, "generator"); g && (cfg.method == "tdgr" || cfg.method == "dgr")) {
     r.generator_path = out + "/generator.tdgrg";
-    generator = generator_file_bytes(cfg, *g, r.stage, opt.run_dir, r.checkpoint, &r.generator_params);
+    generator = generator_file_bytes(cfg, prediction_of(config), *g, r.stage, opt.run_dir, r.checkpoint,
+                                     &r.generator_params);
     check_generator(generator, r.generator_path);
   }
   write_file_atomic(r.policy_path, policy);

@@ -33,6 +33,7 @@ struct Options {
   std::uint64_t seed = 1;
   bool seed_given = false;
   double deadline_us = 0;
+  bool realtime = false;
 };
 
 struct AlignedFree {
@@ -148,6 +149,7 @@ struct TaskRun {
   long stack_used = 0, stack_size = 0;
   tdgr::LatencySummary policy, step;
   double deadline_us = 0;
+  long overruns = 0;
 };
 
 int run_model(const Options& opt, const std::vector<const tdgr::TaskEntry*>& entries) {
@@ -170,6 +172,7 @@ int run_model(const Options& opt, const std::vector<const tdgr::TaskEntry*>& ent
   lo.latency_capacity = static_cast<std::size_t>(opt.episodes) * static_cast<std::size_t>(opt.max_steps);
   if (lo.latency_capacity > 1000000) lo.latency_capacity = 1000000;
   lo.deadline_s = opt.deadline_us * 1e-6;
+  lo.realtime = opt.realtime;
 
   std::vector<TaskRun> runs;
   runs.reserve(entries.size());
@@ -206,6 +209,7 @@ int run_model(const Options& opt, const std::vector<const tdgr::TaskEntry*>& ent
     r.mean_len = successes ? double(success_steps) / successes : 0;
     r.trainer = model.trainer_success(model.task_index(e->info.name));
     r.faults = loop.faults().non_finite_action + loop.faults().faulted_episodes;
+    r.overruns = loop.faults().overruns;
     r.arena_used = loop.arena().high_water();
     r.stack_used = task->data()->maxuse_stack;
     r.stack_size = task->data()->nstack;
@@ -249,6 +253,9 @@ int run_model(const Options& opt, const std::vector<const tdgr::TaskEntry*>& ent
     std::printf("%-18s %8ld %8.1f %8.1f %8.1f %8.1f %8.1f\n", "  + physics", r.step.total, r.step.p50_us,
                 r.step.p99_us, r.step.p999_us, r.step.max_us, r.step.mean_us);
   }
+  if (opt.realtime)
+    for (const TaskRun& r : runs)
+      std::printf("%-18s realtime overruns (step longer than the period): %ld\n", r.name, r.overruns);
   if (!runs.empty())
     std::printf(
         "  policy = observation -> action; + physics = with the %d MuJoCo steps; misses: policy above the "
@@ -358,6 +365,7 @@ int main(int argc, char** argv) {
                                          "run seed it was trained with)");
   app.add_option("--deadline-us", opt.deadline_us, "policy compute deadline (default: the control period)")
       ->check(CLI::Range(0.0, 1e9));
+  app.add_flag("--realtime", opt.realtime, "--model: pace the loop on the wall clock at the control period");
   std::string inspect_path;
   CLI::App* ins =
       app.add_subcommand("inspect", "verify a model file and print what it holds and the memory plan");

@@ -4,6 +4,7 @@
 #include <doctest/doctest.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <vector>
 
@@ -200,4 +201,29 @@ TEST_CASE("policy loop: latency percentiles and deadline misses") {
   period.latency_capacity = 50;
   REQUIRE(loop.init(model, *task, period, arena.base, plan.arena_bytes).ok());
   CHECK(std::abs(loop.deadline_s() - 0.0125) < 1e-9);  // the control period: 5 x 2.5 ms
+}
+
+TEST_CASE("policy loop: realtime pacing runs one step per control period") {
+  Learner learner(test::learner_config({16}), 1);
+  test::AlignedBytes file(test::policy_bytes(learner));
+  PolicyModel model;
+  REQUIRE(load_policy(file.data(), file.size, &model).ok());
+  Status s;
+  auto task = create_task("push", &s);
+  REQUIRE(task);
+  LoopOptions lo;
+  lo.latency_capacity = 16;
+  lo.max_steps = 8;
+  lo.stop_at_success = false;
+  lo.realtime = true;
+  RunPlan plan;
+  REQUIRE(plan_policy_run(model, task->model(), lo, &plan).ok());
+  Arena64 arena(plan.arena_bytes);
+  PolicyLoop loop;
+  REQUIRE(loop.init(model, *task, lo, arena.base, plan.arena_bytes).ok());
+  const auto t0 = std::chrono::steady_clock::now();
+  CHECK(loop.run_episode(1).steps == 8);
+  const double s_elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  CHECK(s_elapsed >= 7 * 0.0125 * 0.99);  // 7 waits between 8 steps (plus the reset before them)
+  CHECK(loop.faults().overruns <= 1);
 }
