@@ -8,5 +8,8 @@ target_link_libraries(tdgr_bench_learner PRIVATE tdgr_trainer tdgr_options)
 add_executable(tdgr_bench_unet bench_unet.cpp)
 target_link_libraries(tdgr_bench_unet PRIVATE tdgr_trainer tdgr_options)
 
+add_executable(tdgr_bench_replay bench_replay.cpp)
+target_link_libraries(tdgr_bench_replay PRIVATE tdgr_trainer tdgr_options)
+
 add_executable(tdgr_bench_policy bench_policy.cpp)
 target_link_libraries(tdgr_bench_policy PRIVATE tdgr_trainer tdgr_options)

@@ -17,6 +17,7 @@ struct PresetRow {
   double gen_lr;
   const char* sampler;
   int ddim_steps;
+  const char* prediction;
 };
 // The one preset table. smoke: seconds, for CI. quick: minutes. default: the laptop CW10 run (multitask
 // reaches ~95% after 10 epochs here; 30 leaves margin). paper: the appendix's values (finetune 250 epochs
@@ -26,10 +27,10 @@ struct PresetRow {
 // 3e-4 a CW10 run forgot push-wall entirely at the next stage), and DDIM with 50 steps for replay; paper the
 // reference's U-net, steps, effective batch (32 x 2 accumulated) and lr, and full DDPM.
 constexpr PresetRow kPresets[] = {
-    {"smoke", 4, 1, 1, 2, "tiny", 20, 20, 8, 1e-3, "ddim", 4},
-    {"quick", 100, 5, 5, 20, "small", 1000, 2000, 32, 3e-4, "ddim", 20},
-    {"default", 100, 30, 30, 100, "small", 8000, 12000, 32, 6e-4, "ddim", 50},
-    {"paper", 100, 250, 500, 100, "paper", 10000, 50000, 64, 1e-4, "ddpm", 50},
+    {"smoke", 4, 1, 1, 2, "tiny", 20, 20, 8, 1e-3, "ddim", 4, "x0"},
+    {"quick", 100, 5, 5, 20, "small", 1000, 2000, 32, 3e-4, "ddim", 20, "x0"},
+    {"default", 100, 30, 30, 100, "small", 8000, 12000, 32, 6e-4, "ddim", 50, "x0"},
+    {"paper", 100, 250, 500, 100, "paper", 10000, 50000, 64, 1e-4, "ddpm", 50, "epsilon"},
 };
 }  // namespace
 
@@ -64,6 +65,7 @@ RunConfig preset_config(const std::string& preset) {
     c.gen_lr = p.gen_lr;
     c.sampler = p.sampler;
     c.ddim_steps = p.ddim_steps;
+    c.prediction = p.prediction;
     return c;
   }
   std::string names;
@@ -97,6 +99,8 @@ void validate(const RunConfig& c) {
     throw std::runtime_error("--unet: unknown layout '" + c.unet + "'; valid: tiny, small, default, paper");
   if (c.sampler != "ddpm" && c.sampler != "ddim")
     throw std::runtime_error("--sampler: unknown sampler '" + c.sampler + "'; valid: ddpm, ddim");
+  if (c.prediction != "epsilon" && c.prediction != "x0")
+    throw std::runtime_error("--prediction: unknown target '" + c.prediction + "'; valid: epsilon, x0");
   positive("--horizon", c.horizon);
   positive("--gen-steps", c.gen_steps);
   if (c.gen_warmup_steps < 0) throw std::runtime_error("--gen-warmup-steps: expected 0 or more");
@@ -148,6 +152,7 @@ json::Value to_json(const RunConfig& c) {
   replay.set("diffusion_steps", c.diffusion_steps);
   replay.set("sampler", c.sampler);
   replay.set("ddim_steps", c.ddim_steps);
+  replay.set("prediction", c.prediction);
   v.set("replay", replay);
   v.set("reference_run", c.reference_run.empty() ? json::Value() : json::Value(c.reference_run));
   json::Value ver;
@@ -192,6 +197,7 @@ RunConfig config_from_json(const json::Value& v) {
     c.diffusion_steps = static_cast<int>(r.at("diffusion_steps").as_int());
     c.sampler = r.at("sampler").as_string();
     c.ddim_steps = static_cast<int>(r.at("ddim_steps").as_int());
+    c.prediction = r.contains("prediction") ? r.at("prediction").as_string() : "epsilon";
   }
   const json::Value& ref = v.at("reference_run");
   c.reference_run = ref.is_null() ? "" : ref.as_string();

@@ -42,8 +42,9 @@ struct RunConfig {
   long gen_warmup_steps = 10000;  // added to the first stage's
   int gen_batch_size = 32;
   double gen_lr = 1e-4;
-  int diffusion_steps = 1000;    // T
-  std::string sampler = "ddim";  // ddpm | ddim
+  int diffusion_steps = 1000;     // T
+  std::string prediction = "x0";  // epsilon (the reference) | x0 (gaussian_diffusion.hpp says why)
+  std::string sampler = "ddim";   // ddpm | ddim
   int ddim_steps = 50;
 
   // forward transfer's single-task reference: a `--method single` run directory (optional)

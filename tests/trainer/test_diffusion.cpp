@@ -12,6 +12,7 @@
 #include "trainer/diffusion/ema.hpp"
 #include "trainer/diffusion/gaussian_diffusion.hpp"
 #include "trainer/diffusion/mlp_denoiser.hpp"
+#include "trainer/diffusion/temporal_unet.hpp"
 
 using namespace tdgr;
 using namespace tdgr::diffusion;
@@ -470,4 +471,44 @@ TEST_CASE("diffusion: a 2-D Gaussian mixture is learnt (T = 1000 cosine, DDPM-10
   check_mixture(ddim, "DDIM 50 steps", Tolerance{0.05, 0.05, 0.045, 0.55, 2.0});
   CHECK(m_ddim < threshold);
   CHECK(m_ddpm < threshold);
+}
+
+// The failure that x0 prediction fixes: a CPU-sized U-net (width 32 < 39 state channels) predicting
+// epsilon cannot even learn one fixed 39 x 16 window (its samples stay noise), while the same net
+// predicting x0 reproduces it. The window is one data point, so a learnt model must return it.
+TEST_CASE("diffusion: x0 prediction learns a fixed window that epsilon prediction misses at CPU width") {
+  const int H = 16, C = 39, B = 16;
+  MatF x0(B, C * H), cond = MatF::Zero(B, 10);
+  std::vector<double> traj(B, 0.0);
+  for (int i = 0; i < B; ++i) {
+    cond(i, 0) = 1;
+    for (int c = 0; c < C; ++c)
+      for (int h = 0; h < H; ++h) x0(i, c * H + h) = static_cast<float>(0.8 * std::sin(0.3 * c + 0.1 * h));
+  }
+  auto sample_error = [&](Prediction p) {
+    TemporalUnetConfig u = TemporalUnetConfig::cpu_small();
+    u.dim = 16;
+    u.dim_mults = {1, 2};
+    TemporalUnet<float> net(u, 1);
+    DiffusionConfig dc;
+    dc.timesteps = 50;
+    dc.prediction = p;
+    GaussianDiffusion d(dc);
+    nn::Adam<float> opt(net.params(), nn::AdamConfig{2e-3});
+    Rng rng(5);
+    for (int s = 0; s < 300; ++s) d.train_step(net, opt, x0, &cond, &traj, rng);
+    SampleOptions so;
+    so.sampler = Sampler::DDIM;
+    so.ddim_steps = 10;
+    const MatF c4 = cond.topRows(4);
+    const std::vector<double> t4(4, 0.0);
+    const MatF s = d.sample(net, 4, &c4, &t4, so).x;
+    return (s.rowwise() - x0.row(0)).cwiseAbs().mean();
+  };
+  const double mean_abs = x0.row(0).cwiseAbs().mean();
+  const double err_x0 = sample_error(Prediction::X0), err_eps = sample_error(Prediction::Epsilon);
+  CAPTURE(err_x0);
+  CAPTURE(err_eps);
+  CHECK(err_x0 < 0.1 * mean_abs);
+  CHECK(err_eps > 0.5 * mean_abs);
 }

@@ -50,6 +50,7 @@ void add_run_flags(CLI::App* app, tdgr::TrainArgs& args, std::vector<CLI::Option
   flags.push_back(app->add_option("--diffusion-steps", args.given.diffusion_steps, "diffusion steps T"));
   flags.push_back(app->add_option("--sampler", args.given.sampler, "replay sampler: ddpm | ddim"));
   flags.push_back(app->add_option("--ddim-steps", args.given.ddim_steps, "DDIM steps K (--sampler ddim)"));
+  flags.push_back(app->add_option("--prediction", args.given.prediction, "generator target: epsilon | x0"));
 }
 }  // namespace
 

@@ -55,6 +55,8 @@ RunConfig resolve_run_config(const TrainArgs& a) {
       c.sampler = g.sampler;
     else if (f == "--ddim-steps")
       c.ddim_steps = g.ddim_steps;
+    else if (f == "--prediction")
+      c.prediction = g.prediction;
     else
       throw std::logic_error("unhandled flag " + f);
   }

@@ -101,6 +101,7 @@ Normalizer Normalizer::from_json(const json::Value& v) {
 // Schedule
 
 const char* loss_name(LossType l) { return l == LossType::L1 ? "l1" : "l2"; }
+const char* prediction_name(Prediction p) { return p == Prediction::X0 ? "x0" : "epsilon"; }
 
 std::vector<double> GaussianDiffusion::cosine_alphas_cumprod(int timesteps, double s) {
   const double pi = 3.14159265358979323846;
@@ -211,7 +212,7 @@ float GaussianDiffusion::accumulate_gradients(Denoiser<float>& net, const MatF& 
   in.traj_t = net.uses_traj_time() ? traj_t : nullptr;
   in.cond = net.cond_dim() > 0 ? cond : nullptr;
   net.forward(in, eps_);
-  const float loss = loss_and_grad(eps_, noise_, &d_eps_);
+  const float loss = loss_and_grad(eps_, cfg_.prediction == Prediction::X0 ? x0n_ : noise_, &d_eps_);
   if (grad_scale != 1.f) d_eps_ *= grad_scale;
   net.backward(d_eps_);
   return loss;
@@ -259,7 +260,9 @@ double GaussianDiffusion::average_loss(Denoiser<float>& net, const MatF& data, c
         in.traj_t = &tt;
       }
       net.forward(in, eps);
-      total += static_cast<double>(loss_and_grad(eps, noise, nullptr)) * static_cast<double>(m);
+      total +=
+          static_cast<double>(loss_and_grad(eps, cfg_.prediction == Prediction::X0 ? x0 : noise, nullptr)) *
+          static_cast<double>(m);
     }
   }
   return total / (static_cast<double>(n) * repeats);
@@ -296,6 +299,7 @@ void GaussianDiffusion::sample_chunk(Denoiser<float>& net, int begin, int end, c
     in.traj_t = &tt;
   }
   const bool clip = cfg_.clip_denoised;
+  const bool x0_pred = cfg_.prediction == Prediction::X0;  // the net's output is x0, not epsilon
   auto clamp_x0 = [&] {
     if (clip) x0 = x0.cwiseMax(-1.f).cwiseMin(1.f);
   };
@@ -305,7 +309,10 @@ void GaussianDiffusion::sample_chunk(Denoiser<float>& net, int begin, int end, c
       const size_t k = static_cast<size_t>(step);
       std::fill(t.begin(), t.end(), static_cast<double>(step));
       net.forward(in, eps);
-      x0 = sqrt_recip_alphas_cumprod_[k] * x - sqrt_recipm1_alphas_cumprod_[k] * eps;
+      if (x0_pred)
+        x0 = eps;
+      else
+        x0 = sqrt_recip_alphas_cumprod_[k] * x - sqrt_recipm1_alphas_cumprod_[k] * eps;
       clamp_x0();
       // x <- posterior mean (+ noise for t > 0); x0 and x are read before x is written, element-wise.
       x = posterior_mean_coef1_[k] * x0 + posterior_mean_coef2_[k] * x;
@@ -322,8 +329,11 @@ void GaussianDiffusion::sample_chunk(Denoiser<float>& net, int begin, int end, c
       net.forward(in, eps);
       const double ab = alphas_cumprod_[k];
       const double ab_prev = s + 1 < seq.size() ? alphas_cumprod_[static_cast<size_t>(seq[s + 1])] : 1.0;
-      x0 = sqrt_recip_alphas_cumprod_[k] * x - sqrt_recipm1_alphas_cumprod_[k] * eps;
-      if (clip) {
+      if (x0_pred)
+        x0 = eps;
+      else
+        x0 = sqrt_recip_alphas_cumprod_[k] * x - sqrt_recipm1_alphas_cumprod_[k] * eps;
+      if (clip || x0_pred) {
         clamp_x0();
         // Re-derive the noise from the clamped x0 so the update stays on the x0 it predicts.
         eps = (x - static_cast<float>(std::sqrt(ab)) * x0) * static_cast<float>(1.0 / std::sqrt(1.0 - ab));
@@ -388,7 +398,8 @@ json::Value GaussianDiffusion::to_json() const {
                                        {"cosine_s", cfg_.cosine_s},
                                        {"max_beta", cfg_.max_beta},
                                        {"loss", loss_name(cfg_.loss)},
-                                       {"clip_denoised", cfg_.clip_denoised}});
+                                       {"clip_denoised", cfg_.clip_denoised},
+                                       {"prediction", prediction_name(cfg_.prediction)}});
   v.set("normalizer", normalizer_.to_json());
   return v;
 }
@@ -403,6 +414,12 @@ GaussianDiffusion GaussianDiffusion::from_json(const json::Value& v) {
     throw std::runtime_error(v.at("loss").where() + ": expected \"l1\" or \"l2\"");
   cfg.loss = loss == "l1" ? LossType::L1 : LossType::L2;
   cfg.clip_denoised = v.at("clip_denoised").as_bool();
+  if (v.contains("prediction")) {
+    const std::string& p = v.at("prediction").as_string();
+    if (p != "epsilon" && p != "x0")
+      throw std::runtime_error(v.at("prediction").where() + ": expected \"epsilon\" or \"x0\"");
+    cfg.prediction = p == "x0" ? Prediction::X0 : Prediction::Epsilon;
+  }
   GaussianDiffusion d(cfg);
   d.set_normalizer(Normalizer::from_json(v.at("normalizer")));
   return d;

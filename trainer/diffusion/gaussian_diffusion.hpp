@@ -66,12 +66,20 @@ struct Normalizer {
 
 enum class LossType { L1, L2 };
 
+// What the network predicts: the noise (the reference, DDPM's epsilon) or the clean sample x0 (Diffuser's
+// predict_epsilon=False). With x0 the net need not pass the noise through itself: predicting epsilon for
+// 39 x 16 windows asks a U-net to carry a 624-wide identity map through its narrowest layer, which a
+// 32-wide CPU-sized U-net cannot (measured: its samples stay noise); x0 prediction learns the windows'
+// low-dimensional structure directly. Samplers derive epsilon from x0 where they need it.
+enum class Prediction { Epsilon, X0 };
+
 struct DiffusionConfig {
   int timesteps = 1000;
   double cosine_s = 0.008;
   double max_beta = 0.9999;
   LossType loss = LossType::L1;
   bool clip_denoised = true;  // clamp the x0 estimate to [-1, 1] at every sampling step
+  Prediction prediction = Prediction::Epsilon;
 };
 
 enum class Sampler { DDPM, DDIM };
@@ -157,5 +165,6 @@ class GaussianDiffusion {
 };
 
 const char* loss_name(LossType l);
+const char* prediction_name(Prediction p);
 
 }  // namespace tdgr::diffusion

@@ -19,6 +19,8 @@ diffusion::SampleOptions replay_sample_options(const RunConfig& cfg, int stage) 
 GeneratorTraining replay_generator_training(const RunConfig& cfg) {
   GeneratorTraining g;
   g.diffusion.timesteps = cfg.diffusion_steps;
+  g.diffusion.prediction =
+      cfg.prediction == "x0" ? diffusion::Prediction::X0 : diffusion::Prediction::Epsilon;
   g.lr = cfg.gen_lr;
   g.batch_size = cfg.gen_batch_size;
   return g;

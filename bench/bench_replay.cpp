@@ -1,0 +1,216 @@
+// How good is replay for behavioural cloning? For one task: a teacher learner trained on the real
+// demonstrations labels states that the t-DGR (or DGR) generator produces after N training steps, a fresh
+// student learns only from them, and both are evaluated in the simulator. The student's success against
+// the teacher's is the replay's fidelity where it matters; the table shows it as the generator trains,
+// with the sampler's cost. Also the generator's average loss on the real windows.
+// usage: tdgr_bench_replay --data FILE [--task push-wall] [--steps 4000,8000,16000] [--lr 6e-4]
+//          [--unet small] [--dgr] [--epsilon] [--samplers ddim:50] [--epochs 30] [--episodes 50] [--ratio 1]
+//   --epsilon: predict the noise (the reference) instead of x0
+//   --ratio: generated states per real state (1: as many as the real data)
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "runtime/task_registry.hpp"
+#include "trainer/dataset.hpp"
+#include "trainer/evaluate.hpp"
+#include "trainer/learner.hpp"
+#include "trainer/replay/replay_budget.hpp"
+#include "trainer/replay/window_generator.hpp"
+#include "trainer/samples.hpp"
+#include "trainer/stream.hpp"
+#include "trainer/train_loop.hpp"
+
+using namespace tdgr;
+
+namespace {
+std::vector<std::string> split(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ',')) out.push_back(item);
+  return out;
+}
+
+double now() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+double evaluate_rate(Learner& l, int task, int episodes) {
+  Evaluator ev(2);
+  EvalOptions eo;
+  eo.episodes = episodes;
+  eo.seed = 7;
+  return ev.evaluate(l.view(), {task}, eo).front().rate();
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string data_path, task_name = "push-wall", steps_arg = "4000,8000,16000", unet = "small",
+                         samplers_arg = "ddim:50";
+  double lr = 6e-4, ratio = 1.0;
+  int epochs = 30, episodes = 50;
+  bool dgr = false, epsilon = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto next = [&]() -> std::string {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "tdgr_bench_replay: error: %s needs a value\n", a.c_str());
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    if (a == "--data")
+      data_path = next();
+    else if (a == "--task")
+      task_name = next();
+    else if (a == "--steps")
+      steps_arg = next();
+    else if (a == "--lr")
+      lr = std::atof(next().c_str());
+    else if (a == "--unet")
+      unet = next();
+    else if (a == "--dgr")
+      dgr = true;
+    else if (a == "--samplers")
+      samplers_arg = next();
+    else if (a == "--epochs")
+      epochs = std::atoi(next().c_str());
+    else if (a == "--episodes")
+      episodes = std::atoi(next().c_str());
+    else if (a == "--ratio")
+      ratio = std::atof(next().c_str());
+    else if (a == "--epsilon")
+      epsilon = true;
+    else {
+      std::fprintf(stderr, "tdgr_bench_replay: error: unknown flag '%s'\n", a.c_str());
+      return 2;
+    }
+  }
+  if (data_path.empty()) {
+    std::fprintf(stderr, "tdgr_bench_replay: error: --data FILE is required\n");
+    return 2;
+  }
+  try {
+    const Dataset ds = load_dataset(data_path);
+    const TaskEntry* entry = find_task(task_name);
+    if (!entry) throw std::runtime_error("--task: unknown task '" + task_name + "'");
+    const int task = entry->info.index;
+    std::vector<int> trajs;
+    const std::vector<int> ti = trajectory_task_indices(ds);
+    for (size_t i = 0; i < ti.size(); ++i)
+      if (ti[i] == task) trajs.push_back(static_cast<int>(i));
+    const SampleSet real = make_samples(ds, trajs);
+
+    LearnerConfig lc;
+    Learner teacher(lc, 1);
+    double t0 = now();
+    train_epochs(teacher, real, epochs, 32, 11);
+    const double teacher_rate = evaluate_rate(teacher, task, episodes);
+    std::printf(
+        "replay fidelity: %s, %zu real trajectories, %lld real pairs; teacher (%d epochs, %.0f s) %.0f%%\n",
+        task_name.c_str(), trajs.size(), static_cast<long long>(real.size()), epochs, now() - t0,
+        100 * teacher_rate);
+    std::printf(
+        "generator: %s U-net %s, %s prediction, lr %g, batch 32; students learn %.1f generated states per "
+        "real pair, "
+        "labelled by the teacher, for %d epochs; %d evaluation episodes\n",
+        dgr ? "DGR" : "t-DGR", unet.c_str(), epsilon ? "epsilon" : "x0", lr, ratio, epochs, episodes);
+    std::printf("%8s %10s %9s %12s %10s %10s %9s\n", "steps", "gen loss", "sampler", "evals/win", "sample s",
+                "student %", "teacher %");
+
+    GeneratorTraining gt;
+    gt.lr = lr;
+    gt.diffusion.prediction = epsilon ? diffusion::Prediction::Epsilon : diffusion::Prediction::X0;
+    WindowGenerator gen = make_unet_generator(unet, 16, !dgr, gt, 3);
+    gen.record_lengths(ds, trajs);
+    const WindowSet windows = make_windows(ds, trajs, 16);
+    const WindowSet probe = select_task_windows(windows, task, 256);
+    const int L = gen.max_length(task), H = 16;
+    const long long want = static_cast<long long>(ratio * real.size());
+    long done = 0;
+    for (const std::string& s : split(steps_arg)) {
+      const long target = std::atol(s.c_str());
+      if (target > done) gen.train(windows, target - done, 100 + done, nullptr);
+      done = std::max(done, target);
+      const double loss = gen.average_loss(probe, 5, 2);
+      for (const std::string& sp : split(samplers_arg)) {
+        diffusion::SampleOptions so;
+        if (sp == "ddpm") {
+          so.sampler = diffusion::Sampler::DDPM;
+        } else {
+          so.sampler = diffusion::Sampler::DDIM;
+          so.ddim_steps = std::atoi(sp.substr(5).c_str());
+        }
+        so.threads = 2;
+        so.seed = 17;
+        std::vector<int> tasks;
+        std::vector<double> starts;
+        std::vector<WindowSlot> slots;
+        const std::vector<WindowSlot> traj = trajectory_windows(L, H);
+        for (long long m = 0; m < (want + (dgr ? H : L) - 1) / (dgr ? H : L); ++m) {
+          if (dgr) {
+            tasks.push_back(task);
+            slots.push_back(WindowSlot{0, 0, H});
+            continue;
+          }
+          for (const WindowSlot& w : traj) {
+            tasks.push_back(task);
+            starts.push_back(w.start);
+            slots.push_back(w);
+          }
+        }
+        const double ts = now();
+        const WindowSet g = gen.sample(tasks, starts, so);
+        const double sample_s = now() - ts;
+        Eigen::Index n = 0;
+        for (const WindowSlot& w : slots) n += w.upto - w.from;
+        nn::Matrix<float> inputs(n, kInputDim);
+        Eigen::Index row = 0;
+        for (size_t i = 0; i < slots.size(); ++i) {
+          window_frames_to_inputs(g, static_cast<Eigen::Index>(i), slots[i].from, slots[i].upto, inputs, row);
+          row += slots[i].upto - slots[i].from;
+        }
+        if (std::getenv("TDGR_REPLAY_STATS")) {
+          // per-channel mean and sd, real vs generated, at a few trajectory timesteps
+          const SampleSet& r = real;
+          for (int c : {0, 1, 2, 3, 4, 5, 6, 36, 37, 38}) {
+            double rm = 0, rs = 0, gm = 0, gs = 0;
+            for (Eigen::Index i = 0; i < r.size(); ++i) rm += r.inputs(i, c) / r.size();
+            for (Eigen::Index i = 0; i < r.size(); ++i) rs += std::pow(r.inputs(i, c) - rm, 2) / r.size();
+            for (Eigen::Index i = 0; i < n; ++i) gm += inputs(i, c) / n;
+            for (Eigen::Index i = 0; i < n; ++i) gs += std::pow(inputs(i, c) - gm, 2) / n;
+            std::printf("   channel %2d: real %.4f +- %.4f   generated %.4f +- %.4f\n", c, rm, std::sqrt(rs),
+                        gm, std::sqrt(gs));
+          }
+          // the first generated trajectory's hand x over time against the first real one
+          std::printf("   hand x, t = 0..%d step 8: real", L - 1);
+          for (int t = 0; t < ds.trajectories[trajs[0]].length; t += 8)
+            std::printf(" %.3f", ds.trajectories[trajs[0]].observations[t * kObsDim]);
+          std::printf("\n                         gen ");
+          for (int t = 0; t < L; t += 8) std::printf(" %.3f", inputs(t, 0));
+          std::printf("\n");
+        }
+        SampleSet gen_set;
+        gen_set.inputs = inputs;
+        teacher.predict(gen_set.inputs, gen_set.targets);
+        Learner student(lc, 2);
+        train_epochs(student, gen_set, epochs, 32, 12);
+        const double student_rate = evaluate_rate(student, task, episodes);
+        std::printf("%8ld %10.4f %9s %12d %10.1f %10.0f %9.0f\n", done, loss, sp.c_str(),
+                    so.sampler == diffusion::Sampler::DDPM ? 1000 : so.ddim_steps, sample_s,
+                    100 * student_rate, 100 * teacher_rate);
+        std::fflush(stdout);
+      }
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "tdgr_bench_replay: error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
