@@ -1,5 +1,5 @@
 // Replays the loader fuzzer's corpus (tests/runtime/fuzz_corpus/, see fuzz_loader.sh) in CI, under the
-// ci and asan builds: every input gives a status and no crash; the valid seeds load.
+// ci and asan builds: every input gives a status and no crash, and the valid seeds load.
 // TDGR_WRITE_FUZZ_SEEDS=DIR writes the seed files again (small policies and a generator, their truncations).
 #include <doctest/doctest.h>
 
@@ -58,7 +58,7 @@ TEST_CASE("fuzz corpus: (re)write the seeds when asked") {
   write(std::string(dir) + "/text", "this is not a FlatBuffer, just text");
 }
 
-TEST_CASE("fuzz corpus: every input gives a status and no crash; the valid seeds load") {
+TEST_CASE("fuzz corpus: every input gives a status and no crash, and the valid seeds load") {
   int files = 0, valid = 0;
   for (const auto& e : fs::directory_iterator(TDGR_FUZZ_CORPUS)) {
     std::ifstream f(e.path(), std::ios::binary);
