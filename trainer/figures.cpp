@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <string>
 #include <vector>
 
 namespace tdgr {
@@ -36,7 +37,7 @@ std::string generator_loss_svg(const json::Value& m) {
   const double pad = std::max(1e-3, 0.08 * (hi - lo));
   lo -= pad;
   hi += pad;
-  const double W = 760, H = 420, L = 70, R = 170, T = 40, B = 70;
+  const double W = 760, H = 460, L = 70, R = 170, T = 40, B = 110;
   auto X = [&](int s) { return L + (S > 1 ? (W - L - R) * s / (S - 1) : 0.0); };
   auto Y = [&](double v) { return T + (H - T - B) * (hi - v) / (hi - lo); };
   std::string svg =
@@ -52,28 +53,36 @@ std::string generator_loss_svg(const json::Value& m) {
   svg += fmt("<line x1='%.1f' y1='%.1f' x2='%.1f' y2='%.1f' stroke='black'/>\n", L, T, L, H - B);
   for (int k = 0; k <= 4; ++k) {
     const double v = lo + (hi - lo) * k / 4;
-    svg += fmt("<text x='%.1f' y='%.1f' text-anchor='end'>%.3f</text>\n", L - 6, Y(v) + 4, v);
+    svg += fmt("<text x='%.1f' y='%.1f' text-anchor='end'>%.4g</text>\n", L - 6, Y(v) + 4, v);
     svg += fmt("<line x1='%.1f' y1='%.1f' x2='%.1f' y2='%.1f' stroke='#ddd'/>\n", L, Y(v), W - R, Y(v));
   }
   for (int s = 0; s < S; ++s)
-    svg += fmt("<text x='%.1f' y='%.1f' text-anchor='end' transform='rotate(-35 %.1f %.1f)'>", X(s),
-               H - B + 16, X(s), H - B + 16) +
-           stage_names[s].as_string() + "</text>\n";
-  svg += fmt(
-      "<text x='20' y='%.1f' transform='rotate(-90 20 %.1f)' text-anchor='middle'>diffusion loss</text>\n",
-      (T + H - B) / 2, (T + H - B) / 2);
+    svg += fmt("<text x='%.1f' y='%.1f' text-anchor='middle'>%.0f</text>\n", X(s), H - B + 16, s + 1.0);
+  // Stage names below the axis, in rows (no rotated text: not every SVG renderer draws it).
+  std::vector<std::string> lines{"stages:"};
+  for (int s = 0; s < S; ++s) {
+    const std::string item =
+        " " + std::to_string(s + 1) + " " + stage_names[s].as_string() + (s + 1 < S ? "," : "");
+    if (lines.back().size() + item.size() > 90) lines.emplace_back("       ");
+    lines.back() += item;
+  }
+  for (size_t i = 0; i < lines.size(); ++i)
+    svg += fmt("<text x='%.1f' y='%.1f' font-size='11'>", L, H - B + 40 + 14.0 * i) + lines[i] + "</text>\n";
+  svg += fmt("<text x='%.1f' y='%.1f'>diffusion loss</text>\n", 8, T - 8);
   for (size_t t = 0; t < tasks.size() && t < 10; ++t) {
-    std::string pts;
+    std::string pts, marks;
     int n = 0;
     for (int s = 0; s < done; ++s) {
       const json::Value& x = rows[s].at(t);
       if (x.is_null() || !std::isfinite(x.as_double())) continue;
       pts += fmt("%.1f,%.1f ", X(s), Y(x.as_double()));
+      marks +=
+          fmt("<circle cx='%.1f' cy='%.1f' r='3' fill='", X(s), Y(x.as_double())) + kColours[t] + "'/>\n";
       ++n;
     }
     if (n == 0) continue;
     svg += std::string("<polyline fill='none' stroke-width='2' stroke='") + kColours[t] + "' points='" + pts +
-           "'/>\n";
+           "'/>\n" + marks;
     svg += fmt("<rect x='%.1f' y='%.1f' width='12' height='3' fill='", W - R + 14, T + 18 * t + 6) +
            kColours[t] + "'/>" + fmt("<text x='%.1f' y='%.1f'>", W - R + 32, T + 18 * t + 12) +
            tasks[t].as_string() + "</text>\n";
