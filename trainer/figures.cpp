@@ -46,7 +46,7 @@ std::string generator_loss_svg(const json::Value& m) {
           W, H);
   svg += "<rect width='100%' height='100%' fill='white'/>\n";
   svg += "<text x='" + fmt("%.0f", L) +
-         "' y='22' font-size='15'>Generator loss on each task's real data after each stage (" +
+         "' y='16' font-size='15'>Generator loss on each task's real data after each stage (" +
          m.at("benchmark").as_string() + " " + m.at("method").as_string() + ", seed " +
          std::to_string(m.at("seed").as_uint64()) + ")</text>\n";
   svg += fmt("<line x1='%.1f' y1='%.1f' x2='%.1f' y2='%.1f' stroke='black'/>\n", L, H - B, W - R, H - B);
