@@ -145,7 +145,15 @@ TEST_CASE("export: a t-DGR run exports its generator's EMA weights with its layo
   fs::remove_all(dir);
   RunConfig cfg = smoke("tdgr");
   cfg.benchmark = "cw10";
-  run_training(cfg, RunOptions{dir, false, true, 0});
+  // Two stages (as if stopped there; a finished run exports by itself, as the finetune case shows), then
+  // tdgr export of the newest checkpoint.
+  run_training(cfg, RunOptions{dir, false, true, 2});
+  CHECK(!fs::exists(dir + "/export"));
+  ExportOptions eo;
+  eo.run_dir = dir;
+  eo.quiet = true;
+  const ExportResult er = export_run(eo);
+  CHECK(er.stage == 2);
   REQUIRE(fs::exists(dir + "/export/policy.tdgrp"));
   REQUIRE(fs::exists(dir + "/export/generator.tdgrg"));
   File file(dir + "/export/generator.tdgrg");
@@ -158,8 +166,10 @@ TEST_CASE("export: a t-DGR run exports its generator's EMA weights with its layo
   CHECK(g.root->unet()->traj_time());
   CHECK(g.root->unet()->layout()->str() == "tiny");
   CHECK(g.root->schedule()->timesteps() == static_cast<unsigned>(cfg.diffusion_steps));
-  CHECK(g.root->training_steps() == cfg.gen_warmup_steps + 10 * cfg.gen_steps);
-  for (unsigned k = 0; k < 10; ++k) CHECK(g.root->max_trajectory_length()->Get(k) > 0);  // all ten seen
+  CHECK(g.num_params == er.generator_params);
+  CHECK(g.root->training_steps() == cfg.gen_warmup_steps + 2 * cfg.gen_steps);
+  for (unsigned k = 0; k < 10; ++k)  // the two tasks it has seen: hammer, push-wall
+    CHECK((g.root->max_trajectory_length()->Get(k) > 0) == (k < 2));
   // Truncated and foreign generator files are refused with a clear message.
   GeneratorInfo bad;
   CHECK(std::string(load_generator(file.words.data(), file.size - 1, &bad).what()).find("truncated") !=

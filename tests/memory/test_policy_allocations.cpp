@@ -1,5 +1,6 @@
 // The policy loop allocates nothing after start-up: no operator new, no MuJoCo allocation, across 10,000
-// control steps and 100 resets for every task, with the paper's learner (49 -> 512 x 4 -> 4). The arena's
+// control steps and 100 resets for every task, with the paper's learner (49 -> 512 x 4 -> 4; a narrower
+// policy under the sanitizers, see step_policy). The arena's
 // high-water mark, and the bytes really written (a canary fill), stay within the plan, the plan is
 // tight, and it does not grow past a set size. MuJoCo's planned bytes equal what it allocates.
 #include <doctest/doctest.h>
@@ -18,9 +19,27 @@ namespace {
 
 constexpr unsigned char kCanary = 0xA5;
 
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kSanitized = true;
+#else
+constexpr bool kSanitized = false;
+#endif
+
 const test::AlignedBytes& paper_policy() {
   static const test::AlignedBytes file = [] {
     Learner learner(test::learner_config({512, 512, 512, 512}), 42);
+    return test::AlignedBytes(test::policy_bytes(learner));
+  }();
+  return file;
+}
+
+// The policy of the per-task runs: the paper's learner, except under the sanitizers, where its 815,620
+// multiply-adds a step would make each task's 10,000 steps take over 10 s; there a 49 -> 64 x 2 -> 4
+// policy runs the same code (the width changes only the sizes of the products and of the arena).
+const test::AlignedBytes& step_policy() {
+  if (!kSanitized) return paper_policy();
+  static const test::AlignedBytes file = [] {
+    Learner learner(test::learner_config({64, 64}), 42);
     return test::AlignedBytes(test::policy_bytes(learner));
   }();
   return file;
@@ -39,7 +58,7 @@ struct Arena64 {
 void check_task(const char* name) {
   test::install_mujoco_alloc_counter();
   PolicyModel model;
-  REQUIRE(load_policy(paper_policy().data(), paper_policy().size, &model).ok());
+  REQUIRE(load_policy(step_policy().data(), step_policy().size, &model).ok());
   Status s;
   auto task = create_task(name, &s);
   REQUIRE_MESSAGE(task, s.what());
