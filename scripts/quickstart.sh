@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Sets up, builds and runs the main job: expert demonstrations for the ten CW10 tasks, the experts
-# through the runtime's control loop, then the CW10 protocol (train and evaluate after every stage).
-# TDGR_PRESET (default: default) and TDGR_METHOD (default: finetune) choose the run; TDGR_OUT the folder.
-# Export and running the exported policy in the runtime join this script as they land.
+# through the runtime's control loop, the CW10 protocol with t-DGR (train and evaluate after every
+# stage), the export of the final policy and generator, and the exported policy in the runtime.
+# TDGR_PRESET (default: default) and TDGR_METHOD (default: tdgr) choose the run; TDGR_OUT the folder.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
@@ -10,7 +10,7 @@ bash scripts/build.sh release
 bin=build/release
 out="${TDGR_OUT:-runs/quickstart}"
 preset="${TDGR_PRESET:-default}"
-method="${TDGR_METHOD:-finetune}"
+method="${TDGR_METHOD:-tdgr}"
 mkdir -p "$out"
 "$bin/trainer/tdgr" --version
 "$bin/trainer/tdgr" --help
@@ -28,3 +28,8 @@ else
   "$bin/trainer/tdgr" train --benchmark cw10 --method "$method" --preset "$preset" --seed 1 \
     --data "$out/cw10.tdgrd" --out "$run"
 fi
+echo "== export: the final policy and generator as verified FlatBuffers"
+"$bin/trainer/tdgr" export --run "$run"
+"$bin/runtime/tdgr-run" inspect "$run/export/policy.tdgrp"
+echo "== runtime: the exported policy in the fixed-memory control loop, 100 episodes per task"
+"$bin/runtime/tdgr-run" --model "$run/export/policy.tdgrp" --tasks cw10 --episodes 100
