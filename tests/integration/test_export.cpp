@@ -4,6 +4,7 @@
 #include <doctest/doctest.h>
 
 #include <filesystem>
+#include <map>
 #include <stdexcept>
 #include <string>
 
@@ -26,23 +27,24 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const std::string& demos() {
-  static const std::string path = [] {
-    const std::string d = std::string(TDGR_TEST_TMP) + "/export";
-    fs::remove_all(d);
-    fs::create_directories(d);
-    CollectOptions co;
-    co.per_task = 2;
-    save_dataset(d + "/demos.tdgrd", collect_demonstrations(co, nullptr));
-    return d + "/demos.tdgrd";
-  }();
-  return path;
+// A small dataset of the test case's own (CTest runs the cases as parallel processes, so a shared
+// folder would be emptied under another case's feet).
+std::string demos(const std::string& method) {
+  static std::map<std::string, std::string> made;  // once per process, although subcases rerun bodies
+  if (made.count(method)) return made[method];
+  const std::string d = std::string(TDGR_TEST_TMP) + "/export-data-" + method;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  CollectOptions co;
+  co.per_task = 2;
+  save_dataset(d + "/demos.tdgrd", collect_demonstrations(co, nullptr));
+  return made[method] = d + "/demos.tdgrd";
 }
 
 RunConfig smoke(const std::string& method) {
   RunConfig c = preset_config("smoke");
   c.method = method;
-  c.data_path = demos();
+  c.data_path = demos(method);
   c.hidden = {32, 32};
   c.eval_episodes = 3;
   c.eval_max_steps = 50;

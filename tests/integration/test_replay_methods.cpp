@@ -17,18 +17,18 @@ using namespace tdgr;
 namespace fs = std::filesystem;
 
 namespace {
-const std::string& demos() {
-  static const std::string path = [] {
-    const std::string d = std::string(TDGR_TEST_TMP) + "/replay-methods";
-    fs::remove_all(d);
-    fs::create_directories(d);
-    CollectOptions co;
-    co.per_task = 2;
-    save_dataset(d + "/demos.tdgrd", collect_demonstrations(co, nullptr));
-    return d + "/demos.tdgrd";
-  }();
-  return path;
+// Each test case has its own folder (CTest runs the cases as parallel processes): TMP/replay-methods/CASE,
+// emptied, with its own small dataset.
+std::string g_case_dir;
+void begin_case(const std::string& name) {
+  g_case_dir = std::string(TDGR_TEST_TMP) + "/replay-methods/" + name;
+  fs::remove_all(g_case_dir);
+  fs::create_directories(g_case_dir);
+  CollectOptions co;
+  co.per_task = 2;
+  save_dataset(g_case_dir + "/demos.tdgrd", collect_demonstrations(co, nullptr));
 }
+std::string demos() { return g_case_dir + "/demos.tdgrd"; }
 
 RunConfig smoke(const std::string& method, const std::string& benchmark = "cw10") {
   RunConfig c = preset_config("smoke");
@@ -44,7 +44,7 @@ RunConfig smoke(const std::string& method, const std::string& benchmark = "cw10"
 }
 
 std::string out_dir(const std::string& name) {
-  const std::string d = std::string(TDGR_TEST_TMP) + "/replay-methods/" + name;
+  const std::string d = g_case_dir + "/" + name;
   fs::remove_all(d);
   return d;
 }
@@ -113,6 +113,7 @@ std::vector<std::vector<int>> cw10_seen() {
 }  // namespace
 
 TEST_CASE("smoke runs of tdgr, dgr and cril on cw10: metrics.json and replay records") {
+  begin_case("cw10-replay");
   for (const std::string method : {"tdgr", "dgr", "cril"}) {
     CAPTURE(method);
     const RunConfig cfg = smoke(method);
@@ -139,6 +140,7 @@ TEST_CASE("smoke runs of tdgr, dgr and cril on cw10: metrics.json and replay rec
 }
 
 TEST_CASE("smoke runs of finetune and multitask have no generator") {
+  begin_case("cw10-basic");
   for (const std::string method : {"finetune", "multitask"}) {
     CAPTURE(method);
     const RunConfig cfg = smoke(method);
@@ -150,6 +152,7 @@ TEST_CASE("smoke runs of finetune and multitask have no generator") {
 }
 
 TEST_CASE("tdgr on cw20 replays all ten tasks in the second pass and dgr on bb10 the tasks met so far") {
+  begin_case("cw20-bb10");
   {
     RunConfig cfg = smoke("tdgr", "cw20");
     cfg.eval_max_steps = 5;
@@ -179,6 +182,7 @@ TEST_CASE("tdgr on cw20 replays all ten tasks in the second pass and dgr on bb10
 }
 
 TEST_CASE("tdgr: stop after 3 stages, resume, and match the uninterrupted run") {
+  begin_case("resume");
   const RunConfig cfg = smoke("tdgr");
   const json::Value a = run_training(cfg, RunOptions{out_dir("tdgr-whole"), false, true, 0});
   const std::string part = out_dir("tdgr-part");
