@@ -1,7 +1,7 @@
 #pragma once
-// An exported policy (schema/policy.fbs, identifier TDGP, size-prefixed), loaded from a buffer the caller owns (a file
-// read into it, or a mapped file) and verified in full: the FlatBuffers Verifier, the identifier, the
-// schema version, every shape and dimension, the activations, and that every weight, bias,
+// An exported policy (schema/policy.fbs, identifier TDGP, size-prefixed), loaded from a buffer the caller
+// owns (a file read into it, or a mapped file) and verified in full: the FlatBuffers Verifier, the
+// identifier, the schema version, every shape and dimension, the activations, and that every weight, bias,
 // normalisation and clip value is finite. The result is a set of views into the buffer (the weights are
 // used in place, never copied), valid while the buffer lives. Loading never throws, aborts or allocates.
 #include <cstddef>
