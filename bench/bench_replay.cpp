@@ -20,7 +20,7 @@
 #include "trainer/dataset.hpp"
 #include "trainer/evaluate.hpp"
 #include "trainer/learner.hpp"
-#include "trainer/replay/replay_budget.hpp"
+#include "trainer/replay/replay_plan.hpp"
 #include "trainer/replay/window_generator.hpp"
 #include "trainer/samples.hpp"
 #include "trainer/stream.hpp"
@@ -131,7 +131,7 @@ int main(int argc, char** argv) {
     gen.record_lengths(ds, trajs);
     const WindowSet windows = make_windows(ds, trajs, 16);
     const WindowSet probe = select_task_windows(windows, task, 256);
-    const int L = gen.max_length(task), H = 16;
+    const int L = gen.max_length(task);
     const long long want = static_cast<long long>(ratio * real.size());
     long done = 0;
     for (const std::string& s : split(steps_arg)) {
@@ -149,33 +149,12 @@ int main(int argc, char** argv) {
         }
         so.threads = 2;
         so.seed = 17;
-        std::vector<int> tasks;
-        std::vector<double> starts;
-        std::vector<WindowSlot> slots;
-        const std::vector<WindowSlot> traj = trajectory_windows(L, H);
-        for (long long m = 0; m < (want + (dgr ? H : L) - 1) / (dgr ? H : L); ++m) {
-          if (dgr) {
-            tasks.push_back(task);
-            slots.push_back(WindowSlot{0, 0, H});
-            continue;
-          }
-          for (const WindowSlot& w : traj) {
-            tasks.push_back(task);
-            starts.push_back(w.start);
-            slots.push_back(w);
-          }
-        }
+        const ReplayPlan plan = plan_replay(gen, {task}, want);
         const double ts = now();
-        const WindowSet g = gen.sample(tasks, starts, so);
+        const WindowSet g = gen.sample(plan.tasks, plan.starts, so);
         const double sample_s = now() - ts;
-        Eigen::Index n = 0;
-        for (const WindowSlot& w : slots) n += w.upto - w.from;
-        nn::Matrix<float> inputs(n, kInputDim);
-        Eigen::Index row = 0;
-        for (size_t i = 0; i < slots.size(); ++i) {
-          window_frames_to_inputs(g, static_cast<Eigen::Index>(i), slots[i].from, slots[i].upto, inputs, row);
-          row += slots[i].upto - slots[i].from;
-        }
+        const nn::Matrix<float> inputs = planned_inputs(g, plan);
+        const Eigen::Index n = inputs.rows();
         if (std::getenv("TDGR_REPLAY_STATS")) {
           // per-channel mean and sd, real vs generated, at a few trajectory timesteps
           const SampleSet& r = real;

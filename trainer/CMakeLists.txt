@@ -21,6 +21,7 @@ add_library(tdgr_trainer STATIC
   methods/cril.cpp
   replay/windows.cpp
   replay/replay_budget.cpp
+  replay/replay_plan.cpp
   replay/window_generator.cpp
   cli/train_command.cpp
   cli/report_command.cpp

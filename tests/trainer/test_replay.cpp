@@ -2,11 +2,13 @@
 // and the window generator's checkpoint state.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <set>
 
 #include "runtime/task.hpp"
 #include "trainer/diffusion/mlp_denoiser.hpp"
 #include "trainer/replay/replay_budget.hpp"
+#include "trainer/replay/replay_plan.hpp"
 #include "trainer/replay/window_generator.hpp"
 #include "trainer/replay/windows.hpp"
 
@@ -137,4 +139,38 @@ TEST_CASE("a one-state window generator with an MLP denoiser (CRIL's start state
   const WindowSet s = g.sample({1, 0}, {}, so);
   CHECK(s.x.rows() == 2);
   CHECK(s.x.cols() == kObsDim);
+}
+
+TEST_CASE("replay plan: t-DGR whole trajectories, DGR i.i.d. windows") {
+  const Dataset ds = toy_dataset({20, 18, 24});
+  GeneratorTraining gt;
+  gt.diffusion.timesteps = 20;
+  WindowGenerator t = make_unet_generator("tiny", 16, true, gt, 3);
+  t.record_lengths(ds, {0, 1, 2});  // hammer L = 24, push-wall L = 18
+  const ReplayPlan p = plan_replay(t, {0, 1}, 40);
+  // hammer: ceil(40 / 24) = 2 trajectories of 2 windows; push-wall: ceil(40 / 18) = 3 of 2 windows
+  CHECK(p.slots.size() == 10);
+  CHECK(p.starts.size() == 10);
+  CHECK(p.states() == 2 * 24 + 3 * 18);
+  CHECK(std::count(p.tasks.begin(), p.tasks.end(), 0) == 4);
+  CHECK(p.starts[0] == 0);
+  CHECK(p.starts[1] == 8);  // moved back to end at 23
+  CHECK(p.slots[1].from == 8);
+
+  diffusion::SampleOptions so;
+  so.sampler = diffusion::Sampler::DDIM;
+  so.ddim_steps = 2;
+  const WindowSet g = t.sample(p.tasks, p.starts, so);
+  const nn::Matrix<float> in = planned_inputs(g, p);
+  CHECK(in.rows() == p.states());
+  // row 16 is the second window's frame 8 (timestep 16) of the first hammer trajectory
+  for (int c = 0; c < kObsDim; ++c) CHECK(in(16, c) == g.x(1, c * 16 + 8));
+
+  WindowGenerator d = make_unet_generator("tiny", 16, false, gt, 3);
+  d.record_lengths(ds, {0, 1, 2});
+  const ReplayPlan q = plan_replay(d, {0, 1}, 40);
+  CHECK(q.slots.size() == 6);  // ceil(40 / 16) = 3 per task
+  CHECK(q.starts.empty());
+  CHECK(q.states() == 6 * 16);
+  CHECK_THROWS_AS(planned_inputs(g, q), std::logic_error);
 }

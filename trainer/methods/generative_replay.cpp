@@ -22,6 +22,7 @@
 #include "trainer/methods/method.hpp"
 #include "trainer/methods/replay_common.hpp"
 #include "trainer/replay/replay_budget.hpp"
+#include "trainer/replay/replay_plan.hpp"
 #include "trainer/replay/window_generator.hpp"
 
 namespace tdgr {
@@ -108,39 +109,11 @@ class WindowReplay final : public Method {
 
   SampleSet generate(StageContext& ctx, const std::vector<int>& replayed, long long real, WindowSet& out) {
     const RunConfig& cfg = ctx.config;
-    const int H = gen_.horizon();
     const long long share =
         replay_samples_per_task(cfg.replay_ratio, real, static_cast<int>(replayed.size()));
-    std::vector<int> tasks;
-    std::vector<double> starts;
-    std::vector<WindowSlot> slots;  // t-DGR: which frames of each window are new
-    for (int k : replayed) {
-      if (gen_.time_conditioned()) {
-        const int L = gen_.max_length(k);
-        const std::vector<WindowSlot> traj = trajectory_windows(L, H);
-        for (long long m = 0; m < (share + L - 1) / L; ++m)
-          for (const WindowSlot& w : traj) {
-            tasks.push_back(k);
-            starts.push_back(w.start);
-            slots.push_back(w);
-          }
-      } else {
-        for (long long m = 0; m < (share + H - 1) / H; ++m) {
-          tasks.push_back(k);
-          slots.push_back(WindowSlot{0, 0, H});
-        }
-      }
-    }
-    out = gen_.sample(tasks, starts, replay_sample_options(cfg, ctx.stage));
-    Eigen::Index states = 0;
-    for (const WindowSlot& w : slots) states += w.upto - w.from;
-    nn::Matrix<float> inputs(states, kInputDim);
-    Eigen::Index row = 0;
-    for (size_t i = 0; i < slots.size(); ++i) {
-      window_frames_to_inputs(out, static_cast<Eigen::Index>(i), slots[i].from, slots[i].upto, inputs, row);
-      row += slots[i].upto - slots[i].from;
-    }
-    return label_with_learner(ctx.learner, std::move(inputs));
+    const ReplayPlan plan = plan_replay(gen_, replayed, share);
+    out = gen_.sample(plan.tasks, plan.starts, replay_sample_options(cfg, ctx.stage));
+    return label_with_learner(ctx.learner, planned_inputs(out, plan));
   }
 
   WindowGenerator gen_;
