@@ -14,6 +14,9 @@ option(TDGR_NATIVE "Compile for the host's vector extensions (-march=native)" ON
 option(TDGR_WERROR "Treat compiler warnings in project code as errors" OFF)
 option(TDGR_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(TDGR_BUILD_TESTS "Build the test suite" ON)
+option(TDGR_CORE_ONLY "Build only the runtime core (policy loading, verification, planning, arena, inference): \
+no MuJoCo, tasks, control loop or trainer. Cross builds fall back to it when the target has no MuJoCo" OFF)
+option(TDGR_BUILD_TRAINER "Build the trainer, its tests and the benchmarks (off: the runtime alone)" ON)
 
 include(cmake/Dependencies.cmake)
 include(cmake/CompilerOptions.cmake)
@@ -23,8 +26,10 @@ set(TDGR_MODELS_DIR "${CMAKE_CURRENT_SOURCE_DIR}/models" CACHE PATH "Directory o
 
 add_subdirectory(schema)
 add_subdirectory(runtime)
-add_subdirectory(trainer)
-add_subdirectory(bench)
+if(NOT TDGR_CORE_ONLY AND TDGR_BUILD_TRAINER)
+  add_subdirectory(trainer)
+  add_subdirectory(bench)
+endif()
 
 if(TDGR_BUILD_TESTS)
   enable_testing()

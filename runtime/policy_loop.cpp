@@ -24,23 +24,17 @@ std::uint32_t elapsed_ns(Clock::time_point a, Clock::time_point b) {
 struct Layout {
   std::uint32_t* policy_ns = nullptr;
   std::uint32_t* step_ns = nullptr;
-  float* input = nullptr;
-  float* scratch = nullptr;
-  float* output = nullptr;
+  PolicyBuffers activations;
 };
 
 // The one layout of the arena, run by plan_policy_run on a planning arena and by init on the real one.
-// The latency rings come first and the activations last, so the bytes written every step end at the
-// arena's high-water mark (the memory test measures what is really touched).
+// The latency rings come first and the activations (the runtime core's layout) last, so the bytes written
+// every step end at the arena's high-water mark (the memory test measures what is really touched).
 Layout lay_out(Arena& a, const PolicyModel& m, const LoopOptions& opt) {
   Layout l;
   l.policy_ns = a.allocate_array<std::uint32_t>(opt.latency_capacity, "latency: policy", kArenaAlignment);
   l.step_ns = a.allocate_array<std::uint32_t>(opt.latency_capacity, "latency: step", kArenaAlignment);
-  l.input =
-      a.allocate_array<float>(static_cast<std::size_t>(m.input_dim()), "activations: input", kArenaAlignment);
-  l.scratch = a.allocate_array<float>(m.mlp.scratch_floats(), "activations: hidden", kArenaAlignment);
-  l.output =
-      a.allocate_array<float>(static_cast<std::size_t>(m.action_dim), "activations: output", kArenaAlignment);
+  l.activations = lay_out_policy_buffers(a, m);
   return l;
 }
 
@@ -125,9 +119,7 @@ Status PolicyLoop::init(const PolicyModel& model, Task& task, const LoopOptions&
   deadline_s_ = opt.deadline_s > 0 ? opt.deadline_s : control_period_s(task.model());
   deadline_ns_ = static_cast<std::uint32_t>(std::min(4.0e9, deadline_s_ * 1e9));
   period_ns_ = static_cast<std::int64_t>(control_period_s(task.model()) * 1e9);
-  input_ = l.input;
-  output_ = l.output;
-  scratch_ = l.scratch;
+  buffers_ = l.activations;
   policy_ = Series{};
   step_ = Series{};
   policy_.samples = l.policy_ns;
@@ -177,23 +169,11 @@ LatencySummary PolicyLoop::summarize(Series& s) const {
 }
 
 void PolicyLoop::act(const Task& task, double action[kActionDim]) {
-  const PolicyModel& m = *model_;
   const double* obs = task.observation();
-  const int n = m.input_dim();
-  for (int i = 0; i < kObsDim; ++i) input_[i] = static_cast<float>(obs[i]);
-  for (int i = kObsDim; i < n; ++i) input_[i] = 0.0f;
-  input_[m.onehot_offset + onehot_index_] = 1.0f;
-  if (m.input_scale)
-    for (int i = 0; i < n; ++i) input_[i] = input_[i] * m.input_scale[i] + m.input_offset[i];
-  mlp_forward(m.mlp, input_, output_, scratch_);
-  bool finite = true;
-  for (int i = 0; i < kActionDim; ++i) {
-    float y = output_[i];
-    if (m.output_scale) y = y * m.output_scale[i] + m.output_offset[i];
-    finite = finite && std::isfinite(y);  // before clipping, which would hide an infinity
-    if (m.action_low) y = std::min(std::max(y, m.action_low[i]), m.action_high[i]);
-    action[i] = y;
-  }
+  for (int i = 0; i < kObsDim; ++i) buffers_.input[i] = static_cast<float>(obs[i]);
+  float y[kActionDim];
+  const bool finite = policy_step(*model_, onehot_index_, buffers_, y);
+  for (int i = 0; i < kActionDim; ++i) action[i] = y[i];
   if (!finite) {
     ++faults_.non_finite_action;
     for (int i = 0; i < kActionDim; ++i) action[i] = safe_action_[i];

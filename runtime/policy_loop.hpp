@@ -24,6 +24,7 @@
 
 #include "runtime/arena.hpp"
 #include "runtime/control_loop.hpp"
+#include "runtime/policy_inference.hpp"
 #include "runtime/policy_model.hpp"
 #include "runtime/task.hpp"
 
@@ -117,8 +118,8 @@ class PolicyLoop final : public Controller {
   const Arena& arena() const { return arena_; }
   double deadline_s() const { return deadline_s_; }
   // The model input and output of the last act() (input_dim and action_dim floats), for tests.
-  const float* last_input() const { return input_; }
-  const float* last_output() const { return output_; }
+  const float* last_input() const { return buffers_.input; }
+  const float* last_output() const { return buffers_.output; }
 
  private:
   struct Series {
@@ -138,9 +139,7 @@ class PolicyLoop final : public Controller {
   double deadline_s_ = 0;
   std::uint32_t deadline_ns_ = 0;
   std::int64_t period_ns_ = 0;
-  float* input_ = nullptr;
-  float* output_ = nullptr;
-  float* scratch_ = nullptr;
+  PolicyBuffers buffers_;
   Series policy_, step_;
   double safe_action_[kActionDim] = {0, 0, 0, 0};
   FaultCounts faults_;

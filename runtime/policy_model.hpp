@@ -50,10 +50,4 @@ struct PolicyModel {
 // ("not a tdgr policy", "layers[2].weight: expected 262144 numbers, found 12", ...).
 Status load_policy(const void* data, std::size_t size, PolicyModel* out);
 
-// Reads a whole file into a caller-owned buffer of `capacity` bytes. *size gets the file's size (also
-// when it does not fit, with an error), so a caller can ask for the size first with capacity 0.
-Status read_file_into(const char* path, void* buffer, std::size_t capacity, std::size_t* size);
-// The size of a regular file, with a clear error for a missing file, a directory or an empty file.
-Status file_size(const char* path, std::size_t* size);
-
 }  // namespace tdgr

@@ -4,6 +4,33 @@ include(doctest)
 add_library(tdgr_doctest_main STATIC doctest_main.cpp)
 target_link_libraries(tdgr_doctest_main PUBLIC doctest::doctest)
 
+# CTest splits test names at ';' (doctest_discover_tests passes a list), and a doctest filter that
+# matches nothing passes: a TEST_CASE name with ';' would silently run nothing. Refuse them.
+add_test(NAME meta/no-semicolon-in-test-names
+         COMMAND bash -c "! grep -rnE 'TEST_CASE\\(\"[^\"]*;' '${CMAKE_CURRENT_SOURCE_DIR}'")
+set_tests_properties(meta/no-semicolon-in-test-names PROPERTIES LABELS unit)
+
+# The runtime core (every configuration, cross builds included): labels core and heapfree.
+add_subdirectory(core)
+add_subdirectory(heapfree)
+if(TDGR_CORE_ONLY)
+  return()
+endif()
+if(NOT TDGR_BUILD_TRAINER)
+  # The runtime without the trainer (the aarch64-runtime cross build, on the target's MuJoCo): the
+  # runtime's tests that need no trainer, and the experts through tdgr-run.
+  file(GLOB TDGR_RUNTIME_ONLY_TESTS CONFIGURE_DEPENDS runtime/test_task_*.cpp)
+  add_executable(tdgr_runtime_tests runtime/test_registry.cpp runtime/test_rng.cpp runtime/test_hand_dynamics.cpp
+                                    ${TDGR_RUNTIME_ONLY_TESTS})
+  target_link_libraries(tdgr_runtime_tests PRIVATE tdgr_doctest_main tdgr_runtime tdgr_options)
+  target_include_directories(tdgr_runtime_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+  doctest_discover_tests(tdgr_runtime_tests TEST_PREFIX "runtime/" PROPERTIES LABELS unit
+                         ENVIRONMENT "TDGR_MODELS_DIR=${TDGR_MODELS_DIR}")
+  add_test(NAME runtime/tdgr-run-experts COMMAND tdgr-run --tasks cw10 --episodes 3)
+  set_tests_properties(runtime/tdgr-run-experts PROPERTIES LABELS unit ENVIRONMENT "TDGR_MODELS_DIR=${TDGR_MODELS_DIR}")
+  return()
+endif()
+
 function(tdgr_test_executable name label)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE tdgr_doctest_main tdgr_trainer tdgr_runtime tdgr_options)
@@ -113,9 +140,3 @@ tdgr_cli_error_test(tdgr-run-inspect-missing "missing.tdgrp: cannot open" $<TARG
                     "${TDGR_CLI_TMP}/missing.tdgrp")
 tdgr_cli_error_test(tdgr-run-inspect-foreign "not a tdgr policy" $<TARGET_FILE:tdgr-run> inspect
                     "${TDGR_CLI_TMP}/not-a-dataset.tdgrd")
-
-# CTest splits test names at ';' (doctest_discover_tests passes a list), and a doctest filter that
-# matches nothing passes: a TEST_CASE name with ';' would silently run nothing. Refuse them.
-add_test(NAME meta/no-semicolon-in-test-names
-         COMMAND bash -c "! grep -rnE 'TEST_CASE\\(\"[^\"]*;' '${CMAKE_CURRENT_SOURCE_DIR}'")
-set_tests_properties(meta/no-semicolon-in-test-names PROPERTIES LABELS unit)

@@ -14,6 +14,7 @@
 
 #include "runtime/control_loop.hpp"
 #include "runtime/generator_file.hpp"
+#include "runtime/model_file.hpp"
 #include "runtime/policy_loop.hpp"
 #include "runtime/policy_model.hpp"
 #include "runtime/rng.hpp"
@@ -311,9 +312,25 @@ int inspect(const std::string& path) {
     const tdgr::DenseLayerView& l = m.mlp.layers[i];
     std::printf("  layer %d: %d -> %d, %s\n", i, l.in, l.out, names[static_cast<int>(l.activation)]);
   }
+  // Inference alone (runtime/policy_inference.hpp): what a target without MuJoCo reserves. Its bytes do
+  // not depend on the target (float32 activations at 64-byte offsets), so this host's numbers hold there.
+  tdgr::InferencePlan ip;
+  s = tdgr::plan_policy_inference(m, &ip);
+  if (!s) return fail(s.what());
+  std::printf("\nplan for inference alone (the runtime core; the same bytes on every target)\n");
+  std::printf("  model buffer %zu bytes, aligned to %zu (64 puts the weight rows on cache lines)\n",
+              ip.model_bytes, ip.model_alignment);
+  std::printf("  arena %zu bytes, aligned to %zu:", ip.arena_bytes, ip.arena_alignment);
+  for (int p = 0; p < ip.num_parts; ++p)
+    std::printf("%s %s %zu at %zu", p ? "," : "", ip.parts[p].tag, ip.parts[p].bytes, ip.parts[p].offset);
+  std::printf(
+      "\n  static storage: alignas(64) unsigned char model[%zu]; alignas(64) unsigned char arena[%zu];\n",
+      ip.model_bytes, ip.arena_bytes);
+
   tdgr::LoopOptions lo;
   lo.latency_capacity = 100 * static_cast<std::size_t>(lo.max_steps);
-  std::printf("\nplan for the control loop (bytes; latency rings for %zu steps)\n", lo.latency_capacity);
+  std::printf("\nplan for the control loop (bytes; the arena aligned to %zu, latency rings for %zu steps)\n",
+              tdgr::kArenaAlignment, lo.latency_capacity);
   std::printf("%-18s %8s %8s %8s %10s %10s %10s %10s\n", "task", "trainer", "arena", "of which", "model file",
               "MuJoCo mdl", "MuJoCo data", "total");
   for (int i = 0; i < tdgr::task_count(); ++i) {

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "runtime/model_file.hpp"
 #include "runtime/policy_model.hpp"
 #include "runtime/policy_test_util.hpp"
 #include "runtime/rng.hpp"

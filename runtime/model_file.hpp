@@ -1,0 +1,17 @@
+#pragma once
+// Model files read into caller-owned memory, for hosts with a file system. Not part of the runtime core
+// (runtime/policy_inference.hpp): the core takes a byte buffer, wherever it came from (a file read with
+// these, a mapped file, flash, or an array linked into the program).
+#include <cstddef>
+
+#include "runtime/status.hpp"
+
+namespace tdgr {
+
+// Reads a whole file into a caller-owned buffer of `capacity` bytes. *size gets the file's size (also
+// when it does not fit, with an error), so a caller can ask for the size first with capacity 0.
+Status read_file_into(const char* path, void* buffer, std::size_t capacity, std::size_t* size);
+// The size of a regular file, with a clear error for a missing file, a directory or an empty file.
+Status file_size(const char* path, std::size_t* size);
+
+}  // namespace tdgr

@@ -1,0 +1,123 @@
+// Writes the runtime core's fixture (tests/core/core_cases.hpp) on the host, from real code: a learner
+// (trainer/learner.hpp, 49 -> 64 x 2 -> 4) trained for 400 Adam steps on a fixed synthetic task, exported
+// by the trainer's policy writer, and its actions on 40 seeded observations computed by the runtime core.
+// The cross builds and the heap-free harness check their outputs against these.
+//   build/ci/tests/tdgr_make_core_fixture tests/core/fixtures       (what made the committed files)
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "core/core_cases.hpp"
+#include "runtime/policy_inference.hpp"
+#include "runtime/rng.hpp"
+#include "trainer/export.hpp"
+#include "trainer/learner.hpp"
+
+namespace {
+
+constexpr int kObs = 39, kTasks = 10, kActions = 4;
+
+// A smooth target the learner can fit partly: each action a tanh of a few observations and the task.
+void target(const float* obs, int task, float* a) {
+  for (int k = 0; k < kActions; ++k)
+    a[k] = 0.8f * std::tanh(2.0f * (obs[3 * k] - obs[3 * k + 1]) + 0.3f * (task - 4.5f) / 4.5f);
+}
+
+bool write(const std::string& path, const void* data, std::size_t n) {
+  std::FILE* f = std::fopen(path.c_str(), "wb");
+  if (!f) return false;
+  const bool ok = std::fwrite(data, 1, n, f) == n;
+  return std::fclose(f) == 0 && ok;
+}
+
+void put_u32(std::string& s, std::uint32_t v) { s.append(reinterpret_cast<const char*>(&v), 4); }
+void put_floats(std::string& s, const float* v, int n) {
+  s.append(reinterpret_cast<const char*>(v), 4 * static_cast<std::size_t>(n));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc != 2) {
+    std::fprintf(stderr, "usage: tdgr_make_core_fixture OUT_DIR\n");
+    return 2;
+  }
+  const std::string dir = argv[1];
+  tdgr::LearnerConfig cfg;
+  cfg.hidden = {64, 64};
+  cfg.lr = 1e-3;
+  tdgr::Learner learner(cfg, 20240);
+  tdgr::Rng rng(tdgr::derive_seed(1, "core-fixture/train"));
+  const int batch = 32;
+  tdgr::nn::Matrix<float> x(batch, kObs + kTasks), y(batch, kActions);
+  float loss = 0;
+  for (int step = 0; step < 400; ++step) {
+    x.setZero();
+    for (int r = 0; r < batch; ++r) {
+      for (int i = 0; i < kObs; ++i) x(r, i) = static_cast<float>(rng.uniform(-1.0, 1.0));
+      const int task = static_cast<int>(rng.next_u64() % kTasks);
+      x(r, kObs + task) = 1.0f;
+      target(&x(r, 0), task, &y(r, 0));
+    }
+    loss = learner.train_step(x, y);
+  }
+
+  tdgr::PolicyProvenance p;
+  p.run_dir = "tests/core/fixtures";
+  p.benchmark = "cw10";
+  p.method = "finetune";
+  p.preset = "core-fixture";
+  p.run_seed = 1;
+  p.stage = 1;
+  p.stage_name = "synthetic";
+  const std::string policy = tdgr::policy_file_bytes(learner.view(), p);
+
+  std::vector<std::uint64_t> aligned(policy.size() / 8 + 1);
+  std::memcpy(aligned.data(), policy.data(), policy.size());
+  tdgr::PolicyModel model;
+  tdgr::Status s = tdgr::load_policy(aligned.data(), policy.size(), &model);
+  tdgr::InferencePlan plan;
+  if (s) s = tdgr::plan_policy_inference(model, &plan);
+  alignas(64) static unsigned char arena[1 << 16];
+  tdgr::PolicyInference inference;
+  if (s) s = inference.init(model, arena, sizeof arena);
+  if (!s) {
+    std::fprintf(stderr, "tdgr_make_core_fixture: %s\n", s.what());
+    return 1;
+  }
+
+  const int count = 40;
+  std::string cases("TDGC", 4);
+  put_u32(cases, 1);
+  put_u32(cases, count);
+  put_u32(cases, kObs);
+  put_u32(cases, kActions);
+  put_u32(cases, static_cast<std::uint32_t>(plan.arena_bytes));
+  tdgr::Rng case_rng(tdgr::derive_seed(1, "core-fixture/cases"));
+  int clipped = 0;
+  for (int c = 0; c < count; ++c) {
+    float obs[kObs], action[kActions];
+    for (float& o : obs) o = static_cast<float>(case_rng.uniform(-1.0, 1.0));
+    const int task = c % kTasks;
+    if (!inference.act(task, obs, action)) {
+      std::fprintf(stderr, "tdgr_make_core_fixture: non-finite action in case %d\n", c);
+      return 1;
+    }
+    for (float a : action) clipped += std::fabs(a) >= 1.0f;
+    put_u32(cases, static_cast<std::uint32_t>(task));
+    put_floats(cases, obs, kObs);
+    put_floats(cases, action, kActions);
+  }
+  if (!write(dir + "/policy.tdgrp", policy.data(), policy.size()) ||
+      !write(dir + "/cases.bin", cases.data(), cases.size())) {
+    std::fprintf(stderr, "tdgr_make_core_fixture: cannot write into %s\n", dir.c_str());
+    return 1;
+  }
+  std::printf("%s/policy.tdgrp: %zu bytes, %lld parameters, final training loss %.4f\n", dir.c_str(),
+              policy.size(), model.num_params, loss);
+  std::printf("%s/cases.bin: %d cases (%d of %d actions at the clip), arena %zu bytes\n", dir.c_str(), count,
+              clipped, count * kActions, plan.arena_bytes);
+  return 0;
+}
