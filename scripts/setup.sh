@@ -1,9 +1,19 @@
 #!/usr/bin/env bash
 # Installs the Debian packages tdgr needs, if any are missing (as root, or through sudo).
+#   scripts/setup.sh           the host build
+#   scripts/setup.sh --cross   also the aarch64 cross compiler and qemu (toolchains/; scripts/test.sh)
+#   scripts/setup.sh --armhf   also the 32-bit Arm cross compiler and qemu
 set -euo pipefail
 
 packages=(build-essential cmake pkg-config libmujoco-dev libeigen3-dev libflatbuffers-dev flatbuffers-compiler
           libcli11-dev doctest-dev libqhull-dev libgl-dev libopengl-dev)
+for arg in "$@"; do
+  case "$arg" in
+    --cross) packages+=(g++-aarch64-linux-gnu qemu-user) ;;
+    --armhf) packages+=(g++-arm-linux-gnueabihf qemu-user) ;;
+    *) echo "setup: error: unknown option '$arg' (expected --cross or --armhf)" >&2; exit 2 ;;
+  esac
+done
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

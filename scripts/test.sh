@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
-# Sets up, builds and runs the test suite: the release build with warnings as errors, then the
-# AddressSanitizer + UndefinedBehaviorSanitizer build. Every label but `slow` runs.
+# Sets up, builds and runs the test suite: the release build with warnings as errors, the
+# AddressSanitizer + UndefinedBehaviorSanitizer build, and the runtime core cross-built for aarch64 with
+# its tests under qemu (about a minute). Every label but `slow` runs.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/setup.sh
-for preset in ci asan; do
+bash scripts/setup.sh --cross
+for preset in ci asan aarch64; do
   echo "== $preset: build"
   bash scripts/build.sh "$preset"
   echo "== $preset: test"
