@@ -16,6 +16,8 @@ option(TDGR_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer
 option(TDGR_BUILD_TESTS "Build the test suite" ON)
 option(TDGR_CORE_ONLY "Build only the runtime core (policy loading, verification, planning, arena, inference): \
 no MuJoCo, tasks, control loop or trainer. Cross builds fall back to it when the target has no MuJoCo" OFF)
+option(TDGR_PORTABLE_MLP "Policy inference in one fixed order of float operations, bit-identical on every \
+target (runtime/mlp.cpp); off: Eigen's kernel, whose last bits follow the target's vector width" OFF)
 option(TDGR_BUILD_TRAINER "Build the trainer, its tests and the benchmarks (off: the runtime alone)" ON)
 
 include(cmake/Dependencies.cmake)

@@ -5,9 +5,18 @@
 set(TDGR_CORE_SOURCES mlp.cpp policy_model.cpp policy_inference.cpp generator_file.cpp)
 list(TRANSFORM TDGR_CORE_SOURCES PREPEND "${CMAKE_CURRENT_SOURCE_DIR}/")
 set(TDGR_CORE_SOURCES "${TDGR_CORE_SOURCES}" PARENT_SCOPE)  # tests/heapfree builds them once more
+# The core's settings, for it and for tests/heapfree's copy of it.
+function(tdgr_runtime_core_settings target)
+  target_include_directories(${target} PUBLIC "${PROJECT_SOURCE_DIR}")
+  target_link_libraries(${target} PUBLIC Eigen3::Eigen tdgr_schema PRIVATE tdgr_options)
+  if(TDGR_PORTABLE_MLP)
+    # One order of operations everywhere: no fused multiply-add where the target has one.
+    target_compile_definitions(${target} PUBLIC TDGR_PORTABLE_MLP)
+    target_compile_options(${target} PRIVATE -ffp-contract=off)
+  endif()
+endfunction()
 add_library(tdgr_runtime_core STATIC ${TDGR_CORE_SOURCES})
-target_include_directories(tdgr_runtime_core PUBLIC "${PROJECT_SOURCE_DIR}")
-target_link_libraries(tdgr_runtime_core PUBLIC Eigen3::Eigen tdgr_schema PRIVATE tdgr_options)
+tdgr_runtime_core_settings(tdgr_runtime_core)
 
 # Model files read into caller-owned memory (stdio): for hosts with a file system, not part of the core.
 add_library(tdgr_runtime_files STATIC model_file.cpp)

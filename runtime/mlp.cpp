@@ -2,16 +2,29 @@
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <cmath>
 
-// The products run on Eigen's matrix-vector kernel, called the way the expression
-// `y.noalias() = W * x` calls it for a row-major W and a contiguous x (Eigen 3.4, ProductEvaluators.h
-// generic_product_impl<..., GemvProduct> and GeneralProduct.h gemv_dense_selector<OnTheRight, RowMajor,
-// true>): y set to zero, then the kernel with alpha 1, or a dot product for a single row. The expression's
-// wrapper is left out because it also holds a path that copies a strided x into a temporary, which
-// references Eigen's aligned_malloc (never taken for a contiguous x, but referenced all the same), and the
-// runtime core must not reference the heap at all (tests/heapfree checks its symbols). Same kernel, same
-// arguments: results are bit-identical to the expression (tests/core/test_core_mlp.cpp holds them to it).
+// Two kernels for the products y = W x (W row-major, x contiguous), chosen at build time:
+//
+// - by default, Eigen's matrix-vector kernel, called the way the expression `y.noalias() = W * x` calls it
+//   (Eigen 3.4, ProductEvaluators.h generic_product_impl<..., GemvProduct> and GeneralProduct.h
+//   gemv_dense_selector<OnTheRight, RowMajor, true>): y set to zero, then the kernel with alpha 1, or a
+//   dot product for a single row. The expression's wrapper is left out because it also holds a path that
+//   copies a strided x into a temporary, which references Eigen's aligned_malloc (never taken for a
+//   contiguous x, but referenced all the same), and the runtime core must not reference the heap at all
+//   (tests/heapfree checks its symbols). Same kernel, same arguments: bit-identical to the expression
+//   (tests/core/test_core_mlp.cpp). Its order of additions follows the target's vector width, so targets
+//   differ in the last bits (a 49 -> 512 x 4 -> 4 policy: up to ~6e-6 between x86-64 and aarch64);
+//
+// - with TDGR_PORTABLE_MLP (CMake option of that name), one fixed order on every target: each dot
+//   product in 16 lanes (lane j sums columns j, j + 16, ... in order), the lanes added pairwise (8, 4, 2,
+//   1), then the columns past the last multiple of 16 in order; every multiply and add rounded on its own
+//   (the core is compiled with -ffp-contract=off), four rows at a time. The same bits on x86-64 (with or
+//   without -march=native), aarch64 and 32-bit Arm, at about 1.3 times the default kernel's time; tanh
+//   goes through the C library's tanhf.
+#if !defined(TDGR_PORTABLE_MLP)
 static_assert(EIGEN_VERSION_AT_LEAST(3, 4, 0), "mlp.cpp calls Eigen 3.4's internal matrix-vector kernel");
+#endif
 
 namespace tdgr {
 
@@ -21,6 +34,56 @@ using Index = Eigen::Index;
 using RowMajor = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 using Vector = Eigen::Map<Eigen::VectorXf>;
 using ConstVector = Eigen::Map<const Eigen::VectorXf>;
+
+#if defined(TDGR_PORTABLE_MLP)
+
+constexpr int kLanes = 16;
+
+float finish_dot(float* acc, const float* w, const float* x, Index full, Index cols) {
+  for (int half = kLanes / 2; half >= 1; half /= 2)
+    for (int j = 0; j < half; ++j) acc[j] = acc[j] + acc[j + half];
+  float sum = acc[0];
+  for (Index i = full; i < cols; ++i) sum = sum + w[i] * x[i];
+  return sum;
+}
+
+// y[0, rows) = W x, W rows x cols row-major, in the fixed order above.
+void matrix_vector(const float* w, const float* x, float* y, Index rows, Index cols) {
+  const Index full = cols / kLanes * kLanes;
+  Index r = 0;
+  for (; r + 4 <= rows; r += 4) {
+    const float* w0 = w + r * cols;
+    const float* w1 = w0 + cols;
+    const float* w2 = w1 + cols;
+    const float* w3 = w2 + cols;
+    float a0[kLanes] = {}, a1[kLanes] = {}, a2[kLanes] = {}, a3[kLanes] = {};
+    for (Index i = 0; i < full; i += kLanes)
+      for (int j = 0; j < kLanes; ++j) {
+        const float xv = x[i + j];
+        a0[j] = a0[j] + w0[i + j] * xv;
+        a1[j] = a1[j] + w1[i + j] * xv;
+        a2[j] = a2[j] + w2[i + j] * xv;
+        a3[j] = a3[j] + w3[i + j] * xv;
+      }
+    y[r] = finish_dot(a0, w0, x, full, cols);
+    y[r + 1] = finish_dot(a1, w1, x, full, cols);
+    y[r + 2] = finish_dot(a2, w2, x, full, cols);
+    y[r + 3] = finish_dot(a3, w3, x, full, cols);
+  }
+  for (; r < rows; ++r) {
+    const float* wr = w + r * cols;
+    float acc[kLanes] = {};
+    for (Index i = 0; i < full; i += kLanes)
+      for (int j = 0; j < kLanes; ++j) acc[j] = acc[j] + wr[i + j] * x[i + j];
+    y[r] = finish_dot(acc, wr, x, full, cols);
+  }
+}
+
+void apply_tanh(Vector& out) {
+  for (Index i = 0; i < out.size(); ++i) out[i] = std::tanh(out[i]);
+}
+
+#else
 
 // y[0, rows) = W x, W rows x cols row-major (4-byte alignment is enough: the kernel loads unaligned).
 void matrix_vector(const float* w, const float* x, float* y, Index rows, Index cols) {
@@ -37,6 +100,10 @@ void matrix_vector(const float* w, const float* x, float* y, Index rows, Index c
                                                  RhsMapper, false>::run(rows, cols, LhsMapper(w, cols),
                                                                         RhsMapper(x, 1), y, 1, 1.0f);
 }
+
+void apply_tanh(Vector& out) { out = out.array().tanh(); }
+
+#endif
 
 }  // namespace
 
@@ -60,7 +127,7 @@ void mlp_forward(const MlpView& view, const float* input, float* output, float* 
         out = out.cwiseMax(0.0f);
         break;
       case Activation::tanh:
-        out = out.array().tanh();
+        apply_tanh(out);
         break;
       case Activation::none:
         break;

@@ -2,8 +2,10 @@
 # Cross builds of the runtime (toolchains/, README "Cross builds and the heap-free core").
 #   scripts/cross.sh [PRESET...]            configure, build and test each cross preset (default: aarch64),
 #                                           timing each phase; presets: aarch64, armhf, aarch64-runtime
-#   scripts/cross.sh compare MODEL [CASES]  a policy's actions on this host and on aarch64 under qemu, on
-#                                           the same seeded inputs: the largest difference (must be <= 1e-6)
+#   scripts/cross.sh compare MODEL [CASES]  a policy's actions on this host and on aarch64 and armhf under
+#                                           qemu, on the same seeded inputs: the largest difference (passes
+#                                           at <= 1e-6); PORTABLE_MLP=ON builds every side with the
+#                                           fixed-order kernel (TDGR_PORTABLE_MLP), bit-identical
 # Installs the cross compilers and qemu first (scripts/setup.sh --cross). Uses -j$(nproc) unless JOBS is set.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -26,23 +28,30 @@ timed() {  # timed LABEL COMMAND...: runs the command, then prints its wall time
 if [ "${1:-}" = "compare" ]; then
   model="${2:?usage: scripts/cross.sh compare MODEL [CASES]}"
   cases="${3:-1000}"
+  portable="${PORTABLE_MLP:-OFF}"  # ON: the fixed-order kernel (TDGR_PORTABLE_MLP) on every side
+  dir="build/compare/mlp-portable-$portable"
   out=$(mktemp -d)
   trap 'rm -rf "$out"' EXIT
-  # The host: the runtime core alone, with the release build's flags (-march=native).
-  cmake -S . -B build/host-core -DCMAKE_BUILD_TYPE=Release -DTDGR_CORE_ONLY=ON -DTDGR_BUILD_TESTS=OFF >/dev/null
-  cmake --build build/host-core -j "$jobs" --target tdgr-policy-eval >/dev/null
-  build/host-core/runtime/tdgr-policy-eval "$model" "$cases" >"$out/host.txt"
-  echo "host:    $(head -n 1 "$out/host.txt")"
+  # The runtime core alone; the host with the release build's flags (-march=native).
+  configure() {  # configure NAME [CMAKE ARGS...]
+    local name="$1"
+    shift
+    cmake -S . -B "$dir/$name" -DCMAKE_BUILD_TYPE=Release -DTDGR_CORE_ONLY=ON -DTDGR_BUILD_TESTS=OFF \
+      -DTDGR_PORTABLE_MLP="$portable" "$@" >/dev/null
+    cmake --build "$dir/$name" -j "$jobs" --target tdgr-policy-eval >/dev/null
+  }
+  configure host
+  "$dir/host/runtime/tdgr-policy-eval" "$model" "$cases" >"$out/host.txt"
+  echo "TDGR_PORTABLE_MLP=$portable; host:    $(head -n 1 "$out/host.txt")"
   status=0
   for target in aarch64:qemu-aarch64:aarch64-linux-gnu armhf:qemu-arm:arm-linux-gnueabihf; do
-    IFS=: read -r preset qemu triple <<<"$target"
+    IFS=: read -r name qemu triple <<<"$target"
     command -v "$triple-g++" >/dev/null || continue
-    cmake --preset "$preset" >/dev/null
-    cmake --build --preset "$preset" -j "$jobs" --target tdgr-policy-eval >/dev/null
-    "$qemu" -L "/usr/$triple" "build/$preset/runtime/tdgr-policy-eval" "$model" "$cases" >"$out/$preset.txt"
-    echo "$preset: $(head -n 1 "$out/$preset.txt")"
+    configure "$name" --toolchain "toolchains/$triple.cmake"
+    "$qemu" -L "/usr/$triple" "$dir/$name/runtime/tdgr-policy-eval" "$model" "$cases" >"$out/$name.txt"
+    echo "$name: $(head -n 1 "$out/$name.txt")"
     # Line by line: the same task, and the largest |difference| of any action component.
-    paste -d ' ' <(tail -n +2 "$out/host.txt") <(tail -n +2 "$out/$preset.txt") | awk -v name="$preset" '
+    paste -d ' ' <(tail -n +2 "$out/host.txt") <(tail -n +2 "$out/$name.txt") | awk -v name="$name" '
       { n = NF / 2; if ($1 != $(n + 1)) bad = 1
         for (i = 2; i <= n; ++i) { d = $i - $(n + i); if (d < 0) d = -d; if (d > max) max = d
                                    if ($i == $(n + i)) same++; total++ } }

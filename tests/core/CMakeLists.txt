@@ -6,6 +6,9 @@ add_executable(tdgr_core_tests test_core_mlp.cpp test_core_policy.cpp)
 target_link_libraries(tdgr_core_tests PRIVATE tdgr_doctest_main tdgr_runtime_core tdgr_runtime_files tdgr_options)
 target_include_directories(tdgr_core_tests PRIVATE "${PROJECT_SOURCE_DIR}/tests")
 target_compile_definitions(tdgr_core_tests PRIVATE TDGR_CORE_FIXTURES="${TDGR_CORE_FIXTURES}")
+if(TDGR_PORTABLE_MLP)
+  target_compile_options(tdgr_core_tests PRIVATE -ffp-contract=off)  # its reference kernel, as the core's
+endif()
 doctest_discover_tests(tdgr_core_tests TEST_PREFIX "core/" PROPERTIES LABELS core)
 
 # Writes the fixture on the host from the trainer's learner and exporter (not run by the tests):

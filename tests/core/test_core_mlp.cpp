@@ -1,9 +1,11 @@
-// mlp_forward calls Eigen's matrix-vector kernel directly (runtime/mlp.cpp); it must give exactly what
-// the Eigen expression `y.noalias() = W * x` gives, bit for bit, on every shape and alignment (and on
-// every target: this runs under qemu in the cross builds too).
+// mlp_forward's products (runtime/mlp.cpp) against a reference, bit for bit, on every shape and
+// alignment (and on every target: this runs under qemu in the cross builds too). By default the reference
+// is the Eigen expression `y.noalias() = W * x`, whose kernel mlp.cpp calls directly; with
+// TDGR_PORTABLE_MLP it is a plain loop in the documented fixed order.
 #include <doctest/doctest.h>
 
 #include <Eigen/Core>
+#include <cmath>
 #include <cstring>
 #include <vector>
 
@@ -16,7 +18,29 @@ namespace {
 
 using RowMajor = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
+#if defined(TDGR_PORTABLE_MLP)
+// The fixed order, one row at a time: 16 lanes, pairwise, then the tail (compiled with -ffp-contract=off).
+void reference_product(const float* w, const float* x, float* y, int rows, int cols) {
+  const int full = cols / 16 * 16;
+  for (int r = 0; r < rows; ++r) {
+    const float* wr = w + static_cast<std::size_t>(r) * cols;
+    float acc[16] = {};
+    for (int i = 0; i < full; ++i) acc[i % 16] = acc[i % 16] + wr[i] * x[i];
+    for (int half = 8; half >= 1; half /= 2)
+      for (int j = 0; j < half; ++j) acc[j] = acc[j] + acc[j + half];
+    float sum = acc[0];
+    for (int i = full; i < cols; ++i) sum = sum + wr[i] * x[i];
+    y[r] = sum;
+  }
+}
+#else
 // The forward as mlp.cpp wrote it before it called the kernel: the expression.
+void reference_product(const float* w, const float* x, float* y, int rows, int cols) {
+  Eigen::Map<Eigen::VectorXf> out(y, rows);
+  out.noalias() = Eigen::Map<const RowMajor>(w, rows, cols) * Eigen::Map<const Eigen::VectorXf>(x, cols);
+}
+#endif
+
 void reference_forward(const MlpView& view, const float* input, float* output, float* scratch) {
   const std::size_t half = view.scratch_floats() / 2;
   const float* x = input;
@@ -24,11 +48,15 @@ void reference_forward(const MlpView& view, const float* input, float* output, f
     const DenseLayerView& l = view.layers[i];
     float* y = (i + 1 == view.num_layers) ? output : scratch + (i % 2) * half;
     Eigen::Map<Eigen::VectorXf> out(y, l.out);
-    Eigen::Map<const RowMajor> w(l.weight, l.out, l.in);
-    out.noalias() = w * Eigen::Map<const Eigen::VectorXf>(x, l.in);
+    reference_product(l.weight, x, y, l.out, l.in);
     out += Eigen::Map<const Eigen::VectorXf>(l.bias, l.out);
     if (l.activation == Activation::relu) out = out.cwiseMax(0.0f);
+#if defined(TDGR_PORTABLE_MLP)
+    if (l.activation == Activation::tanh)
+      for (int k = 0; k < l.out; ++k) y[k] = std::tanh(y[k]);
+#else
     if (l.activation == Activation::tanh) out = out.array().tanh();
+#endif
     x = y;
   }
 }
@@ -62,7 +90,7 @@ Net make_net(const std::vector<int>& widths, Activation act, int shift, Rng& rng
 
 }  // namespace
 
-TEST_CASE("mlp_forward is bit-identical to the Eigen expression on every shape and alignment") {
+TEST_CASE("mlp_forward is bit-identical to its reference on every shape and alignment") {
   Rng rng(derive_seed(3, "core/mlp"));
   const std::vector<std::vector<int>> shapes = {
       {1, 1},         {5, 1},     {1, 7},        {49, 512, 4},      {49, 64, 64, 4}, {3, 2, 1},

@@ -10,9 +10,8 @@ set(TDGR_HEAPFREE_EMULATOR ${CMAKE_CROSSCOMPILING_EMULATOR})
 
 # The core again, with the deliberate allocation.
 add_library(tdgr_runtime_core_selftest_alloc STATIC ${TDGR_CORE_SOURCES})
-target_include_directories(tdgr_runtime_core_selftest_alloc PUBLIC "${PROJECT_SOURCE_DIR}")
+tdgr_runtime_core_settings(tdgr_runtime_core_selftest_alloc)
 target_compile_definitions(tdgr_runtime_core_selftest_alloc PRIVATE TDGR_HEAPFREE_SELFTEST_ALLOC)
-target_link_libraries(tdgr_runtime_core_selftest_alloc PUBLIC Eigen3::Eigen tdgr_schema PRIVATE tdgr_options)
 
 set(TDGR_CHECK_SYMBOLS "${CMAKE_CURRENT_SOURCE_DIR}/check_symbols.cmake")
 add_test(NAME heapfree/core-symbols
