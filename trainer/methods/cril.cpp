@@ -121,16 +121,10 @@ class Cril final : public Method {
       });
     }
     start_.record_lengths(ctx.data, stage.trajectories);
-    const long steps = cfg.gen_steps + (ctx.stage == 0 ? cfg.gen_warmup_steps : 0);
+    const long steps = stage_generator_steps(cfg, ctx.stage);
     double dynamics_s = 0, start_s = 0;
     run_concurrently({
-        [&] {
-          ctx.learner_s = timed([&] {
-            train_epochs(ctx.learner, samples, cfg.epochs_per_stage, cfg.batch_size,
-                         stage_seed(cfg, ctx.stage, "learner"),
-                         [&](const EpochReport& r) { report.epoch("learner", r); });
-          });
-        },
+        learner_job(ctx, samples, report),
         [&] {
           dynamics_s = timed([&] {
             train_epochs(dynamics_, transitions, cfg.epochs_per_stage, cfg.batch_size,
@@ -152,14 +146,12 @@ class Cril final : public Method {
   // Figure 4 for CRIL: the start-state generator's loss on each seen task's real start states.
   std::vector<double> generator_losses(const Dataset& data) override {
     if (probe_.size() == 0) {
-      std::vector<int> all(data.trajectories.size());
-      for (size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
-      probe_ = real_start_states(data, all);
+      probe_ = real_start_states(data, every_trajectory(data));
     }
     std::vector<double> loss(kNumTasks, std::numeric_limits<double>::quiet_NaN());
     for (int k : start_.seen_tasks()) {
-      const WindowSet w = select_task_windows(probe_, k, 256);
-      if (w.size() > 0) loss[k] = start_.average_loss(w, derive_seed(0x70726f6265ull, k), 2);
+      const WindowSet w = select_task_windows(probe_, k, kProbeWindows);
+      if (w.size() > 0) loss[k] = start_.average_loss(w, derive_seed(kProbeSeed, k), 2);
     }
     return loss;
   }

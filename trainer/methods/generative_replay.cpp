@@ -62,15 +62,9 @@ class WindowReplay final : public Method {
       });
     }
     gen_.record_lengths(ctx.data, stage.trajectories);
-    const long steps = cfg.gen_steps + (ctx.stage == 0 ? cfg.gen_warmup_steps : 0);
+    const long steps = stage_generator_steps(cfg, ctx.stage);
     run_concurrently({
-        [&] {
-          ctx.learner_s = timed([&] {
-            train_epochs(ctx.learner, samples, cfg.epochs_per_stage, cfg.batch_size,
-                         stage_seed(cfg, ctx.stage, "learner"),
-                         [&](const EpochReport& r) { report.epoch("learner", r); });
-          });
-        },
+        learner_job(ctx, samples, report),
         [&] {
           ctx.generator_s = timed([&] {
             gen_.train(
@@ -83,9 +77,7 @@ class WindowReplay final : public Method {
 
   std::vector<double> generator_losses(const Dataset& data) override {
     if (probe_.empty()) {
-      std::vector<int> all(data.trajectories.size());
-      for (size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
-      const WindowSet every = make_windows(data, all, gen_.horizon());
+      const WindowSet every = make_windows(data, every_trajectory(data), gen_.horizon());
       for (int k = 0; k < kNumTasks; ++k) probe_.push_back(select_task_windows(every, k, kProbeWindows));
     }
     std::vector<double> loss(kNumTasks, std::numeric_limits<double>::quiet_NaN());
@@ -102,11 +94,6 @@ class WindowReplay final : public Method {
   }
 
  private:
-  // Real windows per task for the figure-4 losses: evenly spread over the task's demonstrations, the
-  // same windows and noise after every stage so the rows compare.
-  static constexpr int kProbeWindows = 256;
-  static constexpr std::uint64_t kProbeSeed = 0x70726f6265ull;
-
   SampleSet generate(StageContext& ctx, const std::vector<int>& replayed, long long real, WindowSet& out) {
     const RunConfig& cfg = ctx.config;
     const long long share =

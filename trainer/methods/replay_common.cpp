@@ -79,6 +79,27 @@ void StageReporter::phase(const char* phase, const json::Value& fields, const st
   if (ctx_.on_phase) ctx_.on_phase(phase, fields, status);
 }
 
+long stage_generator_steps(const RunConfig& cfg, int stage) {
+  return cfg.gen_steps + (stage == 0 ? cfg.gen_warmup_steps : 0);
+}
+
+std::function<void()> learner_job(StageContext& ctx, const SampleSet& samples, StageReporter& report) {
+  return [&ctx, &samples, &report] {
+    const RunConfig& cfg = ctx.config;
+    ctx.learner_s = timed([&] {
+      train_epochs(ctx.learner, samples, cfg.epochs_per_stage, cfg.batch_size,
+                   stage_seed(cfg, ctx.stage, "learner"),
+                   [&](const EpochReport& r) { report.epoch("learner", r); });
+    });
+  };
+}
+
+std::vector<int> every_trajectory(const Dataset& data) {
+  std::vector<int> all(data.trajectories.size());
+  for (size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
+  return all;
+}
+
 double timed(const std::function<void()>& f) {
   const auto t0 = std::chrono::steady_clock::now();
   f();

@@ -2,6 +2,7 @@
 // What the generative-replay methods (tdgr, dgr, cril) share: the replay sampler's options, labelling
 // generated states with the previous learner, training several models at once, and thread-safe
 // progress reports.
+#include <cstdint>
 #include <functional>
 #include <mutex>
 #include <string>
@@ -39,6 +40,20 @@ class StageReporter {
   StageContext& ctx_;
   std::mutex mu_;
 };
+
+// Generator training steps of a stage: --gen-steps, plus --gen-warmup-steps at the first.
+long stage_generator_steps(const RunConfig& cfg, int stage);
+
+// The stage's learner training on `samples` (the same for every method), as a job for
+// run_concurrently; it records its wall time in ctx.learner_s.
+std::function<void()> learner_job(StageContext& ctx, const SampleSet& samples, StageReporter& report);
+
+// Figure 4's probe: at most this many real windows (or start states) per task, the same ones and the
+// same noise after every stage so that the rows compare.
+constexpr int kProbeWindows = 256;
+constexpr std::uint64_t kProbeSeed = 0x70726f6265ull;
+// Indices 0 .. N - 1 of every trajectory of the data set.
+std::vector<int> every_trajectory(const Dataset& data);
 
 // Wall seconds of f().
 double timed(const std::function<void()>& f);
