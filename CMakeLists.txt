@@ -16,8 +16,11 @@ option(TDGR_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer
 option(TDGR_BUILD_TESTS "Build the test suite" ON)
 option(TDGR_CORE_ONLY "Build only the runtime core (policy loading, verification, planning, arena, inference): \
 no MuJoCo, tasks, control loop or trainer. Cross builds fall back to it when the target has no MuJoCo" OFF)
+# On by default: a policy validated by the trainer on the host must act with the same bits on the robot
+# (issue 8: within 1e-6; Eigen's kernel differs by up to 5.7e-6 on aarch64), for about 1.1 times the time
+# per action. OFF trades that for Eigen's kernel, whose last bits follow the target's vector width.
 option(TDGR_PORTABLE_MLP "Policy inference in one fixed order of float operations, bit-identical on every \
-target (runtime/mlp.cpp); off: Eigen's kernel, whose last bits follow the target's vector width" OFF)
+target (runtime/mlp.cpp); off: Eigen's kernel, whose last bits follow the target's vector width" ON)
 option(TDGR_BUILD_TRAINER "Build the trainer, its tests and the benchmarks (off: the runtime alone)" ON)
 
 include(cmake/Dependencies.cmake)

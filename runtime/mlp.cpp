@@ -20,7 +20,7 @@
 //   product in 16 lanes (lane j sums columns j, j + 16, ... in order), the lanes added pairwise (8, 4, 2,
 //   1), then the columns past the last multiple of 16 in order; every multiply and add rounded on its own
 //   (the core is compiled with -ffp-contract=off), four rows at a time. The same bits on x86-64 (with or
-//   without -march=native), aarch64 and 32-bit Arm, at about 1.3 times the default kernel's time; tanh
+//   without -march=native), aarch64 and 32-bit Arm, at 1.1 to 1.3 times the Eigen kernel's time; tanh
 //   goes through the C library's tanhf.
 #if !defined(TDGR_PORTABLE_MLP)
 static_assert(EIGEN_VERSION_AT_LEAST(3, 4, 0), "mlp.cpp calls Eigen 3.4's internal matrix-vector kernel");

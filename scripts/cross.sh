@@ -4,8 +4,8 @@
 #                                           timing each phase; presets: aarch64, armhf, aarch64-runtime
 #   scripts/cross.sh compare MODEL [CASES]  a policy's actions on this host and on aarch64 and armhf under
 #                                           qemu, on the same seeded inputs: the largest difference (passes
-#                                           at <= 1e-6); PORTABLE_MLP=ON builds every side with the
-#                                           fixed-order kernel (TDGR_PORTABLE_MLP), bit-identical
+#                                           at <= 1e-6); every side uses the build's default,
+#                                           the fixed-order kernel (bit-identical); PORTABLE_MLP=OFF: Eigen's
 # Installs the cross compilers and qemu first (scripts/setup.sh --cross). Uses -j$(nproc) unless JOBS is set.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -28,7 +28,7 @@ timed() {  # timed LABEL COMMAND...: runs the command, then prints its wall time
 if [ "${1:-}" = "compare" ]; then
   model="${2:?usage: scripts/cross.sh compare MODEL [CASES]}"
   cases="${3:-1000}"
-  portable="${PORTABLE_MLP:-OFF}"  # ON: the fixed-order kernel (TDGR_PORTABLE_MLP) on every side
+  portable="${PORTABLE_MLP:-ON}"  # ON (the default build): the fixed-order kernel on every side; OFF: Eigen's
   dir="build/compare/mlp-portable-$portable"
   out=$(mktemp -d)
   trap 'rm -rf "$out"' EXIT
