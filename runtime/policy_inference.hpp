@@ -13,7 +13,7 @@
 // Sizing for a target: the arena holds float32 activations at 64-byte aligned offsets, so its size
 // depends only on the model's widths, never on the target's pointer size; `tdgr-run inspect MODEL` on
 // any host prints it ("inference alone: arena N bytes, aligned to 64"), and
-// tests/core/test_core_fixture.cpp checks that the target's plan equals the host's.
+// tests/core/test_core_policy.cpp checks that the target's plan equals the host's.
 #include <cstddef>
 
 #include "runtime/arena.hpp"

@@ -95,6 +95,10 @@ tdgr_cli_error_test(tdgr-train-missing-data "missing.tdgrd: cannot open" $<TARGE
                     --data "${TDGR_CLI_TMP}/missing.tdgrd" --out "${TDGR_CLI_TMP}/run-missing-data")
 tdgr_cli_error_test(tdgr-train-empty-data "empty.tdgrd: not a tdgr dataset" $<TARGET_FILE:tdgr> train --preset smoke
                     --data "${TDGR_CLI_TMP}/empty.tdgrd" --out "${TDGR_CLI_TMP}/run-empty-data")
+tdgr_cli_error_test(tdgr-train-negative-seed "--seed: expected a non-negative integer, found '-1'" $<TARGET_FILE:tdgr>
+                    train --seed -1 --out "${TDGR_CLI_TMP}/never")
+tdgr_cli_error_test(tdgr-train-bad-threads "--threads: Value x not in range" $<TARGET_FILE:tdgr> train --threads x
+                    --out "${TDGR_CLI_TMP}/never")
 tdgr_cli_error_test(tdgr-train-no-out "--out DIR is required" $<TARGET_FILE:tdgr> train)
 tdgr_cli_error_test(tdgr-train-resume-nothing "no checkpoint to resume from" $<TARGET_FILE:tdgr> train --resume
                     --out "${TDGR_CLI_TMP}/nothing-here")

@@ -17,13 +17,23 @@ int usage_error(const char* what) {
 }
 
 // The flags that set a run's configuration (tdgr train, tdgr ablate); those given are recorded by name.
+// Seeds are unsigned 64-bit; checked on the text, because the conversion would wrap "-1" to 2^64 - 1.
+const CLI::Validator kUnsigned(
+    [](std::string& text) -> std::string {
+      const bool digits =
+          !text.empty() && text.size() <= 20 && text.find_first_not_of("0123456789") == std::string::npos;
+      return digits ? "" : "expected a non-negative integer, found '" + text + "'";
+    },
+    "UINT");
+
 void add_run_flags(CLI::App* app, tdgr::TrainArgs& args, std::vector<CLI::Option*>& flags) {
   flags.push_back(app->add_option("--benchmark", args.given.benchmark, "cw10 | cw20 | bb10"));
   flags.push_back(
       app->add_option("--method", args.given.method, "finetune | multitask | single | tdgr | dgr | cril"));
+  flags.push_back(app->add_option("--seed", args.given.seed, "run seed (learner init, shuffling, evaluation)")
+                      ->check(kUnsigned));
   flags.push_back(
-      app->add_option("--seed", args.given.seed, "run seed (learner init, shuffling, evaluation)"));
-  flags.push_back(app->add_option("--threads", args.given.threads, "worker threads"));
+      app->add_option("--threads", args.given.threads, "worker threads")->check(CLI::Range(1, 256)));
   flags.push_back(
       app->add_option("--data", args.given.data_path, "demonstrations (default: collect into the run)"));
   flags.push_back(
@@ -67,7 +77,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 100000));
   c->add_option("--max-steps", collect.options.max_steps, "step limit per episode")
       ->check(CLI::Range(1, 100000));
-  c->add_option("--seed", collect.options.seed, "collection seed");
+  c->add_option("--seed", collect.options.seed, "collection seed")->check(kUnsigned);
   c->add_option("--threads", collect.options.threads, "worker threads")->check(CLI::Range(1, 256));
   c->add_flag("--raw-actions", collect.raw_actions,
               "store the experts' unclipped actions (as the reference data) instead of clipped to [-1, 1]");
@@ -111,7 +121,7 @@ int main(int argc, char** argv) {
   tdgr::ToyArgs toy;
   CLI::App* ty = app.add_subcommand("toy", "the paper's figure 1: CRIL vs DGR vs t-DGR replay of a 2-D path");
   ty->add_option("--out", toy.out, "directory for toy.svg and toy.json (required)");
-  ty->add_option("--seed", toy.options.seed, "experiment seed");
+  ty->add_option("--seed", toy.options.seed, "experiment seed")->check(kUnsigned);
   ty->add_option("--threads", toy.options.threads, "sampling threads (results do not depend on it)")
       ->check(CLI::Range(1, 256));
 
