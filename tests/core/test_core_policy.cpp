@@ -9,12 +9,14 @@
 #include <string>
 #include <vector>
 
+#include "aligned_arena.hpp"
 #include "core/core_cases.hpp"
 #include "runtime/model_file.hpp"
 #include "runtime/policy_inference.hpp"
 #include "runtime/policy_model.hpp"
 
 using namespace tdgr;
+using tdgr::test::Arena64;
 
 namespace {
 
@@ -34,15 +36,6 @@ File read(const std::string& name) {
   REQUIRE(s.ok());
   return f;
 }
-
-struct Arena64 {
-  std::vector<std::uint64_t> words;
-  unsigned char* base = nullptr;
-  explicit Arena64(std::size_t bytes) : words(bytes / 8 + 16) {
-    base = reinterpret_cast<unsigned char*>(words.data());
-    base += (64 - reinterpret_cast<std::uintptr_t>(base) % 64) % 64;
-  }
-};
 
 }  // namespace
 

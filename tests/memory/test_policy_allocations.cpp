@@ -8,12 +8,14 @@
 #include <cstring>
 #include <vector>
 
+#include "aligned_arena.hpp"
 #include "memory/alloc_counter.hpp"
 #include "runtime/policy_loop.hpp"
 #include "runtime/policy_test_util.hpp"
 #include "runtime/task_registry.hpp"
 
 using namespace tdgr;
+using tdgr::test::Arena64;
 
 namespace {
 
@@ -44,15 +46,6 @@ const test::AlignedBytes& step_policy() {
   }();
   return file;
 }
-
-struct Arena64 {
-  std::vector<std::uint64_t> words;
-  unsigned char* base = nullptr;
-  explicit Arena64(std::size_t bytes) : words(bytes / 8 + 16) {
-    base = reinterpret_cast<unsigned char*>(words.data());
-    base += (64 - reinterpret_cast<std::uintptr_t>(base) % 64) % 64;
-  }
-};
 
 // 10,000 steps and 100 resets of one task through the policy loop, counting allocations.
 void check_task(const char* name) {

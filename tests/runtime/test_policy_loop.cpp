@@ -8,6 +8,7 @@
 #include <cmath>
 #include <vector>
 
+#include "aligned_arena.hpp"
 #include "runtime/control_loop.hpp"
 #include "runtime/policy_loop.hpp"
 #include "runtime/policy_test_util.hpp"
@@ -15,19 +16,7 @@
 #include "trainer/evaluate.hpp"
 
 using namespace tdgr;
-
-namespace {
-
-struct Arena64 {
-  std::vector<std::uint64_t> words;
-  unsigned char* base = nullptr;
-  explicit Arena64(std::size_t bytes) : words(bytes / 8 + 16) {
-    base = reinterpret_cast<unsigned char*>(words.data());
-    base += (64 - reinterpret_cast<std::uintptr_t>(base) % 64) % 64;
-  }
-};
-
-}  // namespace
+using tdgr::test::Arena64;
 
 TEST_CASE("policy loop: the runtime's actions equal the trainer's over random inputs") {
   Learner learner(test::learner_config({512, 512, 512, 512}), 21);  // the paper's learner, fresh weights
