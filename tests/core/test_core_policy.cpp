@@ -37,6 +37,21 @@ File read(const std::string& name) {
   return f;
 }
 
+// A verified model planned and bound to an arena of exactly the planned bytes.
+InferencePlan planned(const PolicyModel& m) {
+  InferencePlan plan;
+  REQUIRE(plan_policy_inference(m, &plan).ok());
+  return plan;
+}
+struct BoundPolicy {
+  InferencePlan plan;
+  Arena64 arena;
+  PolicyInference inference;
+  explicit BoundPolicy(const PolicyModel& m) : plan(planned(m)), arena(plan.arena_bytes) {
+    REQUIRE(inference.init(m, arena.base, plan.arena_bytes).ok());
+  }
+};
+
 }  // namespace
 
 TEST_CASE("core: the fixture policy verifies and plans the arena the host planned") {
@@ -74,11 +89,8 @@ TEST_CASE("core: actions equal the host's within 1e-6 on the fixture inputs") {
   REQUIRE(test::parse_core_cases(cases_file.data(), cases_file.size, &cases));
   PolicyModel m;
   REQUIRE(load_policy(policy.data(), policy.size, &m).ok());
-  InferencePlan plan;
-  REQUIRE(plan_policy_inference(m, &plan).ok());
-  Arena64 arena(plan.arena_bytes);
-  PolicyInference inference;
-  REQUIRE(inference.init(m, arena.base, plan.arena_bytes).ok());
+  BoundPolicy bound(m);
+  PolicyInference& inference = bound.inference;
 
   double max_diff = 0;
   int identical = 0, inside = 0;
@@ -144,11 +156,8 @@ TEST_CASE("core: a non-finite output is reported before clipping") {
   const float big = std::numeric_limits<float>::max();
   for (int i = 0; i < last.in; ++i) std::memcpy(bytes + at + 4 * static_cast<std::size_t>(i), &big, 4);
   REQUIRE(load_policy(policy.data(), policy.size, &m).ok());
-  InferencePlan plan;
-  REQUIRE(plan_policy_inference(m, &plan).ok());
-  Arena64 arena(plan.arena_bytes);
-  PolicyInference inference;
-  REQUIRE(inference.init(m, arena.base, plan.arena_bytes).ok());
+  BoundPolicy bound(m);
+  PolicyInference& inference = bound.inference;
   std::vector<float> obs(39, 0.5f), action(4, 0.0f);
   CHECK(!inference.act(0, obs.data(), action.data()));
   CHECK(action[0] == 1.0f);  // clipped, but reported
