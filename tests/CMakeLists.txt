@@ -99,6 +99,8 @@ tdgr_cli_error_test(tdgr-train-negative-seed "--seed: expected a non-negative in
                     train --seed -1 --out "${TDGR_CLI_TMP}/never")
 tdgr_cli_error_test(tdgr-train-bad-threads "--threads: Value x not in range" $<TARGET_FILE:tdgr> train --threads x
                     --out "${TDGR_CLI_TMP}/never")
+tdgr_cli_error_test(tdgr-train-negative-first-stage-epochs "--first-stage-epochs: expected 0 \\(the same as --epochs\\) or more, found -2"
+                    $<TARGET_FILE:tdgr> train --preset smoke --first-stage-epochs -2 --out "${TDGR_CLI_TMP}/never")
 tdgr_cli_error_test(tdgr-train-no-out "--out DIR is required" $<TARGET_FILE:tdgr> train)
 tdgr_cli_error_test(tdgr-train-resume-nothing "no checkpoint to resume from" $<TARGET_FILE:tdgr> train --resume
                     --out "${TDGR_CLI_TMP}/nothing-here")

@@ -88,6 +88,9 @@ void validate(const RunConfig& c) {
   positive("--batch-size", c.batch_size);
   positive("--epochs", c.epochs_per_stage);
   positive("--multitask-epochs", c.multitask_epochs);
+  if (c.first_stage_epochs < 0)
+    throw std::runtime_error("--first-stage-epochs: expected 0 (the same as --epochs) or more, found " +
+                             std::to_string(c.first_stage_epochs));
   positive("--eval-episodes", c.eval_episodes);
   positive("--demos-per-task", c.demos_per_task);
   positive("--threads", c.threads);
@@ -136,6 +139,7 @@ json::Value to_json(const RunConfig& c) {
   learner.set("batch_size", c.batch_size);
   learner.set("epochs_per_stage", c.epochs_per_stage);
   learner.set("multitask_epochs", c.multitask_epochs);
+  learner.set("first_stage_epochs", c.first_stage_epochs);
   v.set("learner", learner);
   json::Value eval;
   eval.set("episodes", c.eval_episodes);
@@ -182,6 +186,8 @@ RunConfig config_from_json(const json::Value& v) {
   c.batch_size = static_cast<int>(learner.at("batch_size").as_int());
   c.epochs_per_stage = static_cast<int>(learner.at("epochs_per_stage").as_int());
   c.multitask_epochs = static_cast<int>(learner.at("multitask_epochs").as_int());
+  if (learner.contains("first_stage_epochs"))  // absent in runs written before the flag existed
+    c.first_stage_epochs = static_cast<int>(learner.at("first_stage_epochs").as_int());
   const json::Value& eval = v.at("eval");
   c.eval_episodes = static_cast<int>(eval.at("episodes").as_int());
   c.eval_max_steps = static_cast<int>(eval.at("max_steps").as_int());

@@ -28,6 +28,10 @@ struct RunConfig {
   int batch_size = 32;
   int epochs_per_stage = 30;  // finetune, single (and the continual methods' learner)
   int multitask_epochs = 30;
+  // The replay methods' learner epochs at the first stage, which alone has no generated data and so a
+  // tenth of a later stage's samples at r = 0.9; 0: --epochs. The generator's warm-up runs beside it, so
+  // more epochs here cost no wall time until the learner outlasts the warm-up.
+  int first_stage_epochs = 0;
 
   // evaluation
   int eval_episodes = 100;

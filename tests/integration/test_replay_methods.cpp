@@ -3,7 +3,9 @@
 // run that matches an uninterrupted one (generator, EMA and optimiser state included).
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -137,6 +139,25 @@ TEST_CASE("smoke runs of tdgr, dgr and cril on cw10: metrics.json and replay rec
       CHECK(gen / (gen + real) < 0.99);  // rounding up to whole trajectories stays modest
     }
   }
+}
+
+TEST_CASE("tdgr: --first-stage-epochs trains the learner longer at the first stage only") {
+  begin_case("first-stage-epochs");
+  RunConfig cfg = smoke("tdgr");
+  cfg.benchmark = "cw10";
+  cfg.epochs_per_stage = 1;
+  cfg.first_stage_epochs = 3;
+  const std::string dir = out_dir("tdgr");
+  run_training(cfg, RunOptions{dir, false, true, 2});
+  std::vector<std::int64_t> epochs_by_stage(2, 0);
+  for (const json::Value& r : records(dir, "learner")) {
+    const std::int64_t s = r.at("stage").as_int();
+    REQUIRE((s == 0 || s == 1));
+    epochs_by_stage[s] = std::max(epochs_by_stage[s], r.at("epochs").as_int());
+  }
+  CHECK(epochs_by_stage[0] == 3);
+  CHECK(epochs_by_stage[1] == 1);
+  CHECK(json::parse_file(dir + "/config.json").at("learner").at("first_stage_epochs").as_int() == 3);
 }
 
 TEST_CASE("smoke runs of finetune and multitask have no generator") {

@@ -41,6 +41,8 @@ void add_run_flags(CLI::App* app, tdgr::TrainArgs& args, std::vector<CLI::Option
   flags.push_back(app->add_option("--epochs", args.given.epochs_per_stage, "learner epochs per stage"));
   flags.push_back(
       app->add_option("--multitask-epochs", args.given.multitask_epochs, "epochs of the multitask learner"));
+  flags.push_back(app->add_option("--first-stage-epochs", args.given.first_stage_epochs,
+                                  "tdgr, dgr, cril: learner epochs at the first stage (0: --epochs)"));
   flags.push_back(app->add_option("--batch-size", args.given.batch_size, "learner batch size"));
   flags.push_back(app->add_option("--lr", args.given.lr, "learner learning rate"));
   flags.push_back(

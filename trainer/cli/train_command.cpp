@@ -27,6 +27,8 @@ RunConfig resolve_run_config(const TrainArgs& a) {
       c.epochs_per_stage = g.epochs_per_stage;
     else if (f == "--multitask-epochs")
       c.multitask_epochs = g.multitask_epochs;
+    else if (f == "--first-stage-epochs")
+      c.first_stage_epochs = g.first_stage_epochs;
     else if (f == "--batch-size")
       c.batch_size = g.batch_size;
     else if (f == "--lr")

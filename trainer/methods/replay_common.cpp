@@ -83,11 +83,15 @@ long stage_generator_steps(const RunConfig& cfg, int stage) {
   return cfg.gen_steps + (stage == 0 ? cfg.gen_warmup_steps : 0);
 }
 
+int stage_learner_epochs(const RunConfig& cfg, int stage) {
+  return stage == 0 && cfg.first_stage_epochs > 0 ? cfg.first_stage_epochs : cfg.epochs_per_stage;
+}
+
 std::function<void()> learner_job(StageContext& ctx, const SampleSet& samples, StageReporter& report) {
   return [&ctx, &samples, &report] {
     const RunConfig& cfg = ctx.config;
     ctx.learner_s = timed([&] {
-      train_epochs(ctx.learner, samples, cfg.epochs_per_stage, cfg.batch_size,
+      train_epochs(ctx.learner, samples, stage_learner_epochs(cfg, ctx.stage), cfg.batch_size,
                    stage_seed(cfg, ctx.stage, "learner"),
                    [&](const EpochReport& r) { report.epoch("learner", r); });
     });

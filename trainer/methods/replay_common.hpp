@@ -41,6 +41,8 @@ class StageReporter {
   std::mutex mu_;
 };
 
+// Learner epochs of a stage: --first-stage-epochs at the first (when set), --epochs at the others.
+int stage_learner_epochs(const RunConfig& cfg, int stage);
 // Generator training steps of a stage: --gen-steps, plus --gen-warmup-steps at the first.
 long stage_generator_steps(const RunConfig& cfg, int stage);
 
