@@ -67,6 +67,17 @@ void apply_sampler(const std::string& spec, RunConfig& c) {
   throw std::runtime_error("--samplers: unknown sampler '" + spec + "'; expected ddpm or ddim:K");
 }
 
+// The settings every run of a study shares, for the table's header: a study is often run with a preset's
+// values overridden, and its table must say so.
+std::string shared_settings(const RunConfig& c) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf,
+                "learner %d epochs a stage, generator %ld steps a stage (+%ld at the first), %d evaluation "
+                "episodes a task",
+                c.epochs_per_stage, c.gen_steps, c.gen_warmup_steps, c.eval_episodes);
+  return buf;
+}
+
 }  // namespace
 
 int run_ablate(const AblateArgs& args) {
@@ -114,7 +125,8 @@ int run_ablate(const AblateArgs& args) {
       results.push_back(run_or_reuse(settings[i], out + "/" + settings[i].name, args.base.run.quiet));
     }
     table = "Average success (%) by replay ratio r, " + base.benchmark + ", preset " + base.preset +
-            ", seed " + std::to_string(base.seed) + " (the paper's table d)\n\n| r |";
+            ", seed " + std::to_string(base.seed) + " (the paper's table d)\n" + shared_settings(base) +
+            "\n\n| r |";
     for (const std::string& m : methods) table += " " + method_label(m) + " |";
     table += "\n|---|";
     for (size_t k = 0; k < methods.size(); ++k) table += "---|";
@@ -144,7 +156,8 @@ int run_ablate(const AblateArgs& args) {
     }
     table =
         method_label(method) + " by replay sampler, " + base.benchmark + ", preset " + base.preset +
-        ", seed " + std::to_string(base.seed) +
+        ", seed " + std::to_string(base.seed) + "\n" + shared_settings(base) +
+        ", replay ratio " + std::to_string(base.replay_ratio).substr(0, 4) +
         "\n\n| sampler | network evaluations per window | success % | forgetting % | replay s | total s |\n"
         "|---|---|---|---|---|---|\n";
     for (size_t i = 0; i < settings.size(); ++i) {

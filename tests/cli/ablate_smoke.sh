@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# Usage: ablate_smoke.sh TDGR TMPDIR. tdgr ablate end to end at the smoke preset: the replay-ratio study
+# writes its table (the shared settings, one row a ratio, a number in every cell), a second call reuses
+# the finished runs and writes the same table, and the sampler study's table has its replay time.
+set -euo pipefail
+tdgr="$1"; dir="$2/ablate-smoke"
+rm -rf "$dir"; mkdir -p "$dir"
+fail() { echo "ablate_smoke: $*"; exit 1; }
+"$tdgr" collect --out "$dir/demos.tdgrd" --per-task 2 --threads 1 > /dev/null
+common=(--preset smoke --data "$dir/demos.tdgrd" --eval-episodes 1 --threads 1 --quiet)
+"$tdgr" ablate replay-ratio --out "$dir/ratio" --ratios 0.5 0.9 --methods tdgr "${common[@]}" > "$dir/ratio.out" 2> "$dir/ratio.err"
+table="$dir/ratio/replay-ratio.md"
+[ -f "$table" ] || fail "no $table"
+cmp -s "$table" "$dir/ratio.out" || fail "printed table differs from $table"
+grep -q "^learner 1 epochs a stage, generator 20 steps a stage (+20 at the first), 1 evaluation episodes a task$" "$table" \
+  || fail "shared settings missing from the header: $(sed -n 2p "$table")"
+[ "$(grep -cE '^\| 0\.(50|90) \| [0-9]+\.[0-9] \|$' "$table")" -eq 2 ] || fail "expected rows for r = 0.50 and 0.90:
+$(cat "$table")"
+for r in 0.50 0.90; do
+  grep -q '"complete": *true' "$dir/ratio/tdgr-r$r/metrics.json" || fail "tdgr-r$r did not complete"
+done
+# Again: the finished runs are read back, not trained anew (no run's progress log grows).
+before=$(cat "$dir"/ratio/*/progress.jsonl | wc -l)
+"$tdgr" ablate replay-ratio --out "$dir/ratio" --ratios 0.5 0.9 --methods tdgr "${common[@]}" > "$dir/ratio2.out" 2>/dev/null
+cmp -s "$dir/ratio.out" "$dir/ratio2.out" || fail "the second call's table differs"
+[ "$(cat "$dir"/ratio/*/progress.jsonl | wc -l)" -eq "$before" ] || fail "the second call trained again"
+"$tdgr" ablate sampler --out "$dir/sampler" --samplers ddim:2 "${common[@]}" > "$dir/sampler.out" 2>/dev/null
+grep -qE '^\| tdgr-ddim2 \| 2 \| [0-9]+\.[0-9] \| -?[0-9]+\.[0-9] \| [0-9]+ \| [0-9]+ \|$' "$dir/sampler/sampler.md" \
+  || fail "sampler table: $(cat "$dir/sampler/sampler.md")"
+echo "ok: $(tr '\n' ' ' < "$table")"
