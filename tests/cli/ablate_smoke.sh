@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Usage: ablate_smoke.sh TDGR TMPDIR. tdgr ablate end to end at the smoke preset: the replay-ratio study
 # writes its table (the shared settings, one row a ratio, a number in every cell), a second call reuses
-# the finished runs and writes the same table, and the sampler study's table has its replay time.
+# the finished runs and writes the same table, and the sampler study's table has its replay time and
+# names a --first-stage-epochs override.
 set -euo pipefail
 tdgr="$1"; dir="$2/ablate-smoke"
 rm -rf "$dir"; mkdir -p "$dir"
@@ -24,7 +25,9 @@ before=$(cat "$dir"/ratio/*/progress.jsonl | wc -l)
 "$tdgr" ablate replay-ratio --out "$dir/ratio" --ratios 0.5 0.9 --methods tdgr "${common[@]}" > "$dir/ratio2.out" 2>/dev/null
 cmp -s "$dir/ratio.out" "$dir/ratio2.out" || fail "the second call's table differs"
 [ "$(cat "$dir"/ratio/*/progress.jsonl | wc -l)" -eq "$before" ] || fail "the second call trained again"
-"$tdgr" ablate sampler --out "$dir/sampler" --samplers ddim:2 "${common[@]}" > "$dir/sampler.out" 2>/dev/null
+"$tdgr" ablate sampler --out "$dir/sampler" --samplers ddim:2 --first-stage-epochs 2 "${common[@]}" > "$dir/sampler.out" 2>/dev/null
+grep -q "^learner 1 epochs a stage (2 at the first), .*, replay ratio 0.90$" "$dir/sampler/sampler.md" \
+  || fail "sampler header: $(sed -n 2p "$dir/sampler/sampler.md")"
 grep -qE '^\| tdgr-ddim2 \| 2 \| [0-9]+\.[0-9] \| -?[0-9]+\.[0-9] \| [0-9]+ \| [0-9]+ \|$' "$dir/sampler/sampler.md" \
   || fail "sampler table: $(cat "$dir/sampler/sampler.md")"
 echo "ok: $(tr '\n' ' ' < "$table")"

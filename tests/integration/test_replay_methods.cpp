@@ -144,7 +144,6 @@ TEST_CASE("smoke runs of tdgr, dgr and cril on cw10: metrics.json and replay rec
 TEST_CASE("tdgr: --first-stage-epochs trains the learner longer at the first stage only") {
   begin_case("first-stage-epochs");
   RunConfig cfg = smoke("tdgr");
-  cfg.benchmark = "cw10";
   cfg.epochs_per_stage = 1;
   cfg.first_stage_epochs = 3;
   const std::string dir = out_dir("tdgr");

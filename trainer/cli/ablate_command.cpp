@@ -67,14 +67,22 @@ void apply_sampler(const std::string& spec, RunConfig& c) {
   throw std::runtime_error("--samplers: unknown sampler '" + spec + "'; expected ddpm or ddim:K");
 }
 
+std::string ratio_label(double r) {
+  char buf[16];
+  std::snprintf(buf, sizeof buf, "%.2f", r);
+  return buf;
+}
+
 // The settings every run of a study shares, for the table's header: a study is often run with a preset's
 // values overridden, and its table must say so.
 std::string shared_settings(const RunConfig& c) {
+  char first[48] = "";
+  if (c.first_stage_epochs > 0) std::snprintf(first, sizeof first, " (%d at the first)", c.first_stage_epochs);
   char buf[256];
   std::snprintf(buf, sizeof buf,
-                "learner %d epochs a stage, generator %ld steps a stage (+%ld at the first), %d evaluation "
+                "learner %d epochs a stage%s, generator %ld steps a stage (+%ld at the first), %d evaluation "
                 "episodes a task",
-                c.epochs_per_stage, c.gen_steps, c.gen_warmup_steps, c.eval_episodes);
+                c.epochs_per_stage, first, c.gen_steps, c.gen_warmup_steps, c.eval_episodes);
   return buf;
 }
 
@@ -132,9 +140,7 @@ int run_ablate(const AblateArgs& args) {
     for (size_t k = 0; k < methods.size(); ++k) table += "---|";
     table += "\n";
     for (size_t i = 0; i < ratios.size(); ++i) {
-      char r[16];
-      std::snprintf(r, sizeof r, "%.2f", ratios[i]);
-      table += std::string("| ") + r + " |";
+      table += "| " + ratio_label(ratios[i]) + " |";
       for (size_t k = 0; k < methods.size(); ++k)
         table += " " + pct(results[i * methods.size() + k].at("average_success")) + " |";
       table += "\n";
@@ -157,7 +163,7 @@ int run_ablate(const AblateArgs& args) {
     table =
         method_label(method) + " by replay sampler, " + base.benchmark + ", preset " + base.preset +
         ", seed " + std::to_string(base.seed) + "\n" + shared_settings(base) +
-        ", replay ratio " + std::to_string(base.replay_ratio).substr(0, 4) +
+        ", replay ratio " + ratio_label(base.replay_ratio) +
         "\n\n| sampler | network evaluations per window | success % | forgetting % | replay s | total s |\n"
         "|---|---|---|---|---|---|\n";
     for (size_t i = 0; i < settings.size(); ++i) {
