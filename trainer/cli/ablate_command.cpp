@@ -77,7 +77,8 @@ std::string ratio_label(double r) {
 // values overridden, and its table must say so.
 std::string shared_settings(const RunConfig& c) {
   char first[48] = "";
-  if (c.first_stage_epochs > 0) std::snprintf(first, sizeof first, " (%d at the first)", c.first_stage_epochs);
+  if (c.first_stage_epochs > 0)
+    std::snprintf(first, sizeof first, " (%d at the first)", c.first_stage_epochs);
   char buf[256];
   std::snprintf(buf, sizeof buf,
                 "learner %d epochs a stage%s, generator %ld steps a stage (+%ld at the first), %d evaluation "
@@ -120,9 +121,7 @@ int run_ablate(const AblateArgs& args) {
         s.cfg = base;
         s.cfg.method = m;
         s.cfg.replay_ratio = r;
-        char name[64];
-        std::snprintf(name, sizeof name, "%s-r%.2f", m.c_str(), r);
-        s.name = name;
+        s.name = m + "-r" + ratio_label(r);
         validate(s.cfg);
         settings.push_back(s);
       }
@@ -162,8 +161,8 @@ int run_ablate(const AblateArgs& args) {
     }
     table =
         method_label(method) + " by replay sampler, " + base.benchmark + ", preset " + base.preset +
-        ", seed " + std::to_string(base.seed) + "\n" + shared_settings(base) +
-        ", replay ratio " + ratio_label(base.replay_ratio) +
+        ", seed " + std::to_string(base.seed) + "\n" + shared_settings(base) + ", replay ratio " +
+        ratio_label(base.replay_ratio) +
         "\n\n| sampler | network evaluations per window | success % | forgetting % | replay s | total s |\n"
         "|---|---|---|---|---|---|\n";
     for (size_t i = 0; i < settings.size(); ++i) {
