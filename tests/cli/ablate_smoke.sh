@@ -2,7 +2,9 @@
 # Usage: ablate_smoke.sh TDGR TMPDIR. tdgr ablate end to end at the smoke preset: the replay-ratio study
 # writes its table (the shared settings, one row a ratio, a number in every cell), a second call reuses
 # the finished runs and writes the same table, and the sampler study's table has its replay time and
-# names a --first-stage-epochs override.
+# names a --first-stage-epochs override. Then tdgr report on those runs: one row for each configuration,
+# runs that differ only outside the label (--first-stage-epochs) apart and named by what differs, and a
+# run given twice refused.
 set -euo pipefail
 tdgr="$1"; dir="$2/ablate-smoke"
 rm -rf "$dir"; mkdir -p "$dir"
@@ -25,9 +27,20 @@ before=$(cat "$dir"/ratio/*/progress.jsonl | wc -l)
 "$tdgr" ablate replay-ratio --out "$dir/ratio" --ratios 0.5 0.9 --methods tdgr "${common[@]}" > "$dir/ratio2.out" 2>/dev/null
 cmp -s "$dir/ratio.out" "$dir/ratio2.out" || fail "the second call's table differs"
 [ "$(cat "$dir"/ratio/*/progress.jsonl | wc -l)" -eq "$before" ] || fail "the second call trained again"
-"$tdgr" ablate sampler --out "$dir/sampler" --samplers ddim:2 --first-stage-epochs 2 "${common[@]}" > "$dir/sampler.out" 2>/dev/null
+"$tdgr" ablate sampler --out "$dir/sampler" --samplers ddim:2 ddim:4 --first-stage-epochs 2 "${common[@]}" > "$dir/sampler.out" 2>/dev/null
 grep -q "^learner 1 epochs a stage (2 at the first), .*, replay ratio 0.90$" "$dir/sampler/sampler.md" \
   || fail "sampler header: $(sed -n 2p "$dir/sampler/sampler.md")"
 grep -qE '^\| tdgr-ddim2 \| 2 \| [0-9]+\.[0-9] \| -?[0-9]+\.[0-9] \| [0-9]+ \| [0-9]+ \|$' "$dir/sampler/sampler.md" \
   || fail "sampler table: $(cat "$dir/sampler/sampler.md")"
+"$tdgr" report "$dir/ratio/tdgr-r0.50" "$dir/ratio/tdgr-r0.90" "$dir/sampler/tdgr-ddim4" > "$dir/report.out"
+grep -qE '^\| cw10 tdgr \(r 0\.50, DDIM 4\) \| 1 \| [0-9]+\.[0-9] \|' "$dir/report.out" \
+  || fail "report: no plain row for r = 0.50: $(cat "$dir/report.out")"
+for n in 1 2; do
+  grep -qE "^\| cw10 tdgr \(r 0\.90, DDIM 4\) \[first_stage_epochs $n\] \| 1 \| " "$dir/report.out" \
+    || fail "report: no row for r = 0.90 with $n first-stage epochs: $(cat "$dir/report.out")"
+done
+if "$tdgr" report "$dir/ratio/tdgr-r0.90" "$dir/ratio/tdgr-r0.90/" > /dev/null 2> "$dir/report.err"; then
+  fail "report counted one run twice"
+fi
+grep -q "the same configuration and seed (1) as" "$dir/report.err" || fail "report's error: $(cat "$dir/report.err")"
 echo "ok: $(tr '\n' ' ' < "$table")"

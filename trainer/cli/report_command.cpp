@@ -1,6 +1,6 @@
 // tdgr report: the paper's table (average success, forward transfer, forgetting) from finished runs,
-// grouped by benchmark and method, as mean ± half-width of a 90% confidence interval (Student's t)
-// over the seeds; wall time and peak memory beside them. Forward transfer is recomputed from each
+// one row for each configuration, as mean ± half-width of a 90% confidence interval (Student's t)
+// over its seeds; wall time and peak memory beside them. Forward transfer is recomputed from each
 // run's success matrix with the given single-task reference run.
 #include <cmath>
 #include <cstdio>
@@ -11,6 +11,7 @@
 #include "runtime/task_registry.hpp"
 #include "trainer/cli/commands.hpp"
 #include "trainer/metrics.hpp"
+#include "trainer/run_config.hpp"
 
 namespace fs = std::filesystem;
 
@@ -61,14 +62,56 @@ std::vector<Stage> stages_of(const json::Value& m) {
   return stages;
 }
 
+using Settings = std::vector<std::pair<std::string, std::string>>;  // "learner.lr" -> "0.0001"
+
+void flatten(const json::Value& v, const std::string& prefix, Settings& out) {
+  if (!v.is_object()) {
+    out.emplace_back(prefix, json::dump(v, 0));
+    return;
+  }
+  for (const json::Member& m : v.as_object())
+    flatten(m.second, prefix.empty() ? m.first : prefix + "." + m.first, out);
+}
+
+// What decides a run's result, from its config.json: everything but the seed (the seeds of one
+// configuration are a row's samples), the thread count (results are bit-identical across it), the
+// data's path (its checksum stays), the preset's name (its values stay), the reference run and the
+// version. Values that mean the same are written the same: --first-stage-epochs 0 is --epochs, and a
+// method without a generator has no replay settings. Empty for a run without config.json.
+Settings settings_of(const std::string& dir) {
+  if (!fs::exists(dir + "/config.json")) return {};
+  RunConfig c = config_from_json(json::parse_file(dir + "/config.json"));
+  if (c.first_stage_epochs == 0 || !uses_generator(c.method)) c.first_stage_epochs = c.epochs_per_stage;
+  json::Value v = to_json(c);
+  Settings all, kept;
+  flatten(v, "", all);
+  for (auto& [key, value] : all) {
+    const bool replay = key.rfind("replay.", 0) == 0;
+    if (key == "seed" || key == "threads" || key == "data.path" || key == "preset" ||
+        key == "reference_run" || key.rfind("version.", 0) == 0 || (replay && !uses_generator(c.method)))
+      continue;
+    kept.emplace_back(key, value);
+  }
+  return kept;
+}
+
+const std::string* find_setting(const Settings& s, const std::string& key) {
+  for (const auto& kv : s)
+    if (kv.first == key) return &kv.second;
+  return nullptr;
+}
+
 }  // namespace
 
 int run_report(const std::vector<std::string>& runs, const std::string& reference_run) {
   const std::vector<double> reference =
       reference_run.empty() ? std::vector<double>{} : load_reference_success(reference_run);
   struct Row {
+    std::string base;  // benchmark, method and (replay runs) ratio and sampler
+    Settings settings;
     Cell sr, ft, f;
     std::vector<double> wall, rss, replay, learner, generator, eval;
+    std::map<std::uint64_t, std::string> run_of_seed;  // a seed counted twice would narrow the interval
     int seeds = 0;
   };
   std::map<std::string, Row> rows;
@@ -84,8 +127,8 @@ int run_report(const std::vector<std::string>& runs, const std::string& referenc
     }
     const std::string method = m.at("method").as_string();
     const ContinualMetrics cm = compute_metrics(stages_of(m), matrix, reference, method == "single");
-    // Generative replay runs are told apart by their replay ratio and sampler (ablations).
-    std::string key = m.at("benchmark").as_string() + " " + method;
+    // The label names the replay ratio and sampler of generative replay runs (the ablations' axes).
+    std::string base = m.at("benchmark").as_string() + " " + method;
     if (!m.at("generator").is_null() && fs::exists(dir + "/config.json")) {
       const json::Value c = json::parse_file(dir + "/config.json");
       if (c.contains("replay")) {
@@ -95,11 +138,23 @@ int run_report(const std::vector<std::string>& runs, const std::string& referenc
                       r.at("sampler").as_string() == "ddpm"
                           ? ("DDPM " + std::to_string(r.at("diffusion_steps").as_int())).c_str()
                           : ("DDIM " + std::to_string(r.at("ddim_steps").as_int())).c_str());
-        key += buf;
+        base += buf;
       }
     }
+    const Settings settings = settings_of(dir);
+    std::string key = base;
+    for (const auto& [name, value] : settings) key += "\n" + name + "=" + value;
     if (!rows.count(key)) order.push_back(key);
     Row& r = rows[key];
+    r.base = base;
+    r.settings = settings;
+    if (!settings.empty()) {
+      const std::uint64_t seed = json::parse_file(dir + "/config.json").at("seed").as_uint64();
+      const auto [it, fresh] = r.run_of_seed.emplace(seed, dir);
+      if (!fresh)
+        throw std::runtime_error(dir + ": the same configuration and seed (" + std::to_string(seed) +
+                                 ") as " + it->second + "; give each seed once");
+    }
     r.sr.values.push_back(cm.average_success);
     r.ft.values.push_back(cm.forward_transfer);
     r.f.values.push_back(cm.forgetting);
@@ -121,14 +176,29 @@ int run_report(const std::vector<std::string>& runs, const std::string& referenc
     for (double x : v) a += x / v.size();
     return a;
   };
+  // Rows that share a label add the settings in which they differ from one another (by their last
+  // name: epochs_per_stage, gen_steps, episodes).
+  auto label = [&](const Row& row) {
+    std::string extra;
+    for (const auto& [name, value] : row.settings) {
+      bool differs = false;
+      for (const auto& [k, other] : rows) {
+        if (&other == &row || other.base != row.base) continue;
+        const std::string* v = find_setting(other.settings, name);
+        differs = differs || !v || *v != value;
+      }
+      if (differs) extra += (extra.empty() ? "" : ", ") + name.substr(name.rfind('.') + 1) + " " + value;
+    }
+    return extra.empty() ? row.base : row.base + " [" + extra + "]";
+  };
   for (const std::string& key : order) {
     const Row& r = rows[key];
     double wall = 0, rss = 0;
     for (double w : r.wall) wall += w / r.wall.size();
     for (double x : r.rss) rss = std::max(rss, x);
-    std::printf("| %s | %d | %s | %s | %s | %.0f s | %.0f / %.0f / %.0f / %.0f s | %.0f MiB |\n", key.c_str(),
-                r.seeds, r.sr.text().c_str(), r.ft.text().c_str(), r.f.text().c_str(), wall, mean(r.replay),
-                mean(r.learner), mean(r.generator), mean(r.eval), rss / (1 << 20));
+    std::printf("| %s | %d | %s | %s | %s | %.0f s | %.0f / %.0f / %.0f / %.0f s | %.0f MiB |\n",
+                label(r).c_str(), r.seeds, r.sr.text().c_str(), r.ft.text().c_str(), r.f.text().c_str(), wall,
+                mean(r.replay), mean(r.learner), mean(r.generator), mean(r.eval), rss / (1 << 20));
   }
   std::printf(
       "(learner and generator train at the same time, so the four parts can sum to more than the "
