@@ -6,10 +6,12 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <stdexcept>
 
 #include "runtime/task_registry.hpp"
 #include "trainer/cli/commands.hpp"
+#include "trainer/methods/replay_common.hpp"
 #include "trainer/metrics.hpp"
 #include "trainer/run_config.hpp"
 
@@ -77,12 +79,10 @@ void flatten(const json::Value& v, const std::string& prefix, Settings& out) {
 // configuration are a row's samples), the thread count (results are bit-identical across it), the
 // data's path (its checksum stays), the preset's name (its values stay), the reference run and the
 // version. Values that mean the same are written the same: --first-stage-epochs 0 is --epochs, and a
-// method without a generator has no replay settings. Empty for a run without config.json.
-Settings settings_of(const std::string& dir) {
-  if (!fs::exists(dir + "/config.json")) return {};
-  RunConfig c = config_from_json(json::parse_file(dir + "/config.json"));
-  if (c.first_stage_epochs == 0 || !uses_generator(c.method)) c.first_stage_epochs = c.epochs_per_stage;
-  json::Value v = to_json(c);
+// method without a generator has no replay settings.
+Settings settings_of(RunConfig c) {
+  c.first_stage_epochs = uses_generator(c.method) ? stage_learner_epochs(c, 0) : c.epochs_per_stage;
+  const json::Value v = to_json(c);
   Settings all, kept;
   flatten(v, "", all);
   for (auto& [key, value] : all) {
@@ -129,30 +129,26 @@ int run_report(const std::vector<std::string>& runs, const std::string& referenc
     const ContinualMetrics cm = compute_metrics(stages_of(m), matrix, reference, method == "single");
     // The label names the replay ratio and sampler of generative replay runs (the ablations' axes).
     std::string base = m.at("benchmark").as_string() + " " + method;
-    if (!m.at("generator").is_null() && fs::exists(dir + "/config.json")) {
-      const json::Value c = json::parse_file(dir + "/config.json");
-      if (c.contains("replay")) {
-        const json::Value& r = c.at("replay");
-        char buf[96];
-        std::snprintf(buf, sizeof buf, " (r %.2f, %s)", r.at("ratio").as_double(),
-                      r.at("sampler").as_string() == "ddpm"
-                          ? ("DDPM " + std::to_string(r.at("diffusion_steps").as_int())).c_str()
-                          : ("DDIM " + std::to_string(r.at("ddim_steps").as_int())).c_str());
-        base += buf;
-      }
+    std::optional<RunConfig> cfg;  // none for a run without config.json
+    if (fs::exists(dir + "/config.json")) cfg = config_from_json(json::parse_file(dir + "/config.json"));
+    if (cfg && uses_generator(cfg->method)) {
+      char buf[96];
+      std::snprintf(buf, sizeof buf, " (r %.2f, %s)", cfg->replay_ratio,
+                    cfg->sampler == "ddpm" ? ("DDPM " + std::to_string(cfg->diffusion_steps)).c_str()
+                                           : ("DDIM " + std::to_string(cfg->ddim_steps)).c_str());
+      base += buf;
     }
-    const Settings settings = settings_of(dir);
+    const Settings settings = cfg ? settings_of(*cfg) : Settings{};
     std::string key = base;
     for (const auto& [name, value] : settings) key += "\n" + name + "=" + value;
     if (!rows.count(key)) order.push_back(key);
     Row& r = rows[key];
     r.base = base;
     r.settings = settings;
-    if (!settings.empty()) {
-      const std::uint64_t seed = json::parse_file(dir + "/config.json").at("seed").as_uint64();
-      const auto [it, fresh] = r.run_of_seed.emplace(seed, dir);
+    if (cfg) {
+      const auto [it, fresh] = r.run_of_seed.emplace(cfg->seed, dir);
       if (!fresh)
-        throw std::runtime_error(dir + ": the same configuration and seed (" + std::to_string(seed) +
+        throw std::runtime_error(dir + ": the same configuration and seed (" + std::to_string(cfg->seed) +
                                  ") as " + it->second + "; give each seed once");
     }
     r.sr.values.push_back(cm.average_success);
