@@ -3,9 +3,13 @@
 // student learns only from them, and both are evaluated in the simulator. The student's success against
 // the teacher's is the replay's fidelity where it matters; the table shows it as the generator trains,
 // with the sampler's cost. Also the generator's average loss on the real windows.
-// usage: tdgr_bench_replay --data FILE [--task push-wall] [--steps 4000,8000,16000] [--lr 6e-4]
-//          [--unet small] [--dgr] [--epsilon] [--samplers ddim:50] [--epochs 30] [--episodes 50] [--ratio 1]
-//   --epsilon: predict the noise (the reference) instead of x0
+// Beside them, the replay-fidelity measures (replay/replay_fidelity.hpp) against held-out expert
+// trajectories: spread ratio, coverage and precision with their real-data floors.
+// usage: tdgr_bench_replay --data FILE [--task push-wall[,push,...]] [--steps 4000,8000,16000] [--lr 6e-4]
+//          [--unet small] [--dgr] [--prediction x0|epsilon|v] [--window-norm task|none]
+//          [--samplers ddim:50] [--epochs 30] [--episodes 50] [--ratio 1]
+//   --prediction: the generator's target (x0, the default presets'; epsilon, the reference's; v)
+//   --window-norm: task (standardise per task and channel, the default presets') | none (raw states)
 //   --ratio: generated states per real state (1: as many as the real data)
 #include <chrono>
 #include <cmath>
@@ -20,6 +24,8 @@
 #include "trainer/dataset.hpp"
 #include "trainer/evaluate.hpp"
 #include "trainer/learner.hpp"
+#include "trainer/methods/replay_common.hpp"
+#include "trainer/replay/replay_fidelity.hpp"
 #include "trainer/replay/replay_plan.hpp"
 #include "trainer/replay/window_generator.hpp"
 #include "trainer/samples.hpp"
@@ -52,10 +58,10 @@ double evaluate_rate(Learner& l, int task, int episodes) {
 
 int main(int argc, char** argv) {
   std::string data_path, task_name = "push-wall", steps_arg = "4000,8000,16000", unet = "small",
-                         samplers_arg = "ddim:50";
+                         samplers_arg = "ddim:50", prediction = "x0", window_norm = "task";
   double lr = 6e-4, ratio = 1.0;
   int epochs = 30, episodes = 50;
-  bool dgr = false, epsilon = false;
+  bool dgr = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() -> std::string {
@@ -85,8 +91,10 @@ int main(int argc, char** argv) {
       episodes = std::atoi(next().c_str());
     else if (a == "--ratio")
       ratio = std::atof(next().c_str());
-    else if (a == "--epsilon")
-      epsilon = true;
+    else if (a == "--prediction")
+      prediction = next();
+    else if (a == "--window-norm")
+      window_norm = next();
     else {
       std::fprintf(stderr, "tdgr_bench_replay: error: unknown flag '%s'\n", a.c_str());
       return 2;
@@ -98,8 +106,12 @@ int main(int argc, char** argv) {
   }
   try {
     const Dataset ds = load_dataset(data_path);
-    const TaskEntry* entry = find_task(task_name);
-    if (!entry) throw std::runtime_error("--task: unknown task '" + task_name + "'");
+    if (window_norm != "task" && window_norm != "none")
+      throw std::runtime_error("--window-norm: expected task or none, found '" + window_norm + "'");
+    const Dataset held_out = collect_held_out(1, 20, 2);
+    for (const std::string& name : split(task_name)) {
+    const TaskEntry* entry = find_task(name);
+    if (!entry) throw std::runtime_error("--task: unknown task '" + name + "'");
     const int task = entry->info.index;
     std::vector<int> trajs;
     const std::vector<int> ti = trajectory_task_indices(ds);
@@ -114,23 +126,27 @@ int main(int argc, char** argv) {
     const double teacher_rate = evaluate_rate(teacher, task, episodes);
     std::printf(
         "replay fidelity: %s, %zu real trajectories, %lld real pairs; teacher (%d epochs, %.0f s) %.0f%%\n",
-        task_name.c_str(), trajs.size(), static_cast<long long>(real.size()), epochs, now() - t0,
+        name.c_str(), trajs.size(), static_cast<long long>(real.size()), epochs, now() - t0,
         100 * teacher_rate);
     std::printf(
-        "generator: %s U-net %s, %s prediction, lr %g, batch 32; students learn %.1f generated states per "
-        "real pair, "
-        "labelled by the teacher, for %d epochs; %d evaluation episodes\n",
-        dgr ? "DGR" : "t-DGR", unet.c_str(), epsilon ? "epsilon" : "x0", lr, ratio, epochs, episodes);
-    std::printf("%8s %10s %9s %12s %10s %10s %9s\n", "steps", "gen loss", "sampler", "evals/win", "sample s",
-                "student %", "teacher %");
+        "generator: %s U-net %s, %s prediction, windows %s, lr %g, batch 32; students learn %.1f generated "
+        "states per real pair, labelled by the teacher, for %d epochs; %d evaluation episodes\n",
+        dgr ? "DGR" : "t-DGR", unet.c_str(), prediction.c_str(), window_norm == "task" ? "standardised" : "raw",
+        lr, ratio, epochs, episodes);
+    std::printf("%8s %10s %9s %12s %10s %8s %15s %15s %8s %10s %9s\n", "steps", "gen loss", "sampler",
+                "evals/win", "sample s", "spread", "cover (floor)", "prec (floor)", "ch dist", "student %",
+                "teacher %");
 
     GeneratorTraining gt;
     gt.lr = lr;
-    gt.diffusion.prediction = epsilon ? diffusion::Prediction::Epsilon : diffusion::Prediction::X0;
+    gt.diffusion.prediction = diffusion::prediction_from_name(prediction);
+    gt.standardize = window_norm == "task";
+    if (gt.standardize) gt.diffusion.clip_range = kStandardizedClipRange;
     WindowGenerator gen = make_unet_generator(unet, 16, !dgr, gt, 3);
-    gen.record_lengths(ds, trajs);
+    gen.record_real(ds, trajs);
     const WindowSet windows = make_windows(ds, trajs, 16);
     const WindowSet probe = select_task_windows(windows, task, 256);
+    const FidelityProbe fprobe = make_fidelity_probe(held_out, ds, task, 16);
     const int L = gen.max_length(task);
     const long long want = static_cast<long long>(ratio * real.size());
     long done = 0;
@@ -148,6 +164,9 @@ int main(int argc, char** argv) {
           so.ddim_steps = std::atoi(sp.substr(5).c_str());
         }
         so.threads = 2;
+        so.seed = 17;
+        so.seed = 19;
+        const TaskFidelity fid = generator_fidelity(gen, fprobe, so);
         so.seed = 17;
         const ReplayPlan plan = plan_replay(gen, {task}, want);
         const double ts = now();
@@ -181,11 +200,15 @@ int main(int argc, char** argv) {
         Learner student(lc, 2);
         train_epochs(student, gen_set, epochs, 32, 12);
         const double student_rate = evaluate_rate(student, task, episodes);
-        std::printf("%8ld %10.4f %9s %12d %10.1f %10.0f %9.0f\n", done, loss, sp.c_str(),
-                    so.sampler == diffusion::Sampler::DDPM ? 1000 : so.ddim_steps, sample_s,
-                    100 * student_rate, 100 * teacher_rate);
+        char cover[32], prec[32];
+        std::snprintf(cover, sizeof cover, "%.4f (%.4f)", fid.coverage, fid.coverage_floor);
+        std::snprintf(prec, sizeof prec, "%.4f (%.4f)", fid.precision, fid.precision_floor);
+        std::printf("%8ld %10.4f %9s %12d %10.1f %8.2f %15s %15s %8.3f %10.0f %9.0f\n", done, loss, sp.c_str(),
+                    so.sampler == diffusion::Sampler::DDPM ? 1000 : so.ddim_steps, sample_s, fid.spread_ratio,
+                    cover, prec, fid.channel_distance, 100 * student_rate, 100 * teacher_rate);
         std::fflush(stdout);
       }
+    }
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "tdgr_bench_replay: error: %s\n", e.what());

@@ -48,6 +48,24 @@ Status load_generator(const void* data, std::size_t size, GeneratorInfo* out) {
     if (!sc || !of || sc->size() != n || of->size() != n)
       return Status::error(bad, "normalization: expected %zu scales and offsets", n);
   }
+  if (const fb::TaskStandardization* st = g->standardization()) {
+    const std::uint64_t n = static_cast<std::uint64_t>(g->tasks()->size()) * u->state_channels();
+    if (st->mean()->size() != n || st->scale()->size() != n)
+      return Status::error(bad, "standardization: expected %llu means and scales (tasks x state_channels)",
+                           static_cast<unsigned long long>(n));
+    const std::uint32_t C = u->state_channels();
+    for (flatbuffers::uoffset_t k = 0; k < g->tasks()->size(); ++k) {
+      const bool seen = g->max_trajectory_length()->Get(k) > 0;
+      for (std::uint32_t c = 0; c < C; ++c) {
+        const float m = st->mean()->Get(k * C + c), sc = st->scale()->Get(k * C + c);
+        if (!std::isfinite(m) || !std::isfinite(sc) || (seen ? !(sc > 0) : sc != 0))
+          return Status::error(bad,
+                               "standardization: task %u, channel %u: expected a finite mean and a %s scale",
+                               k, c, seen ? "positive" : "zero (the task was not seen)");
+      }
+    }
+  }
+  if (!(s->clip_range() > 0)) return Status::error(bad, "schedule.clip_range: expected a positive number");
   GeneratorInfo info;
   info.root = g;
   info.num_tasks = static_cast<int>(g->tasks()->size());

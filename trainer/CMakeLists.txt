@@ -23,6 +23,9 @@ add_library(tdgr_trainer STATIC
   replay/replay_budget.cpp
   replay/replay_plan.cpp
   replay/window_generator.cpp
+  replay/task_standardizer.cpp
+  replay/oracle_replay.cpp
+  replay/replay_fidelity.cpp
   cli/train_command.cpp
   cli/report_command.cpp
   cli/collect_command.cpp

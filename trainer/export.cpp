@@ -110,18 +110,31 @@ std::string generator_file_bytes(const RunConfig& cfg, const std::string& predic
   auto schedule = fb::CreateSchedule(b, b.CreateString("cosine"), static_cast<std::uint32_t>(d.timesteps),
                                      d.cosine_s, d.max_beta, b.CreateString(prediction),
                                      b.CreateString(diffusion::loss_name(d.loss)), d.clip_denoised,
-                                     b.CreateString(cfg.sampler), static_cast<std::uint32_t>(cfg.ddim_steps));
+                                     b.CreateString(cfg.sampler), static_cast<std::uint32_t>(cfg.ddim_steps),
+                                     d.clip_range);
   // The trainer's generators run without a normaliser (trainer/diffusion/gaussian_diffusion.hpp).
   auto norm = fb::CreateNormalization(b, false);
   std::vector<flatbuffers::Offset<flatbuffers::String>> tasks;
   for (const std::string& n : cw10_names()) tasks.push_back(b.CreateString(n));
   std::vector<std::uint32_t> lengths;
   for (int k = 0; k < kNumTasks; ++k) lengths.push_back(static_cast<std::uint32_t>(gen.max_length(k)));
+  flatbuffers::Offset<fb::TaskStandardization> standardization = 0;
+  if (gen.standardizes()) {
+    const TaskStandardizer& st = gen.standardizer();
+    std::vector<float> mean, scale;  // task-major
+    for (int k = 0; k < kNumTasks; ++k)
+      for (int c = 0; c < kObsDim; ++c) {
+        mean.push_back(st.mean()(k, c));
+        scale.push_back(st.scale()(k, c));
+      }
+    standardization = fb::CreateTaskStandardization(b, b.CreateVector(mean), b.CreateVector(scale));
+  }
   auto root = fb::CreateGenerator(b, kGeneratorSchemaVersion, b.CreateString(producer()),
                                   b.CreateString("temporal_unet"), unet, schedule, norm,
                                   b.CreateVector(tasks), b.CreateVector(lengths), state.optimizer_steps,
                                   training.ema.decay, b.CreateVector(weights), b.CreateString(run_dir),
-                                  b.CreateString(cfg.method), static_cast<std::uint32_t>(stage));
+                                  b.CreateString(cfg.method), static_cast<std::uint32_t>(stage),
+                                  standardization);
   fb::FinishSizePrefixedGeneratorBuffer(b, root);
   return std::string(reinterpret_cast<const char*>(b.GetBufferPointer()), b.GetSize());
 }
@@ -229,7 +242,7 @@ ExportResult export_run(const ExportOptions& opt) {
   check_policy(policy, r.policy_path);
 
   std::string generator;
-  if (const ModelState* g = find_model(ck, "generator"); g && (cfg.method == "tdgr" || cfg.method == "dgr")) {
+  if (const ModelState* g = find_model(ck, "generator"); g && (cfg.method == "tdgr" || cfg.method == "dgr") && cfg.replay_source == "generator") {
     r.generator_path = out + "/generator.tdgrg";
     generator = generator_file_bytes(cfg, prediction_of(config), *g, r.stage, opt.run_dir, r.checkpoint,
                                      &r.generator_params);

@@ -1,6 +1,7 @@
 #include "trainer/progress.hpp"
 
 #include <cmath>
+#include <ctime>
 #include <stdexcept>
 
 #include <unistd.h>
@@ -43,6 +44,17 @@ void ProgressLog::status(const std::string& text) {
     std::fprintf(stderr, "%s\n", text.c_str());
   }
   last_print_s_ = now;
+  std::fflush(stderr);
+}
+
+void ProgressLog::note(const std::string& text) {
+  if (quiet_) return;
+  const std::time_t now = std::time(nullptr);
+  std::tm local{};
+  localtime_r(&now, &local);
+  char stamp[16];
+  std::strftime(stamp, sizeof stamp, "%H:%M:%S", &local);
+  std::fprintf(stderr, "%s[%s] %s\n", tty_ ? "\r\033[K" : "", stamp, text.c_str());
   std::fflush(stderr);
 }
 

@@ -23,6 +23,8 @@ class ProgressLog {
   // printed at most every few seconds).
   void status(const std::string& text);
   void finish_status();
+  // A line that stays: "[HH:MM:SS] text" on stderr (the status line cleared first), never throttled.
+  void note(const std::string& text);
 
  private:
   std::FILE* file_ = nullptr;

@@ -18,6 +18,7 @@
 #include "trainer/methods/method.hpp"
 #include "trainer/metrics.hpp"
 #include "trainer/progress.hpp"
+#include "trainer/replay/replay_fidelity.hpp"
 
 namespace fs = std::filesystem;
 
@@ -26,6 +27,8 @@ namespace tdgr {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// Held-out expert trajectories a task for the replay-fidelity probes (fewer if the run collects fewer).
+constexpr int kFidelityHeldOutPerTask = 20;
 
 std::string fnv1a64_hex(const std::string& bytes) {
   std::uint64_t h = 0xCBF29CE484222325ull;
@@ -156,6 +159,16 @@ json::Value run_training(RunConfig cfg, const RunOptions& opt) {
   Evaluator evaluator(cfg.threads);
 
   SuccessMatrix matrix, gen_loss;
+  json::Value fidelity_rows = json::Value::array();  // replay_fidelity: one object per stage
+  Dataset held_out;                                  // the fidelity probes' real side, collected on need
+  auto obtain_held_out = [&]() -> const Dataset& {
+    if (held_out.trajectories.empty()) {
+      log.status("collecting held-out demonstrations for the replay-fidelity measures");
+      held_out = collect_held_out(cfg.data_seed, std::min(kFidelityHeldOutPerTask, cfg.demos_per_task),
+                                  cfg.threads);
+    }
+    return held_out;
+  };
   std::vector<long long> stage_rss;
   double t_replay = 0, t_learner = 0, t_generator = 0, t_eval = 0, t_prev_total = 0;
   int first_stage = 0;
@@ -173,6 +186,8 @@ json::Value run_training(RunConfig cfg, const RunOptions& opt) {
     };
     read_matrix(saved_metrics.at("success_matrix"), matrix);
     read_matrix(saved_metrics.at("generator_loss_matrix"), gen_loss);
+    if (const json::Value* fr = saved_metrics.find("replay_fidelity"); fr && fr->is_array())
+      fidelity_rows = *fr;
     for (const json::Value& x : saved_metrics.at("per_stage_peak_rss_bytes").as_array())
       stage_rss.push_back(x.as_int());
     const json::Value& t = saved_metrics.at("timing_s");
@@ -216,6 +231,7 @@ json::Value run_training(RunConfig cfg, const RunOptions& opt) {
     } else {
       m.set("generator_loss_matrix", nullptr);
     }
+    m.set("replay_fidelity", method->measures_fidelity() ? fidelity_rows : json::Value());
     json::Value timing;
     timing.set("replay", t_replay);
     timing.set("learner", t_learner);
@@ -288,8 +304,31 @@ json::Value run_training(RunConfig cfg, const RunOptions& opt) {
         f.set("generator_loss", losses);
       }
     }
+    std::string fidelity_text;
+    if (method->measures_fidelity()) {
+      const std::vector<TaskFidelity> fid = method->replay_fidelity(data, obtain_held_out());
+      json::Value per = json::Value::object({});
+      for (const TaskFidelity& tf : fid) per.set(task_entry(tf.task).info.name, fidelity_to_json(tf));
+      fidelity_rows.push_back(per);
+      f.set("replay_fidelity", per);
+      fidelity_text = fidelity_summary(fid);
+    }
     stage_rss.push_back(peak_rss_bytes());
     log.record(s, "eval", f);
+    {
+      double sum = 0;
+      int evaluated = 0;
+      for (double x : row)
+        if (std::isfinite(x)) {
+          sum += x;
+          ++evaluated;
+        }
+      char buf[128];
+      std::snprintf(buf, sizeof buf, "average success %.1f%% over %d tasks", evaluated ? 100 * sum / evaluated : 0.0,
+                    evaluated);
+      log.note(prefix + "evaluated: " + buf +
+               (fidelity_text.empty() ? "" : "; replay fidelity " + fidelity_text));
+    }
 
     const json::Value metrics = build_metrics(s + 1 == n);
     json::write_file(opt.out_dir + "/metrics.json", metrics);

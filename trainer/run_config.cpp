@@ -18,6 +18,7 @@ struct PresetRow {
   const char* sampler;
   int ddim_steps;
   const char* prediction;
+  const char* window_norm;
 };
 // The one preset table. smoke: seconds, for CI. quick: minutes. default: the laptop CW10 run (multitask
 // reaches ~95% after 10 epochs here; 30 leaves margin). paper: the appendix's values (finetune 250 epochs
@@ -27,10 +28,10 @@ struct PresetRow {
 // 3e-4 a CW10 run forgot push-wall entirely at the next stage), and DDIM with 50 steps for replay; paper the
 // reference's U-net, steps, effective batch (32 x 2 accumulated) and lr, and full DDPM.
 constexpr PresetRow kPresets[] = {
-    {"smoke", 4, 1, 1, 2, "tiny", 20, 20, 8, 1e-3, "ddim", 4, "x0"},
-    {"quick", 100, 5, 5, 20, "small", 1000, 2000, 32, 3e-4, "ddim", 20, "x0"},
-    {"default", 100, 30, 30, 100, "small", 8000, 12000, 32, 6e-4, "ddim", 50, "x0"},
-    {"paper", 100, 250, 500, 100, "paper", 10000, 50000, 64, 1e-4, "ddpm", 50, "epsilon"},
+    {"smoke", 4, 1, 1, 2, "tiny", 20, 20, 8, 1e-3, "ddim", 4, "x0", "task"},
+    {"quick", 100, 5, 5, 20, "small", 1000, 2000, 32, 3e-4, "ddim", 20, "x0", "task"},
+    {"default", 100, 30, 30, 100, "small", 8000, 12000, 32, 6e-4, "ddim", 50, "x0", "task"},
+    {"paper", 100, 250, 500, 100, "paper", 10000, 50000, 64, 1e-4, "ddpm", 50, "epsilon", "none"},
 };
 }  // namespace
 
@@ -66,6 +67,7 @@ RunConfig preset_config(const std::string& preset) {
     c.sampler = p.sampler;
     c.ddim_steps = p.ddim_steps;
     c.prediction = p.prediction;
+    c.window_norm = p.window_norm;
     return c;
   }
   std::string names;
@@ -102,8 +104,15 @@ void validate(const RunConfig& c) {
     throw std::runtime_error("--unet: unknown layout '" + c.unet + "'; valid: tiny, small, default, paper");
   if (c.sampler != "ddpm" && c.sampler != "ddim")
     throw std::runtime_error("--sampler: unknown sampler '" + c.sampler + "'; valid: ddpm, ddim");
-  if (c.prediction != "epsilon" && c.prediction != "x0")
-    throw std::runtime_error("--prediction: unknown target '" + c.prediction + "'; valid: epsilon, x0");
+  if (c.prediction != "epsilon" && c.prediction != "x0" && c.prediction != "v")
+    throw std::runtime_error("--prediction: unknown target '" + c.prediction + "'; valid: epsilon, x0, v");
+  if (c.window_norm != "task" && c.window_norm != "none")
+    throw std::runtime_error("--window-norm: unknown normalisation '" + c.window_norm + "'; valid: task, none");
+  if (c.replay_source != "generator" && c.replay_source != "oracle")
+    throw std::runtime_error("--replay: unknown replay source '" + c.replay_source +
+                             "'; valid: generator, oracle");
+  if (c.replay_source == "oracle" && c.method != "tdgr" && c.method != "dgr")
+    throw std::runtime_error("--replay oracle: only for --method tdgr or dgr (it replays through their budget)");
   positive("--horizon", c.horizon);
   positive("--gen-steps", c.gen_steps);
   if (c.gen_warmup_steps < 0) throw std::runtime_error("--gen-warmup-steps: expected 0 or more");
@@ -157,6 +166,8 @@ json::Value to_json(const RunConfig& c) {
   replay.set("sampler", c.sampler);
   replay.set("ddim_steps", c.ddim_steps);
   replay.set("prediction", c.prediction);
+  replay.set("window_norm", c.window_norm);
+  replay.set("source", c.replay_source);
   v.set("replay", replay);
   v.set("reference_run", c.reference_run.empty() ? json::Value() : json::Value(c.reference_run));
   json::Value ver;
@@ -204,6 +215,9 @@ RunConfig config_from_json(const json::Value& v) {
     c.sampler = r.at("sampler").as_string();
     c.ddim_steps = static_cast<int>(r.at("ddim_steps").as_int());
     c.prediction = r.contains("prediction") ? r.at("prediction").as_string() : "epsilon";
+    // absent in runs written before the options existed, which replayed raw generated windows
+    c.window_norm = r.contains("window_norm") ? r.at("window_norm").as_string() : "none";
+    c.replay_source = r.contains("source") ? r.at("source").as_string() : "generator";
   }
   const json::Value& ref = v.at("reference_run");
   c.reference_run = ref.is_null() ? "" : ref.as_string();

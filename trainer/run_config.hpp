@@ -47,7 +47,13 @@ struct RunConfig {
   int gen_batch_size = 32;
   double gen_lr = 1e-4;
   int diffusion_steps = 1000;     // T
-  std::string prediction = "x0";  // epsilon (the reference) | x0 (gaussian_diffusion.hpp says why)
+  std::string prediction = "x0";  // epsilon (the reference) | x0 | v (gaussian_diffusion.hpp says why)
+  // task: standardise each task's windows per channel before diffusion (replay/task_standardizer.hpp);
+  // none: raw states (the reference, and every run made before the option existed)
+  std::string window_norm = "task";
+  // generator: replay what the generator generates (the methods); oracle: replay stored real
+  // trajectories of the earlier tasks through the same budget and labelling, a diagnostic ceiling
+  std::string replay_source = "generator";
   std::string sampler = "ddim";   // ddpm | ddim
   int ddim_steps = 50;
 

@@ -93,7 +93,7 @@ TEST_CASE("window generator: lengths, sampling and a checkpoint round trip") {
   gt.batch_size = 4;
   WindowGenerator g = make_unet_generator("tiny", 16, true, gt, 3);
   CHECK(g.seen_tasks().empty());
-  g.record_lengths(ds, {0, 1, 2});
+  g.record_real(ds, {0, 1, 2});
   CHECK(g.max_length(0) == 24);
   CHECK(g.max_length(1) == 18);
   CHECK(g.seen_tasks() == std::vector<int>{0, 1});
@@ -146,7 +146,7 @@ TEST_CASE("replay plan: t-DGR whole trajectories, DGR i.i.d. windows") {
   GeneratorTraining gt;
   gt.diffusion.timesteps = 20;
   WindowGenerator t = make_unet_generator("tiny", 16, true, gt, 3);
-  t.record_lengths(ds, {0, 1, 2});  // hammer L = 24, push-wall L = 18
+  t.record_real(ds, {0, 1, 2});  // hammer L = 24, push-wall L = 18
   const ReplayPlan p = plan_replay(t, {0, 1}, 40);
   // hammer: ceil(40 / 24) = 2 trajectories of 2 windows; push-wall: ceil(40 / 18) = 3 of 2 windows
   CHECK(p.slots.size() == 10);
@@ -167,7 +167,7 @@ TEST_CASE("replay plan: t-DGR whole trajectories, DGR i.i.d. windows") {
   for (int c = 0; c < kObsDim; ++c) CHECK(in(16, c) == g.x(1, c * 16 + 8));
 
   WindowGenerator d = make_unet_generator("tiny", 16, false, gt, 3);
-  d.record_lengths(ds, {0, 1, 2});
+  d.record_real(ds, {0, 1, 2});
   const ReplayPlan q = plan_replay(d, {0, 1}, 40);
   CHECK(q.slots.size() == 6);  // ceil(40 / 16) = 3 per task
   CHECK(q.starts.empty());

@@ -62,7 +62,12 @@ void add_run_flags(CLI::App* app, tdgr::TrainArgs& args, std::vector<CLI::Option
   flags.push_back(app->add_option("--diffusion-steps", args.given.diffusion_steps, "diffusion steps T"));
   flags.push_back(app->add_option("--sampler", args.given.sampler, "replay sampler: ddpm | ddim"));
   flags.push_back(app->add_option("--ddim-steps", args.given.ddim_steps, "DDIM steps K (--sampler ddim)"));
-  flags.push_back(app->add_option("--prediction", args.given.prediction, "generator target: epsilon | x0"));
+  flags.push_back(
+      app->add_option("--prediction", args.given.prediction, "generator target: epsilon | x0 | v"));
+  flags.push_back(app->add_option("--window-norm", args.given.window_norm,
+                                  "generator windows: task (standardised per task and channel) | none"));
+  flags.push_back(app->add_option("--replay", args.given.replay_source,
+                                  "tdgr, dgr: generator | oracle (stored real trajectories; a diagnostic)"));
 }
 }  // namespace
 

@@ -59,6 +59,10 @@ RunConfig resolve_run_config(const TrainArgs& a) {
       c.ddim_steps = g.ddim_steps;
     else if (f == "--prediction")
       c.prediction = g.prediction;
+    else if (f == "--window-norm")
+      c.window_norm = g.window_norm;
+    else if (f == "--replay")
+      c.replay_source = g.replay_source;
     else
       throw std::logic_error("unhandled flag " + f);
   }

@@ -101,7 +101,16 @@ Normalizer Normalizer::from_json(const json::Value& v) {
 // Schedule
 
 const char* loss_name(LossType l) { return l == LossType::L1 ? "l1" : "l2"; }
-const char* prediction_name(Prediction p) { return p == Prediction::X0 ? "x0" : "epsilon"; }
+const char* prediction_name(Prediction p) {
+  return p == Prediction::X0 ? "x0" : p == Prediction::V ? "v" : "epsilon";
+}
+
+Prediction prediction_from_name(const std::string& name) {
+  if (name == "epsilon") return Prediction::Epsilon;
+  if (name == "x0") return Prediction::X0;
+  if (name == "v") return Prediction::V;
+  throw std::invalid_argument("unknown prediction target '" + name + "'; valid: epsilon, x0, v");
+}
 
 std::vector<double> GaussianDiffusion::cosine_alphas_cumprod(int timesteps, double s) {
   const double pi = 3.14159265358979323846;
@@ -174,6 +183,25 @@ void GaussianDiffusion::q_sample(const MatF& x0, const std::vector<double>& t, c
   }
 }
 
+void GaussianDiffusion::target_for(const MatF& x0, const MatF& noise, const std::vector<double>& t,
+                                   MatF& target) const {
+  switch (cfg_.prediction) {
+    case Prediction::Epsilon:
+      target = noise;
+      return;
+    case Prediction::X0:
+      target = x0;
+      return;
+    case Prediction::V:
+      nn::ensure_shape(target, x0.rows(), x0.cols());
+      for (Eigen::Index b = 0; b < x0.rows(); ++b) {
+        const size_t k = static_cast<size_t>(t[static_cast<size_t>(b)]);
+        target.row(b) = sqrt_alphas_cumprod_[k] * noise.row(b) - sqrt_one_minus_alphas_cumprod_[k] * x0.row(b);
+      }
+      return;
+  }
+}
+
 float GaussianDiffusion::loss_and_grad(const MatF& pred, const MatF& target, MatF* grad) const {
   return cfg_.loss == LossType::L1 ? nn::l1_loss(pred, target, grad) : nn::mse_loss(pred, target, grad);
 }
@@ -212,7 +240,8 @@ float GaussianDiffusion::accumulate_gradients(Denoiser<float>& net, const MatF& 
   in.traj_t = net.uses_traj_time() ? traj_t : nullptr;
   in.cond = net.cond_dim() > 0 ? cond : nullptr;
   net.forward(in, eps_);
-  const float loss = loss_and_grad(eps_, cfg_.prediction == Prediction::X0 ? x0n_ : noise_, &d_eps_);
+  target_for(x0n_, noise_, t_, target_);
+  const float loss = loss_and_grad(eps_, target_, &d_eps_);
   if (grad_scale != 1.f) d_eps_ *= grad_scale;
   net.backward(d_eps_);
   return loss;
@@ -233,7 +262,7 @@ double GaussianDiffusion::average_loss(Denoiser<float>& net, const MatF& data, c
   if (data.rows() == 0 || repeats < 1) return 0.0;
   const Eigen::Index n = data.rows(), D = data.cols(), chunk = 256;
   NormalStream normal(seed);
-  MatF x0, noise, xt, eps, cchunk;
+  MatF x0, noise, xt, eps, cchunk, target;
   std::vector<double> t, tt;
   double total = 0;
   for (int r = 0; r < repeats; ++r) {
@@ -260,9 +289,8 @@ double GaussianDiffusion::average_loss(Denoiser<float>& net, const MatF& data, c
         in.traj_t = &tt;
       }
       net.forward(in, eps);
-      total +=
-          static_cast<double>(loss_and_grad(eps, cfg_.prediction == Prediction::X0 ? x0 : noise, nullptr)) *
-          static_cast<double>(m);
+      target_for(x0, noise, t, target);
+      total += static_cast<double>(loss_and_grad(eps, target, nullptr)) * static_cast<double>(m);
     }
   }
   return total / (static_cast<double>(n) * repeats);
@@ -299,9 +327,23 @@ void GaussianDiffusion::sample_chunk(Denoiser<float>& net, int begin, int end, c
     in.traj_t = &tt;
   }
   const bool clip = cfg_.clip_denoised;
-  const bool x0_pred = cfg_.prediction == Prediction::X0;  // the net's output is x0, not epsilon
+  const float bound = static_cast<float>(cfg_.clip_range);
   auto clamp_x0 = [&] {
-    if (clip) x0 = x0.cwiseMax(-1.f).cwiseMin(1.f);
+    if (clip) x0 = x0.cwiseMax(-bound).cwiseMin(bound);
+  };
+  // x0 from the net's output at step k (its target: epsilon, x0 or v).
+  auto estimate_x0 = [&](size_t k) {
+    switch (cfg_.prediction) {
+      case Prediction::X0:
+        x0 = eps;
+        break;
+      case Prediction::Epsilon:
+        x0 = sqrt_recip_alphas_cumprod_[k] * x - sqrt_recipm1_alphas_cumprod_[k] * eps;
+        break;
+      case Prediction::V:
+        x0 = sqrt_alphas_cumprod_[k] * x - sqrt_one_minus_alphas_cumprod_[k] * eps;
+        break;
+    }
   };
 
   if (opt.sampler == Sampler::DDPM) {
@@ -309,10 +351,7 @@ void GaussianDiffusion::sample_chunk(Denoiser<float>& net, int begin, int end, c
       const size_t k = static_cast<size_t>(step);
       std::fill(t.begin(), t.end(), static_cast<double>(step));
       net.forward(in, eps);
-      if (x0_pred)
-        x0 = eps;
-      else
-        x0 = sqrt_recip_alphas_cumprod_[k] * x - sqrt_recipm1_alphas_cumprod_[k] * eps;
+      estimate_x0(k);
       clamp_x0();
       // x <- posterior mean (+ noise for t > 0); x0 and x are read before x is written, element-wise.
       x = posterior_mean_coef1_[k] * x0 + posterior_mean_coef2_[k] * x;
@@ -329,11 +368,8 @@ void GaussianDiffusion::sample_chunk(Denoiser<float>& net, int begin, int end, c
       net.forward(in, eps);
       const double ab = alphas_cumprod_[k];
       const double ab_prev = s + 1 < seq.size() ? alphas_cumprod_[static_cast<size_t>(seq[s + 1])] : 1.0;
-      if (x0_pred)
-        x0 = eps;
-      else
-        x0 = sqrt_recip_alphas_cumprod_[k] * x - sqrt_recipm1_alphas_cumprod_[k] * eps;
-      if (clip || x0_pred) {
+      estimate_x0(k);
+      if (clip || cfg_.prediction != Prediction::Epsilon) {
         clamp_x0();
         // Re-derive the noise from the clamped x0 so the update stays on the x0 it predicts.
         eps = (x - static_cast<float>(std::sqrt(ab)) * x0) * static_cast<float>(1.0 / std::sqrt(1.0 - ab));
@@ -399,6 +435,7 @@ json::Value GaussianDiffusion::to_json() const {
                                        {"max_beta", cfg_.max_beta},
                                        {"loss", loss_name(cfg_.loss)},
                                        {"clip_denoised", cfg_.clip_denoised},
+                                       {"clip_range", cfg_.clip_range},
                                        {"prediction", prediction_name(cfg_.prediction)}});
   v.set("normalizer", normalizer_.to_json());
   return v;
@@ -414,11 +451,12 @@ GaussianDiffusion GaussianDiffusion::from_json(const json::Value& v) {
     throw std::runtime_error(v.at("loss").where() + ": expected \"l1\" or \"l2\"");
   cfg.loss = loss == "l1" ? LossType::L1 : LossType::L2;
   cfg.clip_denoised = v.at("clip_denoised").as_bool();
+  if (v.contains("clip_range")) cfg.clip_range = v.at("clip_range").as_double();
   if (v.contains("prediction")) {
     const std::string& p = v.at("prediction").as_string();
-    if (p != "epsilon" && p != "x0")
-      throw std::runtime_error(v.at("prediction").where() + ": expected \"epsilon\" or \"x0\"");
-    cfg.prediction = p == "x0" ? Prediction::X0 : Prediction::Epsilon;
+    if (p != "epsilon" && p != "x0" && p != "v")
+      throw std::runtime_error(v.at("prediction").where() + ": expected \"epsilon\", \"x0\" or \"v\"");
+    cfg.prediction = prediction_from_name(p);
   }
   GaussianDiffusion d(cfg);
   d.set_normalizer(Normalizer::from_json(v.at("normalizer")));

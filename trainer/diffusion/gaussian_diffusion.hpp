@@ -71,14 +71,17 @@ enum class LossType { L1, L2 };
 // 39 x 16 windows asks a U-net to carry a 624-wide identity map through its narrowest layer, which a
 // 32-wide CPU-sized U-net cannot (measured: its samples stay noise); x0 prediction learns the windows'
 // low-dimensional structure directly. Samplers derive epsilon from x0 where they need it.
-enum class Prediction { Epsilon, X0 };
+// V is Salimans & Ho's v = sqrt(abar) eps - sqrt(1 - abar) x0: x0-like at high noise, epsilon-like at low
+// noise, so neither end of the schedule asks the net for a map it cannot carry.
+enum class Prediction { Epsilon, X0, V };
 
 struct DiffusionConfig {
   int timesteps = 1000;
   double cosine_s = 0.008;
   double max_beta = 0.9999;
   LossType loss = LossType::L1;
-  bool clip_denoised = true;  // clamp the x0 estimate to [-1, 1] at every sampling step
+  bool clip_denoised = true;  // clamp the x0 estimate to [-clip_range, clip_range] at every sampling step
+  double clip_range = 1.0;    // 1 for data in [-1, 1] (the reference); wider for standardised windows
   Prediction prediction = Prediction::Epsilon;
 };
 
@@ -151,6 +154,8 @@ class GaussianDiffusion {
 
  private:
   float loss_and_grad(const MatF& pred, const MatF& target, MatF* grad) const;
+  // What the net is trained to output for clean x0, noise and steps t (per row).
+  void target_for(const MatF& x0, const MatF& noise, const std::vector<double>& t, MatF& target) const;
   void sample_chunk(Denoiser<float>& net, int begin, int end, const MatF* cond,
                     const std::vector<double>* traj_t, const SampleOptions& opt, MatF& out) const;
 
@@ -160,11 +165,13 @@ class GaussianDiffusion {
       sqrt_one_minus_alphas_cumprod_, sqrt_recip_alphas_cumprod_, sqrt_recipm1_alphas_cumprod_,
       posterior_variance_, posterior_log_variance_clipped_, posterior_mean_coef1_, posterior_mean_coef2_;
   // Training buffers, reused between steps.
-  MatF x0n_, noise_, xt_, eps_, d_eps_;
+  MatF x0n_, noise_, xt_, eps_, d_eps_, target_;
   std::vector<double> t_;
 };
 
 const char* loss_name(LossType l);
 const char* prediction_name(Prediction p);
+// "epsilon", "x0" or "v"; throws std::invalid_argument otherwise.
+Prediction prediction_from_name(const std::string& name);
 
 }  // namespace tdgr::diffusion

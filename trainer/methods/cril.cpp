@@ -120,7 +120,7 @@ class Cril final : public Method {
         append_windows(starts, gen_starts);
       });
     }
-    start_.record_lengths(ctx.data, stage.trajectories);
+    start_.record_real(ctx.data, stage.trajectories);
     const long steps = stage_generator_steps(cfg, ctx.stage);
     double dynamics_s = 0, start_s = 0;
     run_concurrently({

@@ -13,14 +13,19 @@
 //            0 .. maxi - 15 with its over-long maxi values, so timesteps repeat up to 16 times.
 //   dgr      ceil(share / H) windows per task drawn i.i.d. (the U-net has no trajectory-time input);
 //            every frame is a learner sample.
+//   oracle   (--replay oracle, a diagnostic) stored real trajectories of the same tasks through the
+//            same budget and labelling (replay/oracle_replay.hpp); the generator is not trained.
 // Generated windows (with their starts) join the generator's training set for the stage, beside the
 // real windows of the stage's own data.
+#include <array>
 #include <cmath>
+#include <memory>
 #include <limits>
 #include <stdexcept>
 
 #include "trainer/methods/method.hpp"
 #include "trainer/methods/replay_common.hpp"
+#include "trainer/replay/oracle_replay.hpp"
 #include "trainer/replay/replay_budget.hpp"
 #include "trainer/replay/replay_plan.hpp"
 #include "trainer/replay/window_generator.hpp"
@@ -33,7 +38,9 @@ class WindowReplay final : public Method {
  public:
   WindowReplay(const RunConfig& cfg, bool time_conditioned)
       : gen_(make_unet_generator(cfg.unet, cfg.horizon, time_conditioned, replay_generator_training(cfg),
-                                 derive_seed(cfg.seed, "generator"))) {}
+                                 derive_seed(cfg.seed, "generator"))),
+        oracle_(cfg.replay_source == "oracle"),
+        cfg_of_fidelity_(cfg) {}
 
   const char* generator() const override { return "diffusion"; }
 
@@ -61,11 +68,12 @@ class WindowReplay final : public Method {
         append_windows(windows, gen_windows);
       });
     }
-    gen_.record_lengths(ctx.data, stage.trajectories);
-    const long steps = stage_generator_steps(cfg, ctx.stage);
+    gen_.record_real(ctx.data, stage.trajectories);
+    const long steps = oracle_ ? 0 : stage_generator_steps(cfg, ctx.stage);
     run_concurrently({
         learner_job(ctx, samples, report),
         [&] {
+          if (steps == 0) return;
           ctx.generator_s = timed([&] {
             gen_.train(
                 windows, steps, stage_seed(cfg, ctx.stage, "generator/train"),
@@ -76,6 +84,7 @@ class WindowReplay final : public Method {
   }
 
   std::vector<double> generator_losses(const Dataset& data) override {
+    if (oracle_) return {};
     if (probe_.empty()) {
       const WindowSet every = make_windows(data, every_trajectory(data), gen_.horizon());
       for (int k = 0; k < kNumTasks; ++k) probe_.push_back(select_task_windows(every, k, kProbeWindows));
@@ -84,6 +93,21 @@ class WindowReplay final : public Method {
     for (int k : gen_.seen_tasks())
       if (probe_[k].size() > 0) loss[k] = gen_.average_loss(probe_[k], derive_seed(kProbeSeed, k), 2);
     return loss;
+  }
+
+  bool measures_fidelity() const override { return !oracle_; }
+  std::vector<TaskFidelity> replay_fidelity(const Dataset& data, const Dataset& held_out) override {
+    if (oracle_) return {};
+    std::vector<TaskFidelity> out;
+    diffusion::SampleOptions so = replay_sample_options(cfg_of_fidelity_, 0);
+    so.seed = kProbeSeed;  // the same noise after every stage, so the rows compare
+    for (int k : gen_.seen_tasks()) {
+      if (!fidelity_probe_[k])
+        fidelity_probe_[k] =
+            std::make_unique<FidelityProbe>(make_fidelity_probe(held_out, data, k, gen_.horizon()));
+      out.push_back(generator_fidelity(gen_, *fidelity_probe_[k], so));
+    }
+    return out;
   }
 
   std::vector<ModelState> save_state() override { return {gen_.save_state("generator")}; }
@@ -98,13 +122,19 @@ class WindowReplay final : public Method {
     const RunConfig& cfg = ctx.config;
     const long long share =
         replay_samples_per_task(cfg.replay_ratio, real, static_cast<int>(replayed.size()));
+    if (oracle_)
+      return label_with_learner(ctx.learner, oracle_replay_inputs(ctx.data, ctx.stages, ctx.stage, replayed, share,
+                                                                  stage_seed(cfg, ctx.stage, "replay/oracle")));
     const ReplayPlan plan = plan_replay(gen_, replayed, share);
     out = gen_.sample(plan.tasks, plan.starts, replay_sample_options(cfg, ctx.stage));
     return label_with_learner(ctx.learner, planned_inputs(out, plan));
   }
 
   WindowGenerator gen_;
+  bool oracle_;
   std::vector<WindowSet> probe_;
+  RunConfig cfg_of_fidelity_;
+  std::array<std::unique_ptr<FidelityProbe>, kNumTasks> fidelity_probe_;
 };
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include "trainer/checkpoint.hpp"
 #include "trainer/dataset.hpp"
 #include "trainer/learner.hpp"
+#include "trainer/replay/replay_fidelity.hpp"
 #include "trainer/run_config.hpp"
 #include "trainer/stream.hpp"
 #include "trainer/train_loop.hpp"
@@ -45,6 +46,13 @@ class Method {
   // After a stage: the diffusion generator's average loss on each task's real data (the paper's figure
   // 4), NaN for tasks it has not seen; empty for methods without a diffusion generator.
   virtual std::vector<double> generator_losses(const Dataset& /*data*/) { return {}; }
+  // Whether replay_fidelity measures anything (the run then collects held-out demonstrations for it).
+  virtual bool measures_fidelity() const { return false; }
+  // After a stage: the replay fidelity (replay/replay_fidelity.hpp) of every task the generator would
+  // replay next, against held-out real trajectories; empty for methods without a window generator.
+  virtual std::vector<TaskFidelity> replay_fidelity(const Dataset& /*data*/, const Dataset& /*held_out*/) {
+    return {};
+  }
   // Method state beyond the learner, for checkpoints.
   virtual std::vector<ModelState> save_state() { return {}; }
   virtual void load_state(const std::vector<ModelState>& /*models*/, const std::string& /*source*/) {}

@@ -19,8 +19,11 @@ diffusion::SampleOptions replay_sample_options(const RunConfig& cfg, int stage) 
 GeneratorTraining replay_generator_training(const RunConfig& cfg) {
   GeneratorTraining g;
   g.diffusion.timesteps = cfg.diffusion_steps;
-  g.diffusion.prediction =
-      cfg.prediction == "x0" ? diffusion::Prediction::X0 : diffusion::Prediction::Epsilon;
+  g.diffusion.prediction = diffusion::prediction_from_name(cfg.prediction);
+  // Standardised windows have unit spread per channel: clamping x0 to [-1, 1] would cut a third of
+  // them; +-5 sd keeps what the data holds and still stops a runaway sample.
+  g.standardize = cfg.window_norm == "task";
+  if (g.standardize) g.diffusion.clip_range = kStandardizedClipRange;
   g.lr = cfg.gen_lr;
   g.batch_size = cfg.gen_batch_size;
   return g;

@@ -17,7 +17,10 @@ namespace tdgr {
 
 // The sampler the run asks for (--sampler, --ddim-steps), on cfg.threads threads, seeded per stage.
 diffusion::SampleOptions replay_sample_options(const RunConfig& cfg, int stage);
-// The generators' diffusion process and training (--diffusion-steps, --gen-lr, --gen-batch-size).
+// The x0 clamp of standardised windows, in standard deviations of the task's channel.
+constexpr double kStandardizedClipRange = 5.0;
+// The generators' diffusion process and training (--diffusion-steps, --gen-lr, --gen-batch-size,
+// --prediction, --window-norm).
 GeneratorTraining replay_generator_training(const RunConfig& cfg);
 
 // Generated learner inputs (N x 49) with the previous learner's raw outputs as targets.

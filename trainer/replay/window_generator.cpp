@@ -50,12 +50,13 @@ WindowGenerator::WindowGenerator(std::unique_ptr<diffusion::Denoiser<float>> net
   horizon_ = net_->data_dim() / kObsDim;
 }
 
-void WindowGenerator::record_lengths(const Dataset& ds, const std::vector<int>& trajectories) {
+void WindowGenerator::record_real(const Dataset& ds, const std::vector<int>& trajectories) {
   const std::vector<int> task_index = trajectory_task_indices(ds);
   for (int t : trajectories) {
     int& m = max_length_[static_cast<size_t>(task_index[t])];
     m = std::max(m, ds.trajectories[t].length);
   }
+  if (cfg_.standardize) standardizer_.fit_new_tasks(ds, trajectories);
 }
 
 std::vector<int> WindowGenerator::seen_tasks() const {
@@ -65,10 +66,16 @@ std::vector<int> WindowGenerator::seen_tasks() const {
   return s;
 }
 
-double WindowGenerator::train(const WindowSet& data, long steps, std::uint64_t seed,
+double WindowGenerator::train(const WindowSet& raw, long steps, std::uint64_t seed,
                               const std::function<void(long, long, double)>& on_progress, long report_every) {
-  if (data.size() == 0) throw std::runtime_error("generator training data is empty");
-  if (data.horizon != horizon()) throw std::invalid_argument("WindowGenerator::train: horizon differs");
+  if (raw.size() == 0) throw std::runtime_error("generator training data is empty");
+  if (raw.horizon != horizon()) throw std::invalid_argument("WindowGenerator::train: horizon differs");
+  WindowSet encoded;
+  if (cfg_.standardize) {
+    encoded = raw;
+    standardizer_.encode(encoded);
+  }
+  const WindowSet& data = cfg_.standardize ? encoded : raw;
   const Eigen::Index n = data.size(), B = std::min<Eigen::Index>(cfg_.batch_size, n);
   std::vector<Eigen::Index> order(static_cast<size_t>(n));
   std::iota(order.begin(), order.end(), 0);
@@ -132,10 +139,17 @@ WindowSet WindowGenerator::sample(const std::vector<int>& tasks, const std::vect
   w.x = diffusion_
             .sample(ema_model(), static_cast<int>(n), &w.cond, time_conditioned() ? &w.start : nullptr, opt)
             .x;
+  if (cfg_.standardize) standardizer_.decode(w);
   return w;
 }
 
-double WindowGenerator::average_loss(const WindowSet& data, std::uint64_t seed, int repeats) {
+double WindowGenerator::average_loss(const WindowSet& raw, std::uint64_t seed, int repeats) {
+  WindowSet encoded;
+  if (cfg_.standardize) {
+    encoded = raw;
+    standardizer_.encode(encoded);
+  }
+  const WindowSet& data = cfg_.standardize ? encoded : raw;
   return diffusion_.average_loss(ema_model(), data.x, &data.cond, time_conditioned() ? &data.start : nullptr,
                                  seed, repeats);
 }
@@ -148,6 +162,10 @@ ModelState WindowGenerator::save_state(const std::string& name) {
   nn::Matrix<float> lengths(1, kNumTasks);
   for (int k = 0; k < kNumTasks; ++k) lengths(0, k) = static_cast<float>(max_length_[k]);
   s.buffers.push_back(tensor_of("max_trajectory_length", lengths));
+  if (cfg_.standardize) {
+    s.buffers.push_back(tensor_of("standardize/mean", standardizer_.mean()));
+    s.buffers.push_back(tensor_of("standardize/scale", standardizer_.scale()));
+  }
   return s;
 }
 
@@ -155,9 +173,12 @@ void WindowGenerator::load_state(const ModelState& s, const std::string& source)
   restore_model(s, net_->params(), &opt_, source);
   const std::string where = source + ": model '" + s.name + "'";
   const nn::ParamList<float> params = net_->params();
-  if (s.buffers.size() != params.size() + 1)
-    throw std::runtime_error(where + ": buffers: expected " + std::to_string(params.size() + 1) +
-                             " tensors (EMA weights and lengths), found " + std::to_string(s.buffers.size()));
+  const size_t expected = params.size() + 1 + (cfg_.standardize ? 2 : 0);
+  if (s.buffers.size() != expected)
+    throw std::runtime_error(where + ": buffers: expected " + std::to_string(expected) +
+                             (cfg_.standardize ? " tensors (EMA weights, lengths and standardisation)"
+                                               : " tensors (EMA weights and lengths)") +
+                             ", found " + std::to_string(s.buffers.size()));
   for (size_t i = 0; i < params.size(); ++i) {
     if (s.buffers[i].name != "ema/" + params[i]->name)
       throw std::runtime_error(where + ": buffer " + std::to_string(i) + ": expected 'ema/" +
@@ -165,8 +186,18 @@ void WindowGenerator::load_state(const ModelState& s, const std::string& source)
     copy_into(s.buffers[i], ema_.shadow()[i], where);
   }
   nn::Matrix<float> lengths(1, kNumTasks);
-  copy_into(s.buffers.back(), lengths, where);
+  copy_into(s.buffers[params.size()], lengths, where);
   for (int k = 0; k < kNumTasks; ++k) max_length_[k] = static_cast<int>(lengths(0, k));
+  if (cfg_.standardize) {
+    nn::Matrix<float> mean(kNumTasks, kObsDim), scale(kNumTasks, kObsDim);
+    copy_into(s.buffers[params.size() + 1], mean, where);
+    copy_into(s.buffers[params.size() + 2], scale, where);
+    standardizer_.set(mean, scale, where);
+    for (int k = 0; k < kNumTasks; ++k)
+      if (standardizer_.fitted(k) != (max_length_[k] > 0))
+        throw std::runtime_error(where + ": standardisation: task " + std::to_string(k) +
+                                 (max_length_[k] > 0 ? " was seen but has no fit" : " has a fit but was never seen"));
+  }
   ema_net_stale_ = true;
 }
 

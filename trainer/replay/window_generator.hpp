@@ -23,6 +23,7 @@
 #include "trainer/diffusion/ema.hpp"
 #include "trainer/diffusion/gaussian_diffusion.hpp"
 #include "trainer/diffusion/temporal_unet.hpp"
+#include "trainer/replay/task_standardizer.hpp"
 #include "trainer/replay/windows.hpp"
 
 namespace tdgr {
@@ -32,6 +33,8 @@ struct GeneratorTraining {
   diffusion::EmaConfig ema;
   double lr = 1e-4;
   int batch_size = 32;
+  // Standardise each task's windows per channel before diffusion (replay/task_standardizer.hpp).
+  bool standardize = false;
 };
 
 class WindowGenerator {
@@ -44,8 +47,11 @@ class WindowGenerator {
   long long steps() const { return opt_.steps(); }
   long long num_params() const { return nn::count_params(net_->params()); }
 
-  // Records the longest of these real trajectories per task.
-  void record_lengths(const Dataset& ds, const std::vector<int>& trajectories);
+  // Records the longest of these real trajectories per task and, when standardising, fits the
+  // standardisation of every task met here for the first time.
+  void record_real(const Dataset& ds, const std::vector<int>& trajectories);
+  bool standardizes() const { return cfg_.standardize; }
+  const TaskStandardizer& standardizer() const { return standardizer_; }
   // 0 for a task the generator has not seen.
   int max_length(int task) const { return max_length_[static_cast<size_t>(task)]; }
   std::vector<int> seen_tasks() const;
@@ -64,7 +70,8 @@ class WindowGenerator {
   // The EMA model's average diffusion loss on `data` (the paper's figure 4), reproducible from seed.
   double average_loss(const WindowSet& data, std::uint64_t seed, int repeats = 1);
 
-  // Weights, Adam state, EMA shadow and lengths, as one checkpoint model.
+  // Weights, Adam state, EMA shadow, lengths and (when standardising) the standardisation, as one
+  // checkpoint model.
   ModelState save_state(const std::string& name);
   void load_state(const ModelState& state, const std::string& source);
 
@@ -80,6 +87,7 @@ class WindowGenerator {
   std::unique_ptr<diffusion::Denoiser<float>> ema_net_;  // a clone holding the EMA weights
   bool ema_net_stale_ = true;
   std::array<int, kNumTasks> max_length_{};
+  TaskStandardizer standardizer_;
 };
 
 // A temporal U-net window generator of the layout a run names (tiny: CI smoke runs; small: the

@@ -1,0 +1,172 @@
+// The replay-fidelity measures on real expert trajectories: a generator that replays the mean window
+// at every timestep is caught (spread near 0, coverage far above its floor), real windows of other
+// episodes pass; the per-task standardisation of generator windows; the oracle replay.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <map>
+
+#include "runtime/task.hpp"
+#include "trainer/collect.hpp"
+#include "trainer/replay/oracle_replay.hpp"
+#include "trainer/replay/replay_fidelity.hpp"
+#include "trainer/replay/task_standardizer.hpp"
+#include "trainer/replay/window_generator.hpp"
+#include "trainer/stream.hpp"
+
+using namespace tdgr;
+
+namespace {
+const Dataset& demos(std::uint64_t seed) {
+  static std::map<std::uint64_t, Dataset> cache;
+  auto it = cache.find(seed);
+  if (it != cache.end()) return it->second;
+  CollectOptions co;
+  co.tasks = {"push-wall", "push"};
+  co.per_task = 12;
+  co.seed = seed;
+  co.threads = 2;
+  return cache[seed] = collect_demonstrations(co, nullptr);
+}
+constexpr int kPushWall = 1;
+
+// Every window replaced by the mean of the held-out windows at its start: a collapsed generator.
+WindowSet mean_windows(const WindowSet& real) {
+  WindowSet g = real;
+  for (Eigen::Index i = 0; i < real.size(); ++i) {
+    Eigen::RowVectorXf m = Eigen::RowVectorXf::Zero(real.x.cols());
+    int n = 0;
+    for (Eigen::Index j = 0; j < real.size(); ++j)
+      if (real.start[j] == real.start[i]) {
+        m += real.x.row(j);
+        ++n;
+      }
+    g.x.row(i) = m / static_cast<float>(n);
+  }
+  return g;
+}
+}  // namespace
+
+TEST_CASE("replay fidelity: a mean-window generator is caught, real episodes pass") {
+  const FidelityProbe p = make_fidelity_probe(demos(101), demos(1), kPushWall, 16, 12, 8);
+  REQUIRE(p.held_out.size() > 12);
+  CHECK(p.training.size() == p.held_out.size());
+
+  const TaskFidelity collapsed = measure_fidelity(p, mean_windows(p.held_out), true);
+  CHECK(collapsed.spread_ratio < 0.01);
+  // Real windows of other episodes (a perfect generator): the data's own spread, at the floor.
+  const TaskFidelity real = measure_fidelity(p, p.training, true);
+  CHECK(real.spread_ratio > 0.6);
+  CHECK(real.spread_ratio < 1.6);
+  CHECK(real.coverage == doctest::Approx(real.coverage_floor));
+  CHECK(real.channel_distance < 0.5);
+  // The mean is close to every window on average (precision) but cannot cover the episodes' variety;
+  // measured against windows it was not fitted to (the training set), it sits well above the floor.
+  FidelityProbe other = p;
+  other.held_out = p.training;
+  const TaskFidelity collapsed_other = measure_fidelity(other, mean_windows(p.held_out), true);
+  CHECK(collapsed_other.spread_ratio < 0.01);
+  CHECK(collapsed_other.coverage > 1.2 * collapsed_other.coverage_floor);
+  // Noise on top of the mean has spread but lands nowhere real: precision far above its floor.
+  WindowSet noisy = mean_windows(p.held_out);
+  Rng rng(5);
+  for (Eigen::Index i = 0; i < noisy.x.size(); ++i) noisy.x.data()[i] += 0.05f * (rng.uniform() - 0.5f);
+  const TaskFidelity n = measure_fidelity(p, noisy, true);
+  CHECK(n.precision > 1.5 * n.precision_floor);
+  // Untimed (DGR): spreads pooled over the whole set; the real episodes still pass.
+  CHECK(measure_fidelity(p, p.training, false).spread_ratio == doctest::Approx(1.0).epsilon(0.3));
+  CHECK_THROWS(measure_fidelity(p, select_task_windows(p.training, kPushWall, 3), true));
+}
+
+TEST_CASE("task standardiser: fitted once per task from real states, decode inverts encode") {
+  const Dataset& ds = demos(1);
+  TaskStandardizer st;
+  std::vector<int> push_wall, push;
+  const std::vector<int> ti = trajectory_task_indices(ds);
+  for (size_t i = 0; i < ti.size(); ++i) (ti[i] == kPushWall ? push_wall : push).push_back(static_cast<int>(i));
+  st.fit_new_tasks(ds, push_wall);
+  CHECK(st.fitted(kPushWall));
+  CHECK_FALSE(st.fitted(6));
+  const WindowSet w = make_windows(ds, push_wall, 16);
+  WindowSet z = w;
+  st.encode(z);
+  // every channel that varies has unit spread over the task's states; constant ones are 0
+  for (int c : {0, 1, 2, 4, 5}) {
+    double m = 0, v = 0;
+    const Eigen::Index n = z.size();
+    for (Eigen::Index i = 0; i < n; ++i) m += z.x(i, c * 16) / n;
+    for (Eigen::Index i = 0; i < n; ++i) v += (z.x(i, c * 16) - m) * (z.x(i, c * 16) - m) / n;
+    CHECK(std::sqrt(v) == doctest::Approx(1.0).epsilon(0.25));
+  }
+  CHECK(z.x.col(11 * 16).cwiseAbs().maxCoeff() < 1e-3f);  // push-wall has no second object
+  st.decode(z);
+  CHECK((z.x - w.x).cwiseAbs().maxCoeff() < 1e-5f);
+  // a later sight of the task does not refit it
+  const nn::Matrix<float> before = st.mean();
+  st.fit_new_tasks(ds, {push_wall[0]});
+  CHECK((st.mean().array() == before.array()).all());
+  // an unfitted task's windows are refused
+  WindowSet other = make_windows(ds, push, 16);
+  CHECK_THROWS(st.encode(other));
+  // a checkpoint's values are checked
+  nn::Matrix<float> bad_scale = st.scale();
+  bad_scale(kPushWall, 3) = 0.001f;
+  CHECK_THROWS_WITH(st.set(st.mean(), bad_scale, "ckpt"), doctest::Contains("task 1, channel 3"));
+}
+
+TEST_CASE("window generator: standardised windows train, sample in raw units and round-trip") {
+  const Dataset& ds = demos(1);
+  GeneratorTraining gt;
+  gt.diffusion.timesteps = 50;
+  gt.diffusion.clip_range = 5;
+  gt.batch_size = 8;
+  gt.standardize = true;
+  WindowGenerator g = make_unet_generator("tiny", 16, true, gt, 3);
+  std::vector<int> all(ds.trajectories.size());
+  for (size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
+  g.record_real(ds, all);
+  CHECK(g.standardizer().fitted(kPushWall));
+  g.train(make_windows(ds, all, 16), 4, 11, nullptr);
+  diffusion::SampleOptions so;
+  so.sampler = diffusion::Sampler::DDIM;
+  so.ddim_steps = 4;
+  so.seed = 9;
+  const WindowSet a = g.sample({kPushWall, 6}, {0, 8}, so);
+  // decoded: within 5 scales of the task's mean
+  for (int c = 0; c < kObsDim; ++c)
+    CHECK(std::abs(a.x(0, c * 16) - g.standardizer().mean()(kPushWall, c)) <=
+          5.001f * g.standardizer().scale()(kPushWall, c));
+  const ModelState st = g.save_state("generator");
+  WindowGenerator h = make_unet_generator("tiny", 16, true, gt, 99);
+  h.load_state(st, "test");
+  CHECK((h.sample({kPushWall, 6}, {0, 8}, so).x.array() == a.x.array()).all());
+  // a standardising generator refuses a state without its standardisation, and the other way round
+  GeneratorTraining raw = gt;
+  raw.standardize = false;
+  WindowGenerator r = make_unet_generator("tiny", 16, true, raw, 3);
+  CHECK_THROWS_WITH(r.load_state(st, "ckpt"), doctest::Contains("buffers"));
+}
+
+TEST_CASE("oracle replay: whole real trajectories of earlier stages, at least the share a task") {
+  const Dataset& ds = demos(1);
+  std::vector<Stage> stages(3);
+  const std::vector<int> ti = trajectory_task_indices(ds);
+  for (size_t i = 0; i < ti.size(); ++i) stages[ti[i] == kPushWall ? 0 : 1].trajectories.push_back(static_cast<int>(i));
+  const nn::Matrix<float> in = oracle_replay_inputs(ds, stages, 2, {kPushWall, 6}, 500, 7);
+  long long pw = 0, push = 0;
+  for (Eigen::Index r = 0; r < in.rows(); ++r) {
+    CHECK(in.row(r).tail(kNumTasks).sum() == 1.0f);
+    (in(r, kObsDim + kPushWall) == 1.0f ? pw : push) += 1;
+  }
+  CHECK(pw >= 500);
+  CHECK(push >= 500);
+  CHECK(pw < 500 + 200);  // whole trajectories, no more than one too many
+  // the first row of the replay is the first state of a real trajectory
+  bool is_start = false;
+  for (int t : stages[0].trajectories)
+    is_start |= in(0, 0) == ds.trajectories[static_cast<size_t>(t)].observations[0];
+  CHECK(is_start);
+  CHECK((oracle_replay_inputs(ds, stages, 2, {kPushWall, 6}, 500, 7).array() == in.array()).all());
+  // the current stage's data is not replayed: push is not before stage 1
+  CHECK_THROWS_WITH(oracle_replay_inputs(ds, stages, 1, {6}, 10, 7), doctest::Contains("no stored trajectory"));
+}
