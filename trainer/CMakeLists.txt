@@ -14,6 +14,8 @@ add_library(tdgr_trainer STATIC
   checkpoint.cpp
   progress.cpp
   run.cpp
+  run_eta.cpp
+  build_info.cpp
   figures.cpp
   methods/basic_methods.cpp
   methods/replay_common.cpp
@@ -38,6 +40,15 @@ add_library(tdgr_trainer STATIC
   export.cpp
   cli/export_command.cpp)
 target_include_directories(tdgr_trainer PUBLIC "${PROJECT_SOURCE_DIR}")
+# The source commit, refreshed at every build (cmake/git_commit.cmake), for the runs' provenance.
+set(TDGR_GIT_COMMIT_HEADER "${CMAKE_CURRENT_BINARY_DIR}/generated/tdgr_git_commit.h")
+add_custom_target(tdgr_git_commit
+  COMMAND "${CMAKE_COMMAND}" -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${TDGR_GIT_COMMIT_HEADER}
+          -P "${PROJECT_SOURCE_DIR}/cmake/git_commit.cmake"
+  BYPRODUCTS "${TDGR_GIT_COMMIT_HEADER}"
+  COMMENT "source commit" VERBATIM)
+add_dependencies(tdgr_trainer tdgr_git_commit)
+target_include_directories(tdgr_trainer PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/generated")
 find_package(Threads REQUIRED)
 target_link_libraries(tdgr_trainer PUBLIC tdgr_runtime tdgr_schema Threads::Threads PRIVATE tdgr_options)
 

@@ -10,6 +10,7 @@
 
 #include "runtime/task_registry.hpp"
 #include "trainer/atomic_file.hpp"
+#include "trainer/build_info.hpp"
 #include "trainer/checkpoint.hpp"
 #include "trainer/collect.hpp"
 #include "trainer/evaluate.hpp"
@@ -17,7 +18,10 @@
 #include "trainer/figures.hpp"
 #include "trainer/methods/method.hpp"
 #include "trainer/metrics.hpp"
+#include "trainer/methods/replay_common.hpp"
 #include "trainer/progress.hpp"
+#include "trainer/replay/replay_budget.hpp"
+#include "trainer/run_eta.hpp"
 #include "trainer/replay/replay_fidelity.hpp"
 
 namespace fs = std::filesystem;
@@ -101,6 +105,31 @@ Dataset obtain_data(RunConfig& cfg, const std::string& out_dir, ProgressLog& log
                              ", config.json has " + cfg.data_checksum + ")");
   cfg.data_checksum = checksum;
   return parse_dataset(bytes, path);
+}
+
+// What each stage will do, for the time-left estimate.
+std::vector<StageWork> stage_work(const RunConfig& cfg, const Method& method, const std::vector<Stage>& stages,
+                                  const Dataset& data) {
+  std::vector<StageWork> work;
+  for (size_t s = 0; s < stages.size(); ++s) {
+    long long pairs = 0;
+    for (int t : stages[s].trajectories) pairs += data.trajectories[static_cast<size_t>(t)].length;
+    StageWork w;
+    const bool replays = uses_generator(cfg.method) && s > 0;
+    if (replays) w.replay_states = static_cast<double>(replay_samples(cfg.replay_ratio, pairs));
+    const int epochs = cfg.method == "multitask" ? cfg.multitask_epochs
+                       : uses_generator(cfg.method) ? stage_learner_epochs(cfg, static_cast<int>(s))
+                                                    : cfg.epochs_per_stage;
+    w.learner_samples = static_cast<double>(pairs + w.replay_states) * epochs;
+    if (uses_generator(cfg.method) && cfg.replay_source == "generator")
+      w.generator_steps = static_cast<double>(stage_generator_steps(cfg, static_cast<int>(s)));
+    w.eval_episodes = static_cast<double>(cfg.eval_episodes) *
+                      static_cast<double>(method.eval_tasks(stages, static_cast<int>(s)).size());
+    // the oracle's replay is a copy, not a sampler: no replay time to speak of
+    if (cfg.replay_source == "oracle") w.replay_states = 0;
+    work.push_back(w);
+  }
+  return work;
 }
 
 }  // namespace
@@ -202,6 +231,12 @@ json::Value run_training(RunConfig cfg, const RunOptions& opt) {
     log.record(first_stage, "resume", f);
   }
 
+  const json::Value binary = binary_info();
+  {
+    json::Value f;
+    f.set("binary", binary);
+    log.record(first_stage, opt.resume ? "binary (resume)" : "binary", f);
+  }
   auto build_metrics = [&](bool complete) {
     const ContinualMetrics cm = compute_metrics(stages, matrix, reference, method->single_task());
     json::Value m;
@@ -243,22 +278,18 @@ json::Value run_training(RunConfig cfg, const RunOptions& opt) {
     for (long long r : stage_rss) peak = std::max(peak, r);
     m.set("peak_rss_bytes", peak);
     m.set("per_stage_peak_rss_bytes", stage_rss);
+    m.set("binary", binary);  // the binary that wrote this file (a resumed run: the resuming one)
     return m;
   };
 
   const int n = static_cast<int>(stages.size());
-  double stage_time_sum = 0;
-  int stages_timed = 0;
+  RunEta eta_model(stage_work(cfg, *method, stages, data), uses_generator(cfg.method));
   for (int s = first_stage; s < n; ++s) {
     if (opt.stop_after_stages > 0 && s >= opt.stop_after_stages) break;
     reset_peak_rss();
     const double stage_start = log.elapsed_s();
-    auto eta = [&](double stage_fraction) {
-      const double per_stage = stages_timed
-                                   ? stage_time_sum / stages_timed
-                                   : (log.elapsed_s() - stage_start) / std::max(1e-3, stage_fraction);
-      return format_duration(per_stage * (n - s) - (log.elapsed_s() - stage_start));
-    };
+    eta_model.stage_started();
+    auto eta = [&] { return format_duration(eta_model.remaining(s, log.elapsed_s() - stage_start)); };
     StageContext ctx{cfg, data, stages, s, learner, nullptr, nullptr};
     const std::string prefix =
         "[stage " + std::to_string(s + 1) + "/" + std::to_string(n) + " " + stages[s].name + "] ";
@@ -268,14 +299,19 @@ json::Value run_training(RunConfig cfg, const RunOptions& opt) {
       f.set("epochs", r.epochs);
       f.set("loss", r.mean_loss);
       log.record(s, phase, f);
+      eta_model.learner_at(static_cast<double>(r.epoch) / r.epochs, log.elapsed_s() - stage_start);
       char buf[160];
       std::snprintf(buf, sizeof buf, "%s%s epoch %d/%d loss %.5f | run time left ~%s", prefix.c_str(), phase,
-                    r.epoch, r.epochs, r.mean_loss, eta(0.8 * r.epoch / r.epochs).c_str());
+                    r.epoch, r.epochs, r.mean_loss, eta().c_str());
       log.status(buf);
     };
     ctx.on_phase = [&](const char* phase, const json::Value& fields, const std::string& status) {
       log.record(s, phase, fields);
-      log.status(prefix + status + " | run time left ~" + eta(0.5));
+      const double t = log.elapsed_s() - stage_start;
+      if (std::string(phase) == "replay") eta_model.replay_done(t);
+      if (const json::Value* step = fields.find("step"); step && std::string(phase) == "generator")
+        eta_model.generator_at(step->as_double(), t);
+      log.status(prefix + status + " | run time left ~" + eta());
     };
     const double t0 = log.elapsed_s();
     method->learn_stage(ctx);
@@ -284,7 +320,7 @@ json::Value run_training(RunConfig cfg, const RunOptions& opt) {
     t_generator += ctx.generator_s;
 
     log.status(prefix + "evaluating " + std::to_string(cfg.eval_episodes) +
-               " episodes per task | run time left ~" + eta(0.8));
+               " episodes per task | run time left ~" + eta());
     const double t1 = log.elapsed_s();
     EvalOptions eo;
     eo.episodes = cfg.eval_episodes;
@@ -341,8 +377,8 @@ json::Value run_training(RunConfig cfg, const RunOptions& opt) {
     ck.models.push_back(capture_model("learner", learner.params(), &learner.optimizer()));
     for (ModelState& m : method->save_state()) ck.models.push_back(std::move(m));
     save_checkpoint(checkpoint_path(opt.out_dir, s + 1), ck);
-    stage_time_sum += log.elapsed_s() - stage_start;
-    ++stages_timed;
+    eta_model.stage_done(s, ctx.replay_s, ctx.learner_s >= 0 ? ctx.learner_s : t1 - t0, ctx.generator_s,
+                         log.elapsed_s() - t1);
   }
   log.finish_status();
   if (static_cast<int>(matrix.size()) == n) {  // a finished run exports its last stage (trainer/export.hpp)

@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# Runs (or resumes, or skips when complete) one training run with a pinned binary, so that a reported
+# number names the binary that made it:
+#   scripts/experiment.sh OUT_DIR [tdgr train flags...]
+# The binary is $TDGR_BIN (default build/release/trainer/tdgr); it is copied once per commit to
+# runs/bin/COMMIT/tdgr and that copy runs, so rebuilding while a run is going changes nothing.
+# `tdgr report` then reads the runs' folders; metrics.json's "binary" names the commit.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+out="$1"
+shift
+src="${TDGR_BIN:-build/release/trainer/tdgr}"
+commit="$(git rev-parse --short=12 HEAD)$(git diff --quiet HEAD -- . ':!runs' || echo -dirty)"
+bin="runs/bin/$commit/tdgr"
+if [ ! -x "$bin" ]; then
+  mkdir -p "runs/bin/$commit"
+  cp "$src" "$bin.tmp" && mv "$bin.tmp" "$bin"
+fi
+if [ -f "$out/metrics.json" ] && grep -q '"complete": *true' "$out/metrics.json"; then
+  echo "$out: complete"
+  exit 0
+fi
+if [ -d "$out/checkpoints" ] && [ -n "$(ls -A "$out/checkpoints" 2>/dev/null)" ]; then
+  exec "$bin" train --resume --quiet --out "$out"
+fi
+exec "$bin" train --quiet --out "$out" "$@"
