@@ -10,7 +10,7 @@ cd "$(dirname "$0")/.."
 out="$1"
 shift
 src="${TDGR_BIN:-build/release/trainer/tdgr}"
-commit="$(git rev-parse --short=12 HEAD)$(git diff --quiet HEAD -- . ':!runs' || echo -dirty)"
+commit="$(git rev-parse --short=12 HEAD)$(git diff HEAD -- . ':!runs' || echo -dirty)"
 bin="runs/bin/$commit/tdgr"
 if [ ! -x "$bin" ]; then
   mkdir -p "runs/bin/$commit"
@@ -21,6 +21,6 @@ if [ -f "$out/metrics.json" ] && grep -q '"complete": *true' "$out/metrics.json"
   exit 0
 fi
 if [ -d "$out/checkpoints" ] && [ -n "$(ls -A "$out/checkpoints" 2>/dev/null)" ]; then
-  exec "$bin" train --resume --quiet --out "$out"
+  exec "$bin" train --resume --out "$out"
 fi
-exec "$bin" train --quiet --out "$out" "$@"
+exec "$bin" train --out "$out" "$@"
