@@ -38,7 +38,8 @@ add_library(tdgr_trainer STATIC
   cli/ablate_command.cpp
   diffusion/temporal_unet.cpp
   export.cpp
-  cli/export_command.cpp)
+  cli/export_command.cpp
+  cli/fidelity_command.cpp)
 target_include_directories(tdgr_trainer PUBLIC "${PROJECT_SOURCE_DIR}")
 # The source commit, refreshed at every build (cmake/git_commit.cmake), for the runs' provenance.
 set(TDGR_GIT_COMMIT_HEADER "${CMAKE_CURRENT_BINARY_DIR}/generated/tdgr_git_commit.h")

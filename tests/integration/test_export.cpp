@@ -172,6 +172,25 @@ TEST_CASE("export: a t-DGR run exports its generator's EMA weights with its layo
   CHECK(g.root->training_steps() == cfg.gen_warmup_steps + 2 * cfg.gen_steps);
   for (unsigned k = 0; k < 10; ++k)  // the two tasks it has seen: hammer, push-wall
     CHECK((g.root->max_trajectory_length()->Get(k) > 0) == (k < 2));
+  // The per-task standardisation travels with it: a scale for every channel of a seen task, 0 elsewhere.
+  REQUIRE(g.root->standardization());
+  const auto* scale = g.root->standardization()->scale();
+  REQUIRE(scale->size() == 10u * 39u);
+  for (unsigned k = 0; k < 10; ++k)
+    for (unsigned c = 0; c < 39; ++c) CHECK((scale->Get(k * 39 + c) > 0) == (k < 2));
+  CHECK(g.root->schedule()->clip_range() == doctest::Approx(5.0));
+  // Well-formed but wrong: a seen task's scale zeroed, or an unseen task given one, is refused.
+  for (unsigned at : {0u * 39 + 3, 5u * 39 + 1}) {
+    File broken = file;
+    const std::ptrdiff_t offset = reinterpret_cast<const char*>(scale->data() + at) -
+                                  reinterpret_cast<const char*>(file.words.data());
+    const float v = at < 39 ? 0.0f : 0.5f;
+    std::memcpy(reinterpret_cast<char*>(broken.words.data()) + offset, &v, sizeof v);
+    GeneratorInfo gb;
+    CHECK_MESSAGE(std::string(load_generator(broken.words.data(), broken.size, &gb).what())
+                          .find("standardization: task") != std::string::npos,
+                  "entry " << at);
+  }
   // Truncated and foreign generator files are refused with a clear message.
   GeneratorInfo bad;
   CHECK(std::string(load_generator(file.words.data(), file.size - 1, &bad).what()).find("truncated") !=

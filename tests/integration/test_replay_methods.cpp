@@ -114,6 +114,22 @@ std::vector<std::vector<int>> cw10_seen() {
 }
 }  // namespace
 
+// replay_fidelity: one object a stage, with the measures of every task seen so far (tdgr, dgr).
+void check_fidelity(const json::Value& m) {
+  const auto& rows = m.at("replay_fidelity").as_array();
+  REQUIRE(rows.size() == 10);
+  for (size_t s = 0; s < rows.size(); ++s) {
+    CHECK(rows[s].size() == s + 1);
+    for (const auto& [task, f] : rows[s].as_object()) {
+      CAPTURE(task);
+      for (const char* k : {"spread_ratio", "coverage", "coverage_floor", "precision", "precision_floor",
+                            "channel_distance"})
+        CHECK((std::isfinite(f.at(k).as_double()) && f.at(k).as_double() >= 0));
+      CHECK(f.at("windows").as_int() > 0);
+    }
+  }
+}
+
 TEST_CASE("smoke runs of tdgr, dgr and cril on cw10: metrics.json and replay records") {
   begin_case("cw10-replay");
   for (const std::string method : {"tdgr", "dgr", "cril"}) {
@@ -125,6 +141,11 @@ TEST_CASE("smoke runs of tdgr, dgr and cril on cw10: metrics.json and replay rec
     CHECK(m.at("generator").as_string() == "diffusion");
     check_generator_losses(m, cw10_seen());
     const json::Value on_disk = json::parse_file(dir + "/metrics.json");
+    if (method == "cril")
+      CHECK(on_disk.at("replay_fidelity").is_null());
+    else
+      check_fidelity(on_disk);
+    CHECK(on_disk.at("binary").at("commit").as_string().size() > 0);
     CHECK(json::dump(on_disk.at("success_matrix")) == json::dump(m.at("success_matrix")));
     // Replay before every stage but the first, of every task seen before it, at least the budget.
     const auto replays = records(dir, "replay");
@@ -157,6 +178,32 @@ TEST_CASE("tdgr: --first-stage-epochs trains the learner longer at the first sta
   CHECK(epochs_by_stage[0] == 3);
   CHECK(epochs_by_stage[1] == 1);
   CHECK(json::parse_file(dir + "/config.json").at("learner").at("first_stage_epochs").as_int() == 3);
+}
+
+TEST_CASE("tdgr --replay oracle: real trajectories through the same budget, no generator trained") {
+  begin_case("oracle");
+  RunConfig cfg = smoke("tdgr");
+  cfg.replay_source = "oracle";
+  const std::string dir = out_dir("oracle");
+  const json::Value m = run_training(cfg, RunOptions{dir, false, true, 0});
+  check_shape(m, cfg, 10);
+  CHECK(m.at("timing_s").at("generator").as_double() == 0);
+  const auto replays = records(dir, "replay");
+  REQUIRE(replays.size() == 9);
+  for (const json::Value& r : replays) {
+    const double real = r.at("real_pairs").as_double(), gen = r.at("generated_states").as_double();
+    CHECK(gen >= std::ceil(0.9 * real / 0.1) - 1e-9);
+    CHECK(r.at("generated_windows").as_int() == 0);
+  }
+  CHECK(records(dir, "generator").empty());
+  CHECK(json::parse_file(dir + "/metrics.json").at("replay_fidelity").is_null());
+  CHECK(fs::exists(dir + "/export/policy.tdgrp"));
+  CHECK(!fs::exists(dir + "/export/generator.tdgrg"));
+  // a diagnostic for the window methods only
+  RunConfig bad = smoke("cril");
+  bad.replay_source = "oracle";
+  CHECK_THROWS_WITH(run_training(bad, RunOptions{out_dir("oracle-cril"), false, true, 0}),
+                    doctest::Contains("--replay oracle"));
 }
 
 TEST_CASE("smoke runs of finetune and multitask have no generator") {

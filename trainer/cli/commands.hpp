@@ -43,6 +43,8 @@ int run_ablate(const AblateArgs& args);
 int run_train(const TrainArgs& args);
 int run_report(const std::vector<std::string>& runs, const std::string& reference_run);
 int run_data_info(const std::string& path);
+// tdgr fidelity: the replay-fidelity table of a run's checkpoints (all, or the one after `stage` stages).
+int run_fidelity(const std::string& run_dir, int stage);
 
 // tdgr toy: the paper's figure 1 into DIR/toy.svg and DIR/toy.json.
 struct ToyArgs {

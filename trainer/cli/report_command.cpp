@@ -111,6 +111,7 @@ int run_report(const std::vector<std::string>& runs, const std::string& referenc
     Settings settings;
     Cell sr, ft, f;
     std::vector<double> wall, rss, replay, learner, generator, eval;
+    std::vector<double> spread, coverage_ratio;  // the last stage's replay fidelity, mean over tasks
     std::map<std::uint64_t, std::string> run_of_seed;  // a seed counted twice would narrow the interval
     int seeds = 0;
   };
@@ -161,12 +162,25 @@ int run_report(const std::vector<std::string>& runs, const std::string& referenc
     r.generator.push_back(t.at("generator").as_double());
     r.eval.push_back(t.at("eval").as_double());
     r.rss.push_back(m.at("peak_rss_bytes").as_double());
+    if (const json::Value* fid = m.find("replay_fidelity"); fid && fid->is_array() && fid->size() > 0) {
+      double sp = 0, cov = 0;
+      int n = 0;
+      for (const auto& [task, f] : fid->at(fid->size() - 1).as_object()) {
+        sp += f.at("spread_ratio").as_double();
+        cov += f.at("coverage").as_double() / f.at("coverage_floor").as_double();
+        ++n;
+      }
+      if (n) {
+        r.spread.push_back(sp / n);
+        r.coverage_ratio.push_back(cov / n);
+      }
+    }
     ++r.seeds;
   }
   std::printf(
       "| benchmark method | seeds | success %% | forward transfer %% | forgetting %% | wall time | replay / "
-      "learner / generator / eval | peak RSS |\n");
-  std::printf("|---|---|---|---|---|---|---|---|\n");
+      "learner / generator / eval | peak RSS | replay spread | coverage / floor |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
   auto mean = [](const std::vector<double>& v) {
     double a = 0;
     for (double x : v) a += x / v.size();
@@ -192,13 +206,17 @@ int run_report(const std::vector<std::string>& runs, const std::string& referenc
     double wall = 0, rss = 0;
     for (double w : r.wall) wall += w / r.wall.size();
     for (double x : r.rss) rss = std::max(rss, x);
-    std::printf("| %s | %d | %s | %s | %s | %.0f s | %.0f / %.0f / %.0f / %.0f s | %.0f MiB |\n",
+    char fidelity[64] = "- | -";
+    if (!r.spread.empty())
+      std::snprintf(fidelity, sizeof fidelity, "%.2f | %.2f", mean(r.spread), mean(r.coverage_ratio));
+    std::printf("| %s | %d | %s | %s | %s | %.0f s | %.0f / %.0f / %.0f / %.0f s | %.0f MiB | %s |\n",
                 label(r).c_str(), r.seeds, r.sr.text().c_str(), r.ft.text().c_str(), r.f.text().c_str(), wall,
-                mean(r.replay), mean(r.learner), mean(r.generator), mean(r.eval), rss / (1 << 20));
+                mean(r.replay), mean(r.learner), mean(r.generator), mean(r.eval), rss / (1 << 20), fidelity);
   }
   std::printf(
       "(learner and generator train at the same time, so the four parts can sum to more than the "
-      "wall time)\n");
+      "wall time; replay spread and coverage / floor: the last stage's replay fidelity, mean over tasks, "
+      "1 is real data's)\n");
   if (reference.empty())
     std::printf("(forward transfer needs --reference RUN_DIR of a `--method single` run)\n");
   return 0;

@@ -140,6 +140,14 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 100000));
   ex->add_option("--out", exp.out_dir, "directory for the files (default: RUN/export)");
 
+  std::string fidelity_run;
+  int fidelity_stage = 0;
+  CLI::App* fid = app.add_subcommand(
+      "fidelity", "measure a run's replay against held-out demonstrations after each stage (tdgr, dgr)");
+  fid->add_option("--run", fidelity_run, "run directory (required)");
+  fid->add_option("--stage", fidelity_stage, "only the checkpoint after this many stages")
+      ->check(CLI::Range(1, 100000));
+
   // CLI11 reports a misspelt subcommand as "a subcommand is required": name the culprit instead.
   if (argc > 1) {
     const std::string first = argv[1];
@@ -169,6 +177,7 @@ int main(int argc, char** argv) {
   if (*ty && toy.out.empty()) return usage_error("toy: --out DIR is required");
   if (*ab && ablate.base.run.out_dir.empty()) return usage_error("ablate: --out DIR is required");
   if (*ex && exp.run_dir.empty()) return usage_error("export: --run DIR is required");
+  if (*fid && fidelity_run.empty()) return usage_error("fidelity: --run DIR is required");
   for (CLI::Option* o : ablate_flags)
     if (o->count()) ablate.base.overrides.push_back(o->get_name());
   for (CLI::Option* o : train_flags)
@@ -181,6 +190,7 @@ int main(int argc, char** argv) {
     if (*ab) return tdgr::run_ablate(ablate);
     if (*rep) return tdgr::run_report(report_runs, report_reference);
     if (*ex) return tdgr::run_export(exp);
+    if (*fid) return tdgr::run_fidelity(fidelity_run, fidelity_stage);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "tdgr: error: %s\n", e.what());
     return 1;
