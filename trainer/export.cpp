@@ -105,7 +105,7 @@ std::string generator_file_bytes(const RunConfig& cfg, const std::string& predic
   auto unet = fb::CreateUnetConfig(
       b, b.CreateString(cfg.unet), static_cast<std::uint32_t>(u.horizon),
       static_cast<std::uint32_t>(u.state_channels), static_cast<std::uint32_t>(u.cond_channels),
-      static_cast<std::uint32_t>(u.dim), b.CreateVector(mults), u.attention, u.traj_time);
+      static_cast<std::uint32_t>(u.dim), b.CreateVector(mults), u.attention, u.traj_time, u.input_skip);
   const diffusion::DiffusionConfig& d = training.diffusion;
   auto schedule = fb::CreateSchedule(b, b.CreateString("cosine"), static_cast<std::uint32_t>(d.timesteps),
                                      d.cosine_s, d.max_beta, b.CreateString(prediction),

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "runtime/version.hpp"
+#include "trainer/replay/window_generator.hpp"
 
 namespace tdgr {
 
@@ -100,8 +101,9 @@ void validate(const RunConfig& c) {
   if (!(c.replay_ratio > 0 && c.replay_ratio < 1))
     throw std::runtime_error("--replay-ratio: expected a number in (0, 1), found " +
                              std::to_string(c.replay_ratio));
-  if (c.unet != "tiny" && c.unet != "small" && c.unet != "default" && c.unet != "paper")
-    throw std::runtime_error("--unet: unknown layout '" + c.unet + "'; valid: tiny, small, default, paper");
+  const auto& layouts = unet_layout_names();
+  if (std::find(layouts.begin(), layouts.end(), c.unet) == layouts.end())
+    throw std::runtime_error("--unet: unknown layout '" + c.unet + "'; valid: tiny, small, small-skip, default, paper");
   if (c.sampler != "ddpm" && c.sampler != "ddim")
     throw std::runtime_error("--sampler: unknown sampler '" + c.sampler + "'; valid: ddpm, ddim");
   if (c.prediction != "epsilon" && c.prediction != "x0" && c.prediction != "v")

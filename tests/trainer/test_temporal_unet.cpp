@@ -361,6 +361,16 @@ TEST_CASE("unet: gradcheck of every parameter tensor (DGR, no attention, 3 level
   check_unet_gradients(c, 22, 1e-6);
 }
 
+TEST_CASE("unet: gradcheck with the input skip into the final conv, and its parameter count") {
+  TemporalUnetConfig c = tiny_config();
+  c.input_skip = true;
+  check_unet_gradients(c, 23, 1e-6);
+  TemporalUnet<double> net(c, 1);
+  CHECK(net.num_params() == c.parameter_count());
+  c.input_skip = false;
+  CHECK(net.num_params() == c.parameter_count() + c.in_channels() * c.in_channels());
+}
+
 TEST_CASE("unet: parameter counts of the reference's configurations") {
   const TemporalUnetConfig paper = TemporalUnetConfig::paper();
   CHECK(paper.dim == 128);

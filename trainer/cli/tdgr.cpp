@@ -52,7 +52,7 @@ void add_run_flags(CLI::App* app, tdgr::TrainArgs& args, std::vector<CLI::Option
   flags.push_back(app->add_option("--replay-ratio", args.given.replay_ratio,
                                   "generated share r of the learner's data (tdgr, dgr, cril)"));
   flags.push_back(
-      app->add_option("--unet", args.given.unet, "generator U-net: tiny | small | default | paper"));
+      app->add_option("--unet", args.given.unet, "generator U-net: tiny | small | small-skip | default | paper"));
   flags.push_back(app->add_option("--horizon", args.given.horizon, "generator window length H"));
   flags.push_back(app->add_option("--gen-steps", args.given.gen_steps, "generator training steps per stage"));
   flags.push_back(app->add_option("--gen-warmup-steps", args.given.gen_warmup_steps,

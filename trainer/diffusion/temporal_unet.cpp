@@ -78,7 +78,8 @@ long long TemporalUnetConfig::parameter_count() const {
     const long long i = dims[k], o = dims[k + 1];
     n += res(2 * o, i) + res(i, i) + attn(i) + i * i * 4 + i;
   }
-  n += E * E * 5 + E + 2 * E + E * in_channels() + in_channels();
+  const long long final_in = E + (input_skip ? in_channels() : 0);
+  n += E * E * 5 + E + 2 * E + final_in * in_channels() + in_channels();
   return n;
 }
 
@@ -369,7 +370,7 @@ struct TemporalUnet<T>::Net {
   std::vector<Up> ups;
   ConvBlock<T> final_block;
   unet_detail::Conv1d<T> final_conv;
-  Matrix<T> in, out, dout, dfinal;
+  Matrix<T> in, out, dout, dfinal, fcat, dfcat;
   Eigen::Index batch = -1;
 
   explicit Net(const TemporalUnetConfig& c)
@@ -380,7 +381,7 @@ struct TemporalUnet<T>::Net {
         mid_attn(c.attention, top(c), "mid_attn"),
         mid2(top(c), top(c), c.dim, c.traj_time, "mid_block2"),
         final_block(c.dim, c.dim, 5, "final_conv.0"),
-        final_conv(c.dim, c.in_channels(), 1, "final_conv.1") {
+        final_conv(c.dim + (c.input_skip ? c.in_channels() : 0), c.in_channels(), 1, "final_conv.1") {
     const std::vector<int> dims = channel_dims(c);
     const size_t levels = c.dim_mults.size();
     downs.reserve(levels);
@@ -500,7 +501,12 @@ struct TemporalUnet<T>::Net {
       cur = &up.up_y;
     }
     final_block.forward(*cur, B);
-    final_conv.forward(final_block.y, B, out);
+    if (cfg.input_skip) {
+      concat_rows(final_block.y, in, fcat);
+      final_conv.forward(fcat, B, out);
+    } else {
+      final_conv.forward(final_block.y, B, out);
+    }
     nn::ensure_shape(eps, B, static_cast<Eigen::Index>(S) * H);
     eps = Eigen::Map<const Matrix<T>>(out.data(), static_cast<Eigen::Index>(S) * H, B).transpose();
   }
@@ -519,7 +525,13 @@ struct TemporalUnet<T>::Net {
     Matrix<T>& dmt = tmlp.dmt;
     Matrix<T>* dmj = cfg.traj_time ? &jmlp.dmt : nullptr;
 
-    final_conv.backward(final_block.y, dout, &dfinal);
+    if (cfg.input_skip) {
+      final_conv.backward(fcat, dout, &dfcat);
+      nn::ensure_shape(dfinal, final_block.y.rows(), dfcat.cols());
+      dfinal = dfcat.topRows(final_block.y.rows());
+    } else {
+      final_conv.backward(final_block.y, dout, &dfinal);
+    }
     final_block.backward(dfinal, true);
     const Matrix<T>* g = &final_block.dx;
     const size_t levels = downs.size();

@@ -13,7 +13,8 @@
 //   up          per level (all but the first down level, deepest first): concat skip, res, res, attention,
 //               ConvTranspose1d(k4, s2, p1) -- on every up level, as in the reference, so the full-length
 //               skip is never used
-//   final       ConvBlock(dim, dim, k5) -> Conv1d(dim, 49, 1)
+//   final       ConvBlock(dim, dim, k5) -> Conv1d(dim, 49, 1); with input_skip the 1x1 conv reads
+//               [ConvBlock output; the net's input] (dim + 49 channels)
 // Attention (if enabled) is nn::LinearAttention (residual, pre channel-LayerNorm, 4 heads x 32).
 // Internally activations are channels x (length * batch) (see unet_detail below).
 // Parameters carry the reference's state-dict names and order. Weights start as PyTorch's defaults.
@@ -39,6 +40,11 @@ struct TemporalUnetConfig {
   std::vector<int> dim_mults{1, 2, 4, 8};
   bool attention = true;
   bool traj_time = true;  // t-DGR's trajectory-time path; false = DGR's single time path
+  // The noisy input (49 channels) concatenated to the final 1x1 conv's input, so the output sees x_t
+  // directly. Not in the reference (whose 128-wide last level carries 2048 numbers a frame pair); a
+  // 32-wide net carries 512 numbers through its last level, fewer than a 39 x 16 window, and cannot
+  // pass the noise that epsilon prediction must return without it.
+  bool input_skip = false;
 
   // The reference's generator: dim 128, mults 1,2,4,8, attention; 66,216,241 parameters with the
   // trajectory-time path (t-DGR), 65,093,809 without (DGR, paper().with_traj_time(false)).

@@ -13,17 +13,23 @@ diffusion::TemporalUnetConfig unet_layout(const std::string& name) {
   if (name == "paper") return TemporalUnetConfig::paper();
   if (name == "default") return TemporalUnetConfig::default_config();
   if (name == "small") return TemporalUnetConfig::cpu_small();
+  if (name == "small-skip") {
+    TemporalUnetConfig c = TemporalUnetConfig::cpu_small();
+    c.input_skip = true;
+    return c;
+  }
   if (name == "tiny") {
     TemporalUnetConfig c = TemporalUnetConfig::cpu_small();
     c.dim = 8;
     c.dim_mults = {1, 2};
     return c;
   }
-  throw std::runtime_error("--unet: unknown layout '" + name + "'; valid: tiny, small, default, paper");
+  throw std::runtime_error("--unet: unknown layout '" + name +
+                           "'; valid: tiny, small, small-skip, default, paper");
 }
 
 const std::vector<std::string>& unet_layout_names() {
-  static const std::vector<std::string> n{"tiny", "small", "default", "paper"};
+  static const std::vector<std::string> n{"tiny", "small", "small-skip", "default", "paper"};
   return n;
 }
 
