@@ -2,8 +2,9 @@
 # Runs (or resumes, or skips when complete) one training run with a pinned binary, so that a reported
 # number names the binary that made it:
 #   scripts/experiment.sh OUT_DIR [tdgr train flags...]
-# The binary is $TDGR_BIN (default build/release/trainer/tdgr); it is copied once per commit to
-# runs/bin/COMMIT/tdgr and that copy runs, so rebuilding while a run is going changes nothing.
+# The binary is $TDGR_BIN (default build/release/trainer/tdgr); it is copied once per commit it was
+# built from (`tdgr --version`) to runs/bin/COMMIT/tdgr and that copy runs, so rebuilding while a run
+# is going changes nothing.
 # `tdgr report` then reads the runs' folders; metrics.json's "binary" names the commit.
 set -euo pipefail
 cd "$(dirname "$0")/.."

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "runtime/version.hpp"
+#include "trainer/build_info.hpp"
 #include "trainer/cli/commands.hpp"
 #include "trainer/export.hpp"
 
@@ -73,7 +74,7 @@ void add_run_flags(CLI::App* app, tdgr::TrainArgs& args, std::vector<CLI::Option
 
 int main(int argc, char** argv) {
   CLI::App app{"tdgr: continual imitation learning with trajectory-based deep generative replay"};
-  app.set_version_flag("--version", tdgr::version_report("tdgr"));
+  app.set_version_flag("--version", tdgr::version_report("tdgr") + "  commit      " + tdgr::git_commit() + "\n");
   app.require_subcommand(1);
 
   tdgr::CollectArgs collect;
