@@ -120,6 +120,17 @@ tdgr_cli_error_test(tdgr-train-ddim-steps "--ddim-steps: expected at most --diff
                     train --method tdgr --ddim-steps 2000 --out "${TDGR_CLI_TMP}/never")
 tdgr_cli_error_test(tdgr-train-unknown-unet "unknown layout 'huge'" $<TARGET_FILE:tdgr> train --method dgr
                     --unet huge --out "${TDGR_CLI_TMP}/never")
+tdgr_cli_error_test(tdgr-train-unknown-window-norm "--window-norm: unknown normalisation 'channel'" $<TARGET_FILE:tdgr>
+                    train --method tdgr --window-norm channel --out "${TDGR_CLI_TMP}/never")
+tdgr_cli_error_test(tdgr-train-unknown-replay "--replay: unknown replay source 'real'" $<TARGET_FILE:tdgr>
+                    train --method tdgr --replay real --out "${TDGR_CLI_TMP}/never")
+tdgr_cli_error_test(tdgr-train-oracle-finetune "--replay oracle: only for --method tdgr or dgr" $<TARGET_FILE:tdgr>
+                    train --method finetune --replay oracle --out "${TDGR_CLI_TMP}/never")
+tdgr_cli_error_test(tdgr-train-unknown-prediction "unknown target 'noise'" $<TARGET_FILE:tdgr>
+                    train --method tdgr --prediction noise --out "${TDGR_CLI_TMP}/never")
+tdgr_cli_error_test(tdgr-fidelity-no-run "fidelity: --run DIR is required" $<TARGET_FILE:tdgr> fidelity)
+tdgr_cli_error_test(tdgr-fidelity-missing-run "nowhere: no checkpoints to measure" $<TARGET_FILE:tdgr> fidelity
+                    --run "${TDGR_CLI_TMP}/nowhere")
 tdgr_cli_error_test(tdgr-ablate-unknown-study "unknown study 'bogus'" $<TARGET_FILE:tdgr> ablate bogus
                     --out "${TDGR_CLI_TMP}/never-ablate")
 tdgr_cli_error_test(tdgr-ablate-bad-sampler "--samplers: unknown sampler 'dpm'" $<TARGET_FILE:tdgr> ablate sampler
