@@ -485,10 +485,11 @@ TEST_CASE("diffusion: x0 prediction learns a fixed window that epsilon predictio
     for (int c = 0; c < C; ++c)
       for (int h = 0; h < H; ++h) x0(i, c * H + h) = static_cast<float>(0.8 * std::sin(0.3 * c + 0.1 * h));
   }
-  auto sample_error = [&](Prediction p) {
+  auto sample_error = [&](Prediction p, bool input_skip = false) {
     TemporalUnetConfig u = TemporalUnetConfig::cpu_small();
     u.dim = 16;
     u.dim_mults = {1, 2};
+    u.input_skip = input_skip;
     TemporalUnet<float> net(u, 1);
     DiffusionConfig dc;
     dc.timesteps = 50;
@@ -511,4 +512,12 @@ TEST_CASE("diffusion: x0 prediction learns a fixed window that epsilon predictio
   CAPTURE(err_eps);
   CHECK(err_x0 < 0.1 * mean_abs);
   CHECK(err_eps > 0.5 * mean_abs);
+  // Neither the input skip into the final conv (an identity path for the noise, but with one weight
+  // for every noise level, where epsilon = (x_t - sqrt(abar) x0) / sqrt(1 - abar) needs a different
+  // one at each) nor v prediction rescues the 32-wide net in this budget: measured 0.74 and 0.50
+  // against x0's 0.003 (mean |x0| 0.52). x0 prediction is the CPU presets' choice.
+  const double err_eps_skip = sample_error(Prediction::Epsilon, true), err_v = sample_error(Prediction::V);
+  MESSAGE("fixed window, mean |x0| " << mean_abs << ": x0 " << err_x0 << ", epsilon " << err_eps
+                                     << ", epsilon + input skip " << err_eps_skip << ", v " << err_v);
+  CHECK(err_x0 < 0.1 * std::min(err_eps_skip, err_v));
 }
