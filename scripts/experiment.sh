@@ -15,7 +15,7 @@ commit="$(git rev-parse --short=12 HEAD)$(git diff HEAD -- . ':!runs' || echo -d
 bin="runs/bin/$commit/tdgr"
 if [ ! -x "$bin" ]; then
   mkdir -p "runs/bin/$commit"
-  cp "$src" "$bin.tmp" && mv "$bin.tmp" "$bin"
+  cp "$src" "$bin.tmp.$$" && mv -f "$bin.tmp.$$" "$bin"  # several runs may pin at once
 fi
 if [ -f "$out/metrics.json" ] && grep -q '"complete": *true' "$out/metrics.json"; then
   echo "$out: complete"
