@@ -11,7 +11,8 @@ cd "$(dirname "$0")/.."
 out="$1"
 shift
 src="${TDGR_BIN:-build/release/trainer/tdgr}"
-commit="$(git rev-parse --short=12 HEAD)$(git diff HEAD -- . ':!runs' || echo -dirty)"
+commit="$("$src" --version | awk '$1 == "commit" {print $2}')"
+[ -n "$commit" ] || { echo "experiment.sh: $src --version names no commit" >&2; exit 1; }
 bin="runs/bin/$commit/tdgr"
 if [ ! -x "$bin" ]; then
   mkdir -p "runs/bin/$commit"
