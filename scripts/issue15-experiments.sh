@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# Every run and table of the README's "Results with standardised windows" (issue 15), resumable: a
+# finished run is skipped, a stopped one resumed (scripts/experiment.sh pins the binary each used).
+# About 25-45 minutes a t-DGR run on 2 idle cores; run it in pieces with STEP=NAME.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+tdgr=build/release/trainer/tdgr
+bench=build/release/bench/tdgr_bench_replay
+[ -f runs/cw10.tdgrd ] || "$tdgr" collect --out runs/cw10.tdgrd --per-task 100 --seed 1
+D="--data runs/cw10.tdgrd --preset default --benchmark cw10"
+step="${STEP:-all}"
+want() { [ "$step" = all ] || [ "$step" = "$1" ]; }
+
+if want tdgr; then  # the new default, 5 seeds (seeds 3-5 are still to be run)
+  for s in ${SEEDS:-1 2 3 4 5}; do scripts/experiment.sh runs/tdgr-s$s --method tdgr --seed "$s" $D; done
+fi
+if want oracle; then  # the protocol's ceiling: stored real trajectories through the same budget
+  for s in ${SEEDS:-1 2 3}; do
+    scripts/experiment.sh runs/oracle-s$s --method tdgr --replay oracle --seed "$s" $D
+  done
+fi
+if want multitask; then
+  for s in ${SEEDS:-1 2 3}; do scripts/experiment.sh runs/multitask-s$s --method multitask --seed "$s" $D; done
+fi
+if want report; then
+  "$tdgr" report runs/tdgr-s* runs/oracle-s* runs/multitask-s*
+  "$tdgr" fidelity --run runs/tdgr-s1
+fi
+if want bench; then  # the collapse and its repair, from scratch on one task
+  "$bench" --data runs/cw10.tdgrd --task push-wall --steps 4000,8000,12000 --window-norm none
+  "$bench" --data runs/cw10.tdgrd --task push-wall --steps 4000,8000,12000 --window-norm task
+  "$bench" --data runs/cw10.tdgrd --task push-wall --steps 4000,8000 --window-norm task --prediction v
+  "$bench" --data runs/cw10.tdgrd --task push-wall --steps 4000,8000 --window-norm task --prediction epsilon \
+    --unet small-skip
+  for norm in none task; do
+    "$bench" --data runs/cw10.tdgrd --task hammer,push-back,stick-pull,push --steps 8000 --window-norm "$norm"
+  done
+fi
