@@ -9,6 +9,8 @@
 namespace tdgr {
 
 const char* git_commit();
+// FNV-1a 64 of bytes, as 16 hex digits (dataset and binary checksums).
+std::string fnv1a64_hex(const std::string& bytes);
 // {"commit": ..., "path": /proc/self/exe, "fnv1a64": checksum of that file}
 json::Value binary_info();
 

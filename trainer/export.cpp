@@ -107,11 +107,10 @@ std::string generator_file_bytes(const RunConfig& cfg, const std::string& predic
       static_cast<std::uint32_t>(u.state_channels), static_cast<std::uint32_t>(u.cond_channels),
       static_cast<std::uint32_t>(u.dim), b.CreateVector(mults), u.attention, u.traj_time, u.input_skip);
   const diffusion::DiffusionConfig& d = training.diffusion;
-  auto schedule = fb::CreateSchedule(b, b.CreateString("cosine"), static_cast<std::uint32_t>(d.timesteps),
-                                     d.cosine_s, d.max_beta, b.CreateString(prediction),
-                                     b.CreateString(diffusion::loss_name(d.loss)), d.clip_denoised,
-                                     b.CreateString(cfg.sampler), static_cast<std::uint32_t>(cfg.ddim_steps),
-                                     d.clip_range);
+  auto schedule = fb::CreateSchedule(
+      b, b.CreateString("cosine"), static_cast<std::uint32_t>(d.timesteps), d.cosine_s, d.max_beta,
+      b.CreateString(prediction), b.CreateString(diffusion::loss_name(d.loss)), d.clip_denoised,
+      b.CreateString(cfg.sampler), static_cast<std::uint32_t>(cfg.ddim_steps), d.clip_range);
   // The trainer's generators run without a normaliser (trainer/diffusion/gaussian_diffusion.hpp).
   auto norm = fb::CreateNormalization(b, false);
   std::vector<flatbuffers::Offset<flatbuffers::String>> tasks;
@@ -129,12 +128,11 @@ std::string generator_file_bytes(const RunConfig& cfg, const std::string& predic
       }
     standardization = fb::CreateTaskStandardization(b, b.CreateVector(mean), b.CreateVector(scale));
   }
-  auto root = fb::CreateGenerator(b, kGeneratorSchemaVersion, b.CreateString(producer()),
-                                  b.CreateString("temporal_unet"), unet, schedule, norm,
-                                  b.CreateVector(tasks), b.CreateVector(lengths), state.optimizer_steps,
-                                  training.ema.decay, b.CreateVector(weights), b.CreateString(run_dir),
-                                  b.CreateString(cfg.method), static_cast<std::uint32_t>(stage),
-                                  standardization);
+  auto root = fb::CreateGenerator(
+      b, kGeneratorSchemaVersion, b.CreateString(producer()), b.CreateString("temporal_unet"), unet, schedule,
+      norm, b.CreateVector(tasks), b.CreateVector(lengths), state.optimizer_steps, training.ema.decay,
+      b.CreateVector(weights), b.CreateString(run_dir), b.CreateString(cfg.method),
+      static_cast<std::uint32_t>(stage), standardization);
   fb::FinishSizePrefixedGeneratorBuffer(b, root);
   return std::string(reinterpret_cast<const char*>(b.GetBufferPointer()), b.GetSize());
 }
@@ -242,7 +240,8 @@ ExportResult export_run(const ExportOptions& opt) {
   check_policy(policy, r.policy_path);
 
   std::string generator;
-  if (const ModelState* g = find_model(ck, "generator"); g && (cfg.method == "tdgr" || cfg.method == "dgr") && cfg.replay_source == "generator") {
+  if (const ModelState* g = find_model(ck, "generator");
+      g && (cfg.method == "tdgr" || cfg.method == "dgr") && cfg.replay_source == "generator") {
     r.generator_path = out + "/generator.tdgrg";
     generator = generator_file_bytes(cfg, prediction_of(config), *g, r.stage, opt.run_dir, r.checkpoint,
                                      &r.generator_params);

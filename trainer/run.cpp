@@ -17,12 +17,12 @@
 #include "trainer/export.hpp"
 #include "trainer/figures.hpp"
 #include "trainer/methods/method.hpp"
-#include "trainer/metrics.hpp"
 #include "trainer/methods/replay_common.hpp"
+#include "trainer/metrics.hpp"
 #include "trainer/progress.hpp"
 #include "trainer/replay/replay_budget.hpp"
-#include "trainer/run_eta.hpp"
 #include "trainer/replay/replay_fidelity.hpp"
+#include "trainer/run_eta.hpp"
 
 namespace fs = std::filesystem;
 
@@ -31,16 +31,6 @@ namespace tdgr {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-// Held-out expert trajectories a task for the replay-fidelity probes (fewer if the run collects fewer).
-constexpr int kFidelityHeldOutPerTask = 20;
-
-std::string fnv1a64_hex(const std::string& bytes) {
-  std::uint64_t h = 0xCBF29CE484222325ull;
-  for (unsigned char c : bytes) h = (h ^ c) * 0x100000001B3ull;
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return buf;
-}
 
 // Peak resident set (VmHWM) in bytes; 0 where /proc is missing.
 long long peak_rss_bytes() {
@@ -108,8 +98,8 @@ Dataset obtain_data(RunConfig& cfg, const std::string& out_dir, ProgressLog& log
 }
 
 // What each stage will do, for the time-left estimate.
-std::vector<StageWork> stage_work(const RunConfig& cfg, const Method& method, const std::vector<Stage>& stages,
-                                  const Dataset& data) {
+std::vector<StageWork> stage_work(const RunConfig& cfg, const Method& method,
+                                  const std::vector<Stage>& stages, const Dataset& data) {
   std::vector<StageWork> work;
   for (size_t s = 0; s < stages.size(); ++s) {
     long long pairs = 0;
@@ -117,7 +107,7 @@ std::vector<StageWork> stage_work(const RunConfig& cfg, const Method& method, co
     StageWork w;
     const bool replays = uses_generator(cfg.method) && s > 0;
     if (replays) w.replay_states = static_cast<double>(replay_samples(cfg.replay_ratio, pairs));
-    const int epochs = cfg.method == "multitask" ? cfg.multitask_epochs
+    const int epochs = cfg.method == "multitask"    ? cfg.multitask_epochs
                        : uses_generator(cfg.method) ? stage_learner_epochs(cfg, static_cast<int>(s))
                                                     : cfg.epochs_per_stage;
     w.learner_samples = static_cast<double>(pairs + w.replay_states) * epochs;
@@ -193,8 +183,8 @@ json::Value run_training(RunConfig cfg, const RunOptions& opt) {
   auto obtain_held_out = [&]() -> const Dataset& {
     if (held_out.trajectories.empty()) {
       log.status("collecting held-out demonstrations for the replay-fidelity measures");
-      held_out = collect_held_out(cfg.data_seed, std::min(kFidelityHeldOutPerTask, cfg.demos_per_task),
-                                  cfg.threads);
+      held_out =
+          collect_held_out(cfg.data_seed, std::min(kFidelityHeldOutPerTask, cfg.demos_per_task), cfg.threads);
     }
     return held_out;
   };
@@ -360,8 +350,8 @@ json::Value run_training(RunConfig cfg, const RunOptions& opt) {
           ++evaluated;
         }
       char buf[128];
-      std::snprintf(buf, sizeof buf, "average success %.1f%% over %d tasks", evaluated ? 100 * sum / evaluated : 0.0,
-                    evaluated);
+      std::snprintf(buf, sizeof buf, "average success %.1f%% over %d tasks",
+                    evaluated ? 100 * sum / evaluated : 0.0, evaluated);
       log.note(prefix + "evaluated: " + buf +
                (fidelity_text.empty() ? "" : "; replay fidelity " + fidelity_text));
     }

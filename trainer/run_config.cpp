@@ -103,18 +103,21 @@ void validate(const RunConfig& c) {
                              std::to_string(c.replay_ratio));
   const auto& layouts = unet_layout_names();
   if (std::find(layouts.begin(), layouts.end(), c.unet) == layouts.end())
-    throw std::runtime_error("--unet: unknown layout '" + c.unet + "'; valid: tiny, small, small-skip, default, paper");
+    throw std::runtime_error("--unet: unknown layout '" + c.unet +
+                             "'; valid: tiny, small, small-skip, default, paper");
   if (c.sampler != "ddpm" && c.sampler != "ddim")
     throw std::runtime_error("--sampler: unknown sampler '" + c.sampler + "'; valid: ddpm, ddim");
   if (c.prediction != "epsilon" && c.prediction != "x0" && c.prediction != "v")
     throw std::runtime_error("--prediction: unknown target '" + c.prediction + "'; valid: epsilon, x0, v");
   if (c.window_norm != "task" && c.window_norm != "none")
-    throw std::runtime_error("--window-norm: unknown normalisation '" + c.window_norm + "'; valid: task, none");
+    throw std::runtime_error("--window-norm: unknown normalisation '" + c.window_norm +
+                             "'; valid: task, none");
   if (c.replay_source != "generator" && c.replay_source != "oracle")
     throw std::runtime_error("--replay: unknown replay source '" + c.replay_source +
                              "'; valid: generator, oracle");
   if (c.replay_source == "oracle" && c.method != "tdgr" && c.method != "dgr")
-    throw std::runtime_error("--replay oracle: only for --method tdgr or dgr (it replays through their budget)");
+    throw std::runtime_error(
+        "--replay oracle: only for --method tdgr or dgr (it replays through their budget)");
   positive("--horizon", c.horizon);
   positive("--gen-steps", c.gen_steps);
   if (c.gen_warmup_steps < 0) throw std::runtime_error("--gen-warmup-steps: expected 0 or more");

@@ -54,7 +54,7 @@ struct RunConfig {
   // generator: replay what the generator generates (the methods); oracle: replay stored real
   // trajectories of the earlier tasks through the same budget and labelling, a diagnostic ceiling
   std::string replay_source = "generator";
-  std::string sampler = "ddim";   // ddpm | ddim
+  std::string sampler = "ddim";  // ddpm | ddim
   int ddim_steps = 50;
 
   // forward transfer's single-task reference: a `--method single` run directory (optional)

@@ -4,6 +4,7 @@
 // learner and the generator of the replay methods run side by side, so a stage's training takes the
 // longer of the two. Before a rate has been measured it is taken from the running stage (live), and
 // before that from a prior measured on this 2-core machine.
+#include <utility>
 #include <vector>
 
 namespace tdgr {
@@ -26,7 +27,10 @@ class RunEta {
   void generator_at(double steps_done, double t);
   // A finished stage's measured parts.
   void stage_done(int stage, double replay_s, double learner_s, double generator_s, double eval_s);
-  void stage_started() { train_start_ = 0, live_learner_ = live_generator_ = 0; }
+  void stage_started() {
+    train_start_ = 0;
+    live_learner_ = live_generator_ = 0;
+  }
 
   // Seconds left in the run, `elapsed` seconds into stage `stage`.
   double remaining(int stage, double elapsed) const;

@@ -182,8 +182,8 @@ TEST_CASE("export: a t-DGR run exports its generator's EMA weights with its layo
   // Well-formed but wrong: a seen task's scale zeroed, or an unseen task given one, is refused.
   for (unsigned at : {0u * 39 + 3, 5u * 39 + 1}) {
     File broken = file;
-    const std::ptrdiff_t offset = reinterpret_cast<const char*>(scale->data() + at) -
-                                  reinterpret_cast<const char*>(file.words.data());
+    const std::ptrdiff_t offset =
+        reinterpret_cast<const char*>(scale->data() + at) - reinterpret_cast<const char*>(file.words.data());
     const float v = at < 39 ? 0.0f : 0.5f;
     std::memcpy(reinterpret_cast<char*>(broken.words.data()) + offset, &v, sizeof v);
     GeneratorInfo gb;

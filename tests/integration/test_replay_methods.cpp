@@ -122,8 +122,8 @@ void check_fidelity(const json::Value& m) {
     CHECK(rows[s].size() == s + 1);
     for (const auto& [task, f] : rows[s].as_object()) {
       CAPTURE(task);
-      for (const char* k : {"spread_ratio", "coverage", "coverage_floor", "precision", "precision_floor",
-                            "channel_distance"})
+      for (const char* k :
+           {"spread_ratio", "coverage", "coverage_floor", "precision", "precision_floor", "channel_distance"})
         CHECK((std::isfinite(f.at(k).as_double()) && f.at(k).as_double() >= 0));
       CHECK(f.at("windows").as_int() > 0);
     }

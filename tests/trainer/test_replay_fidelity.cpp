@@ -83,7 +83,8 @@ TEST_CASE("task standardiser: fitted once per task from real states, decode inve
   TaskStandardizer st;
   std::vector<int> push_wall, push;
   const std::vector<int> ti = trajectory_task_indices(ds);
-  for (size_t i = 0; i < ti.size(); ++i) (ti[i] == kPushWall ? push_wall : push).push_back(static_cast<int>(i));
+  for (size_t i = 0; i < ti.size(); ++i)
+    (ti[i] == kPushWall ? push_wall : push).push_back(static_cast<int>(i));
   st.fit_new_tasks(ds, push_wall);
   CHECK(st.fitted(kPushWall));
   CHECK_FALSE(st.fitted(6));
@@ -151,7 +152,8 @@ TEST_CASE("oracle replay: whole real trajectories of earlier stages, at least th
   const Dataset& ds = demos(1);
   std::vector<Stage> stages(3);
   const std::vector<int> ti = trajectory_task_indices(ds);
-  for (size_t i = 0; i < ti.size(); ++i) stages[ti[i] == kPushWall ? 0 : 1].trajectories.push_back(static_cast<int>(i));
+  for (size_t i = 0; i < ti.size(); ++i)
+    stages[ti[i] == kPushWall ? 0 : 1].trajectories.push_back(static_cast<int>(i));
   const nn::Matrix<float> in = oracle_replay_inputs(ds, stages, 2, {kPushWall, 6}, 500, 7);
   long long pw = 0, push = 0;
   for (Eigen::Index r = 0; r < in.rows(); ++r) {
@@ -168,5 +170,6 @@ TEST_CASE("oracle replay: whole real trajectories of earlier stages, at least th
   CHECK(is_start);
   CHECK((oracle_replay_inputs(ds, stages, 2, {kPushWall, 6}, 500, 7).array() == in.array()).all());
   // the current stage's data is not replayed: push is not before stage 1
-  CHECK_THROWS_WITH(oracle_replay_inputs(ds, stages, 1, {6}, 10, 7), doctest::Contains("no stored trajectory"));
+  CHECK_THROWS_WITH(oracle_replay_inputs(ds, stages, 1, {6}, 10, 7),
+                    doctest::Contains("no stored trajectory"));
 }

@@ -3,8 +3,8 @@
 // made before the measures were part of metrics.json, or to look at one stage closely.
 #include <algorithm>
 #include <cstdio>
-#include <memory>
 #include <filesystem>
+#include <memory>
 #include <stdexcept>
 
 #include "runtime/task_registry.hpp"
@@ -39,7 +39,8 @@ int run_fidelity(const std::string& run_dir, int stage) {
     method->load_state(ck.models, f);
     if (data.trajectories.empty()) {
       data = load_dataset(cfg.data_path);
-      held_out = collect_held_out(cfg.data_seed, std::min(20, cfg.demos_per_task), cfg.threads);
+      held_out =
+          collect_held_out(cfg.data_seed, std::min(kFidelityHeldOutPerTask, cfg.demos_per_task), cfg.threads);
     }
     for (const TaskFidelity& t : method->replay_fidelity(data, held_out))
       std::printf("| %u | %s | %.2f | %.4f (%.4f) | %.4f (%.4f) | %.3f |\n", ck.stages_done,

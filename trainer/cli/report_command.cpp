@@ -111,7 +111,7 @@ int run_report(const std::vector<std::string>& runs, const std::string& referenc
     Settings settings;
     Cell sr, ft, f;
     std::vector<double> wall, rss, replay, learner, generator, eval;
-    std::vector<double> spread, coverage_ratio;  // the last stage's replay fidelity, mean over tasks
+    std::vector<double> spread, coverage_ratio;        // the last stage's replay fidelity, mean over tasks
     std::map<std::uint64_t, std::string> run_of_seed;  // a seed counted twice would narrow the interval
     int seeds = 0;
   };

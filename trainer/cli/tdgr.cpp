@@ -52,8 +52,8 @@ void add_run_flags(CLI::App* app, tdgr::TrainArgs& args, std::vector<CLI::Option
                                   "a --method single run directory: the s_ref of forward transfer"));
   flags.push_back(app->add_option("--replay-ratio", args.given.replay_ratio,
                                   "generated share r of the learner's data (tdgr, dgr, cril)"));
-  flags.push_back(
-      app->add_option("--unet", args.given.unet, "generator U-net: tiny | small | small-skip | default | paper"));
+  flags.push_back(app->add_option("--unet", args.given.unet,
+                                  "generator U-net: tiny | small | small-skip | default | paper"));
   flags.push_back(app->add_option("--horizon", args.given.horizon, "generator window length H"));
   flags.push_back(app->add_option("--gen-steps", args.given.gen_steps, "generator training steps per stage"));
   flags.push_back(app->add_option("--gen-warmup-steps", args.given.gen_warmup_steps,
@@ -74,7 +74,8 @@ void add_run_flags(CLI::App* app, tdgr::TrainArgs& args, std::vector<CLI::Option
 
 int main(int argc, char** argv) {
   CLI::App app{"tdgr: continual imitation learning with trajectory-based deep generative replay"};
-  app.set_version_flag("--version", tdgr::version_report("tdgr") + "  commit      " + tdgr::git_commit() + "\n");
+  app.set_version_flag("--version",
+                       tdgr::version_report("tdgr") + "  commit      " + tdgr::git_commit() + "\n");
   app.require_subcommand(1);
 
   tdgr::CollectArgs collect;

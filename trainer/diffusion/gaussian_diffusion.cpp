@@ -196,7 +196,8 @@ void GaussianDiffusion::target_for(const MatF& x0, const MatF& noise, const std:
       nn::ensure_shape(target, x0.rows(), x0.cols());
       for (Eigen::Index b = 0; b < x0.rows(); ++b) {
         const size_t k = static_cast<size_t>(t[static_cast<size_t>(b)]);
-        target.row(b) = sqrt_alphas_cumprod_[k] * noise.row(b) - sqrt_one_minus_alphas_cumprod_[k] * x0.row(b);
+        target.row(b) =
+            sqrt_alphas_cumprod_[k] * noise.row(b) - sqrt_one_minus_alphas_cumprod_[k] * x0.row(b);
       }
       return;
   }

@@ -19,8 +19,8 @@
 // real windows of the stage's own data.
 #include <array>
 #include <cmath>
-#include <memory>
 #include <limits>
+#include <memory>
 #include <stdexcept>
 
 #include "trainer/methods/method.hpp"
@@ -40,7 +40,9 @@ class WindowReplay final : public Method {
       : gen_(make_unet_generator(cfg.unet, cfg.horizon, time_conditioned, replay_generator_training(cfg),
                                  derive_seed(cfg.seed, "generator"))),
         oracle_(cfg.replay_source == "oracle"),
-        cfg_of_fidelity_(cfg) {}
+        fidelity_sampling_(replay_sample_options(cfg, 0)) {
+    fidelity_sampling_.seed = kProbeSeed;  // the same noise after every stage, so the rows compare
+  }
 
   const char* generator() const override { return "diffusion"; }
 
@@ -99,13 +101,11 @@ class WindowReplay final : public Method {
   std::vector<TaskFidelity> replay_fidelity(const Dataset& data, const Dataset& held_out) override {
     if (oracle_) return {};
     std::vector<TaskFidelity> out;
-    diffusion::SampleOptions so = replay_sample_options(cfg_of_fidelity_, 0);
-    so.seed = kProbeSeed;  // the same noise after every stage, so the rows compare
     for (int k : gen_.seen_tasks()) {
       if (!fidelity_probe_[k])
         fidelity_probe_[k] =
             std::make_unique<FidelityProbe>(make_fidelity_probe(held_out, data, k, gen_.horizon()));
-      out.push_back(generator_fidelity(gen_, *fidelity_probe_[k], so));
+      out.push_back(generator_fidelity(gen_, *fidelity_probe_[k], fidelity_sampling_));
     }
     return out;
   }
@@ -123,8 +123,9 @@ class WindowReplay final : public Method {
     const long long share =
         replay_samples_per_task(cfg.replay_ratio, real, static_cast<int>(replayed.size()));
     if (oracle_)
-      return label_with_learner(ctx.learner, oracle_replay_inputs(ctx.data, ctx.stages, ctx.stage, replayed, share,
-                                                                  stage_seed(cfg, ctx.stage, "replay/oracle")));
+      return label_with_learner(ctx.learner,
+                                oracle_replay_inputs(ctx.data, ctx.stages, ctx.stage, replayed, share,
+                                                     stage_seed(cfg, ctx.stage, "replay/oracle")));
     const ReplayPlan plan = plan_replay(gen_, replayed, share);
     out = gen_.sample(plan.tasks, plan.starts, replay_sample_options(cfg, ctx.stage));
     return label_with_learner(ctx.learner, planned_inputs(out, plan));
@@ -133,7 +134,7 @@ class WindowReplay final : public Method {
   WindowGenerator gen_;
   bool oracle_;
   std::vector<WindowSet> probe_;
-  RunConfig cfg_of_fidelity_;
+  diffusion::SampleOptions fidelity_sampling_;
   std::array<std::unique_ptr<FidelityProbe>, kNumTasks> fidelity_probe_;
 };
 

@@ -21,7 +21,8 @@ nn::Matrix<float> oracle_replay_inputs(const Dataset& ds, const std::vector<Stag
         if (task_index[static_cast<size_t>(t)] == k) pool.push_back(t);
     if (pool.empty())
       throw std::runtime_error("--replay oracle: task " + std::to_string(k) +
-                               " has no stored trajectory in the stages before stage " + std::to_string(stage));
+                               " has no stored trajectory in the stages before stage " +
+                               std::to_string(stage));
     Rng rng(derive_seed(seed, static_cast<std::uint64_t>(k)));
     for (size_t i = pool.size() - 1; i > 0; --i)  // Fisher-Yates
       std::swap(pool[i], pool[rng.next_u64() % (i + 1)]);
@@ -38,7 +39,8 @@ nn::Matrix<float> oracle_replay_inputs(const Dataset& ds, const std::vector<Stag
   for (int t : picked) {
     const Trajectory& tr = ds.trajectories[static_cast<size_t>(t)];
     for (int f = 0; f < tr.length; ++f, ++row) {
-      for (int c = 0; c < kObsDim; ++c) inputs(row, c) = tr.observations[static_cast<size_t>(f) * kObsDim + c];
+      for (int c = 0; c < kObsDim; ++c)
+        inputs(row, c) = tr.observations[static_cast<size_t>(f) * kObsDim + c];
       inputs(row, kObsDim + task_index[static_cast<size_t>(t)]) = 1.0f;
     }
   }

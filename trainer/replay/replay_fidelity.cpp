@@ -46,7 +46,7 @@ WindowSet windows_at(const Dataset& ds, const std::vector<int>& trajs, const std
   return w;
 }
 
-// Standard deviation of column `col` over the rows in [begin, end) with stride 1.
+// Standard deviation of column `col` over the given rows.
 double column_sd(const nn::Matrix<float>& x, Eigen::Index col, const std::vector<Eigen::Index>& rows) {
   if (rows.size() < 2) return 0;
   double m = 0;
@@ -99,7 +99,8 @@ FidelityProbe make_fidelity_probe(const Dataset& held_out, const Dataset& traini
 TaskFidelity measure_fidelity(const FidelityProbe& probe, const WindowSet& gen, bool timed) {
   const WindowSet& real = probe.held_out;
   if (gen.size() != real.size() || gen.horizon != real.horizon)
-    throw std::invalid_argument("measure_fidelity: the generated set must match the probe's size and horizon");
+    throw std::invalid_argument(
+        "measure_fidelity: the generated set must match the probe's size and horizon");
   TaskFidelity f;
   f.task = probe.task;
   f.windows = static_cast<int>(real.size());

@@ -60,6 +60,8 @@ json::Value fidelity_to_json(const TaskFidelity& f);
 // "spread 0.84 cover 0.031/0.021 prec 0.029/0.020" means over tasks, for progress lines and tables.
 std::string fidelity_summary(const std::vector<TaskFidelity>& tasks);
 
+// Held-out expert trajectories a task for the probes (fewer when a run collects fewer demonstrations).
+constexpr int kFidelityHeldOutPerTask = 20;
 // Held-out demonstrations for the probes: `per_task` fresh expert trajectories a task from a seed
 // stream disjoint from collection's and evaluation's.
 Dataset collect_held_out(std::uint64_t data_seed, int per_task, int threads);

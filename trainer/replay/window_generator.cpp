@@ -201,8 +201,9 @@ void WindowGenerator::load_state(const ModelState& s, const std::string& source)
     standardizer_.set(mean, scale, where);
     for (int k = 0; k < kNumTasks; ++k)
       if (standardizer_.fitted(k) != (max_length_[k] > 0))
-        throw std::runtime_error(where + ": standardisation: task " + std::to_string(k) +
-                                 (max_length_[k] > 0 ? " was seen but has no fit" : " has a fit but was never seen"));
+        throw std::runtime_error(
+            where + ": standardisation: task " + std::to_string(k) +
+            (max_length_[k] > 0 ? " was seen but has no fit" : " has a fit but was never seen"));
   }
   ema_net_stale_ = true;
 }
