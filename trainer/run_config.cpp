@@ -129,6 +129,8 @@ void validate(const RunConfig& c) {
                              std::to_string(c.diffusion_steps) + "), found " + std::to_string(c.ddim_steps));
   if (!(c.gen_lr > 0)) throw std::runtime_error("--gen-lr: expected a positive number");
   if (!(c.lr > 0)) throw std::runtime_error("--lr: expected a positive number");
+  if (c.lr_schedule != "constant" && c.lr_schedule != "cosine")
+    throw std::runtime_error("--lr-schedule: unknown schedule '" + c.lr_schedule + "'; valid: constant, cosine");
   if (c.hidden.empty()) throw std::runtime_error("learner.hidden: expected at least one layer");
   for (int h : c.hidden) positive("learner.hidden", h);
 }
@@ -151,6 +153,7 @@ json::Value to_json(const RunConfig& c) {
   learner.set("hidden", c.hidden);
   learner.set("lr", c.lr);
   learner.set("batch_size", c.batch_size);
+  learner.set("lr_schedule", c.lr_schedule);
   learner.set("epochs_per_stage", c.epochs_per_stage);
   learner.set("multitask_epochs", c.multitask_epochs);
   learner.set("first_stage_epochs", c.first_stage_epochs);
@@ -199,6 +202,8 @@ RunConfig config_from_json(const json::Value& v) {
   for (const json::Value& h : learner.at("hidden").as_array())
     c.hidden.push_back(static_cast<int>(h.as_int()));
   c.lr = learner.at("lr").as_double();
+  // absent in runs written before the option existed, which kept the lr constant
+  c.lr_schedule = learner.contains("lr_schedule") ? learner.at("lr_schedule").as_string() : "constant";
   c.batch_size = static_cast<int>(learner.at("batch_size").as_int());
   c.epochs_per_stage = static_cast<int>(learner.at("epochs_per_stage").as_int());
   c.multitask_epochs = static_cast<int>(learner.at("multitask_epochs").as_int());

@@ -25,6 +25,9 @@ struct RunConfig {
   // learner (the paper's: 49 -> 512 x 4 -> 4, Adam 1e-4, batch 32)
   std::vector<int> hidden{512, 512, 512, 512};
   double lr = 1e-4;
+  // constant: the reference's; cosine: each stage's learner lr falls from lr to 0 over its steps
+  // (train_loop.hpp says why)
+  std::string lr_schedule = "constant";
   int batch_size = 32;
   int epochs_per_stage = 30;  // finetune, single (and the continual methods' learner)
   int multitask_epochs = 30;

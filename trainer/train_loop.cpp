@@ -1,5 +1,6 @@
 #include "trainer/train_loop.hpp"
 
+#include <cmath>
 #include <numeric>
 #include <stdexcept>
 #include <vector>
@@ -8,11 +9,32 @@
 
 namespace tdgr {
 
+LrSchedule lr_schedule_from_name(const std::string& name) {
+  if (name == "constant") return LrSchedule::Constant;
+  if (name == "cosine") return LrSchedule::Cosine;
+  throw std::runtime_error("--lr-schedule: unknown schedule '" + name + "'; valid: constant, cosine");
+}
+
+double scheduled_lr(LrSchedule schedule, double base, long step, long total) {
+  if (schedule == LrSchedule::Constant || total <= 0) return base;
+  const double pi = 3.14159265358979323846;
+  return base * 0.5 * (1.0 + std::cos(pi * static_cast<double>(step) / static_cast<double>(total)));
+}
+
 double train_epochs(Learner& learner, const SampleSet& data, int epochs, int batch_size, std::uint64_t seed,
-                    const std::function<void(const EpochReport&)>& on_epoch) {
+                    const std::function<void(const EpochReport&)>& on_epoch, LrSchedule schedule) {
   if (batch_size <= 0) throw std::runtime_error("batch_size: expected a positive number");
   const Eigen::Index n = data.size();
   if (n == 0) throw std::runtime_error("training data is empty");
+  nn::Adam<float>& adam = learner.optimizer();
+  const double base_lr = adam.lr();
+  struct RestoreLr {  // also when a callback throws
+    nn::Adam<float>& adam;
+    double lr;
+    ~RestoreLr() { adam.set_lr(lr); }
+  } restore{adam, base_lr};
+  const long batches_per_epoch = static_cast<long>((n + batch_size - 1) / batch_size);
+  const long total_steps = batches_per_epoch * epochs;
   std::vector<Eigen::Index> order(static_cast<size_t>(n));
   std::iota(order.begin(), order.end(), 0);
   Rng rng(derive_seed(seed, "train/shuffle"));
@@ -34,6 +56,7 @@ double train_epochs(Learner& learner, const SampleSet& data, int epochs, int bat
         xb.row(r) = data.inputs.row(order[start + r]);
         yb.row(r) = data.targets.row(order[start + r]);
       }
+      adam.set_lr(scheduled_lr(schedule, base_lr, report.steps + batches, total_steps));
       loss_sum += learner.train_step(xb, yb);
       ++batches;
     }

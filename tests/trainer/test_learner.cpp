@@ -5,6 +5,7 @@
 #include "runtime/mlp.hpp"
 #include "runtime/rng.hpp"
 #include "trainer/learner.hpp"
+#include "trainer/train_loop.hpp"
 
 using namespace tdgr;
 
@@ -57,4 +58,32 @@ TEST_CASE("learner: training lowers the loss and is deterministic") {
   const nn::Matrix<float> a = train(5), b = train(5), c = train(6);
   CHECK(a == b);
   CHECK_FALSE(a == c);
+}
+
+TEST_CASE("learner schedule: the cosine falls from the lr to 0, and train_epochs follows it step by step") {
+  CHECK(scheduled_lr(LrSchedule::Constant, 1e-4, 7, 10) == 1e-4);
+  CHECK(scheduled_lr(LrSchedule::Cosine, 1e-4, 0, 10) == 1e-4);
+  CHECK(scheduled_lr(LrSchedule::Cosine, 1e-4, 5, 10) == doctest::Approx(0.5e-4).epsilon(1e-12));
+  CHECK(scheduled_lr(LrSchedule::Cosine, 1e-4, 9, 10) < 0.03e-4);
+  CHECK(lr_schedule_from_name("cosine") == LrSchedule::Cosine);
+  CHECK_THROWS_WITH(lr_schedule_from_name("linear"),
+                    "--lr-schedule: unknown schedule 'linear'; valid: constant, cosine");
+
+  // One sample, so that every epoch is one batch in the same order: 4 epochs are 4 steps, at lr times
+  // 1, (1 + cos(pi/4))/2, 1/2 and (1 + cos(3pi/4))/2, and the same steps by hand give the same bits.
+  Rng rng(4);
+  SampleSet one{random_batch(1, 49, rng), random_batch(1, 4, rng)};
+  Learner scheduled(LearnerConfig{}, 8), by_hand(LearnerConfig{}, 8);
+  train_epochs(scheduled, one, 4, 32, 1, {}, LrSchedule::Cosine);
+  for (int k = 0; k < 4; ++k) {
+    by_hand.optimizer().set_lr(scheduled_lr(LrSchedule::Cosine, 1e-4, k, 4));
+    by_hand.train_step(one.inputs, one.targets);
+  }
+  CHECK(scheduled.params()[0]->value == by_hand.params()[0]->value);
+  CHECK(scheduled.params()[4]->value == by_hand.params()[4]->value);
+  CHECK(scheduled.optimizer().lr() == 1e-4);  // left as found, for the next stage's call
+
+  Learner constant(LearnerConfig{}, 8);
+  train_epochs(constant, one, 4, 32, 1, {}, LrSchedule::Constant);
+  CHECK_FALSE(constant.params()[0]->value == scheduled.params()[0]->value);
 }

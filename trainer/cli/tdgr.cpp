@@ -46,6 +46,8 @@ void add_run_flags(CLI::App* app, tdgr::TrainArgs& args, std::vector<CLI::Option
                                   "tdgr, dgr, cril: learner epochs at the first stage (0: --epochs)"));
   flags.push_back(app->add_option("--batch-size", args.given.batch_size, "learner batch size"));
   flags.push_back(app->add_option("--lr", args.given.lr, "learner learning rate"));
+  flags.push_back(app->add_option("--lr-schedule", args.given.lr_schedule,
+                                  "learner lr over each stage: constant | cosine (to 0)"));
   flags.push_back(
       app->add_option("--eval-episodes", args.given.eval_episodes, "evaluation episodes per task"));
   flags.push_back(app->add_option("--reference", args.given.reference_run,

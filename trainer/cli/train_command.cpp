@@ -33,6 +33,8 @@ RunConfig resolve_run_config(const TrainArgs& a) {
       c.batch_size = g.batch_size;
     else if (f == "--lr")
       c.lr = g.lr;
+    else if (f == "--lr-schedule")
+      c.lr_schedule = g.lr_schedule;
     else if (f == "--eval-episodes")
       c.eval_episodes = g.eval_episodes;
     else if (f == "--reference")

@@ -129,7 +129,8 @@ class Cril final : public Method {
           dynamics_s = timed([&] {
             train_epochs(dynamics_, transitions, cfg.epochs_per_stage, cfg.batch_size,
                          stage_seed(cfg, ctx.stage, "cril/dynamics"),
-                         [&](const EpochReport& r) { report.epoch("dynamics", r); });
+                         [&](const EpochReport& r) { report.epoch("dynamics", r); },
+                         lr_schedule_from_name(cfg.lr_schedule));
           });
         },
         [&] {

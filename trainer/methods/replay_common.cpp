@@ -96,7 +96,8 @@ std::function<void()> learner_job(StageContext& ctx, const SampleSet& samples, S
     ctx.learner_s = timed([&] {
       train_epochs(ctx.learner, samples, stage_learner_epochs(cfg, ctx.stage), cfg.batch_size,
                    stage_seed(cfg, ctx.stage, "learner"),
-                   [&](const EpochReport& r) { report.epoch("learner", r); });
+                   [&](const EpochReport& r) { report.epoch("learner", r); },
+                   lr_schedule_from_name(cfg.lr_schedule));
     });
   };
 }

@@ -130,6 +130,8 @@ class Adam {
   std::vector<Matrix<T>>& second_moments() { return v_; }
   const ParamList<T>& params() const { return params_; }
   double lr() const { return cfg_.lr; }
+  // The step size of the steps that follow (a schedule sets it before each step).
+  void set_lr(double lr) { cfg_.lr = lr; }
 
  private:
   ParamList<T> params_;
