@@ -10,6 +10,7 @@ add_library(tdgr_trainer STATIC
   samples.cpp
   train_loop.cpp
   run_config.cpp
+  config_fields.cpp
   metrics.cpp
   checkpoint.cpp
   progress.cpp
@@ -17,6 +18,7 @@ add_library(tdgr_trainer STATIC
   run_eta.cpp
   build_info.cpp
   figures.cpp
+  methods/method_registry.cpp
   methods/basic_methods.cpp
   methods/replay_common.cpp
   methods/generative_replay.cpp

@@ -15,6 +15,7 @@
 #include "trainer/checkpoint.hpp"
 #include "trainer/json.hpp"
 #include "trainer/learner.hpp"
+#include "trainer/methods/method_registry.hpp"
 #include "trainer/methods/replay_common.hpp"
 #include "trainer/replay/window_generator.hpp"
 #include "trainer/run_config.hpp"
@@ -82,7 +83,7 @@ std::string prediction_of(const json::Value& config) {
 std::string generator_file_bytes(const RunConfig& cfg, const std::string& prediction, const ModelState& state,
                                  int stage, const std::string& run_dir, const std::string& source,
                                  long long* params) {
-  const bool time_conditioned = cfg.method == "tdgr";
+  const bool time_conditioned = method_info(cfg.method).time_conditioned;
   const GeneratorTraining training = replay_generator_training(cfg);
   // Rebuilding the generator and loading the state checks every name and shape against the layout.
   WindowGenerator gen = make_unet_generator(cfg.unet, cfg.horizon, time_conditioned, training, cfg.seed);
@@ -241,7 +242,7 @@ ExportResult export_run(const ExportOptions& opt) {
 
   std::string generator;
   if (const ModelState* g = find_model(ck, "generator");
-      g && (cfg.method == "tdgr" || cfg.method == "dgr") && cfg.replay_source == "generator") {
+      g && method_info(cfg.method).window_replay && cfg.replay_source == "generator") {
     r.generator_path = out + "/generator.tdgrg";
     generator = generator_file_bytes(cfg, prediction_of(config), *g, r.stage, opt.run_dir, r.checkpoint,
                                      &r.generator_params);

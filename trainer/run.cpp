@@ -17,6 +17,7 @@
 #include "trainer/export.hpp"
 #include "trainer/figures.hpp"
 #include "trainer/methods/method.hpp"
+#include "trainer/methods/method_registry.hpp"
 #include "trainer/methods/replay_common.hpp"
 #include "trainer/metrics.hpp"
 #include "trainer/progress.hpp"
@@ -107,9 +108,7 @@ std::vector<StageWork> stage_work(const RunConfig& cfg, const Method& method,
     StageWork w;
     const bool replays = uses_generator(cfg.method) && s > 0;
     if (replays) w.replay_states = static_cast<double>(replay_samples(cfg.replay_ratio, pairs));
-    const int epochs = cfg.method == "multitask"    ? cfg.multitask_epochs
-                       : uses_generator(cfg.method) ? stage_learner_epochs(cfg, static_cast<int>(s))
-                                                    : cfg.epochs_per_stage;
+    const int epochs = method.learner_epochs(cfg, static_cast<int>(s));
     w.learner_samples = static_cast<double>(pairs + w.replay_states) * epochs;
     if (uses_generator(cfg.method) && cfg.replay_source == "generator")
       w.generator_steps = static_cast<double>(stage_generator_steps(cfg, static_cast<int>(s)));
@@ -126,7 +125,8 @@ std::vector<StageWork> stage_work(const RunConfig& cfg, const Method& method,
 
 std::vector<double> load_reference_success(const std::string& run_dir) {
   const json::Value m = json::parse_file(run_dir + "/metrics.json");
-  if (m.at("method").as_string() != "single")
+  const MethodInfo* method = find_method_info(m.at("method").as_string());
+  if (!method || !method->single_task)
     throw std::runtime_error(run_dir + "/metrics.json: method: expected a 'single' reference run, found '" +
                              m.at("method").as_string() + "'");
   if (!m.at("complete").as_bool())
@@ -160,7 +160,8 @@ json::Value run_training(RunConfig cfg, const RunOptions& opt) {
   fs::create_directories(opt.out_dir + "/checkpoints");
   ProgressLog log(opt.out_dir + "/progress.jsonl", opt.quiet);
 
-  auto method = make_method(cfg);
+  const MethodInfo& info = method_info(cfg.method);
+  auto method = info.make(cfg);
   std::vector<double> reference;
   if (!cfg.reference_run.empty()) reference = load_reference_success(cfg.reference_run);
   const Dataset data = obtain_data(cfg, opt.out_dir, log);
@@ -228,11 +229,11 @@ json::Value run_training(RunConfig cfg, const RunOptions& opt) {
     log.record(first_stage, opt.resume ? "binary (resume)" : "binary", f);
   }
   auto build_metrics = [&](bool complete) {
-    const ContinualMetrics cm = compute_metrics(stages, matrix, reference, method->single_task());
+    const ContinualMetrics cm = compute_metrics(stages, matrix, reference, info.single_task);
     json::Value m;
     m.set("benchmark", cfg.benchmark);
     m.set("method", cfg.method);
-    m.set("generator", method->generator() ? json::Value(method->generator()) : json::Value());
+    m.set("generator", info.generator ? json::Value(info.generator) : json::Value());
     m.set("preset", cfg.preset);
     m.set("seed", cfg.seed);
     m.set("complete", complete);
@@ -249,7 +250,7 @@ json::Value run_training(RunConfig cfg, const RunOptions& opt) {
     const json::Value summary = metrics_to_json(cm);
     for (const auto& [k, v] : summary.as_object()) m.set(k, v);
     m.set("reference_run", cfg.reference_run.empty() ? json::Value() : json::Value(cfg.reference_run));
-    if (method->generator()) {
+    if (info.generator) {
       json::Value g = json::Value::array();
       for (const auto& r : gen_loss) g.push_back(r);
       m.set("generator_loss_matrix", g);
@@ -323,7 +324,7 @@ json::Value run_training(RunConfig cfg, const RunOptions& opt) {
     matrix.push_back(row);
     json::Value f;
     f.set("success", row);
-    if (method->generator()) {
+    if (info.generator) {
       const std::vector<double> losses = method->generator_losses(data);
       if (!losses.empty()) {
         gen_loss.push_back(losses);

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <stdexcept>
 
-#include "runtime/version.hpp"
+#include "trainer/methods/method_registry.hpp"
 #include "trainer/replay/window_generator.hpp"
 
 namespace tdgr {
@@ -42,13 +42,9 @@ std::vector<std::string> preset_names() {
   return n;
 }
 
-const std::vector<std::string>& method_names() {
-  static const std::vector<std::string> names{"finetune", "multitask", "single", "tdgr", "dgr", "cril"};
-  return names;
-}
-
 bool uses_generator(const std::string& method) {
-  return method == "tdgr" || method == "dgr" || method == "cril";
+  const MethodInfo* m = find_method_info(method);
+  return m && m->generator;
 }
 
 RunConfig preset_config(const std::string& preset) {
@@ -84,10 +80,7 @@ void validate(const RunConfig& c) {
   };
   if (c.benchmark != "cw10" && c.benchmark != "cw20" && c.benchmark != "bb10")
     throw std::runtime_error("--benchmark: unknown benchmark '" + c.benchmark + "'; valid: cw10, cw20, bb10");
-  const auto& m = method_names();
-  if (std::find(m.begin(), m.end(), c.method) == m.end())
-    throw std::runtime_error("--method: unknown method '" + c.method +
-                             "'; valid: finetune, multitask, single, tdgr, dgr, cril");
+  const MethodInfo& method = method_info(c.method);  // throws for an unknown name
   positive("--batch-size", c.batch_size);
   positive("--epochs", c.epochs_per_stage);
   positive("--multitask-epochs", c.multitask_epochs);
@@ -115,7 +108,7 @@ void validate(const RunConfig& c) {
   if (c.replay_source != "generator" && c.replay_source != "oracle")
     throw std::runtime_error("--replay: unknown replay source '" + c.replay_source +
                              "'; valid: generator, oracle");
-  if (c.replay_source == "oracle" && c.method != "tdgr" && c.method != "dgr")
+  if (c.replay_source == "oracle" && !method.window_replay)
     throw std::runtime_error(
         "--replay oracle: only for --method tdgr or dgr (it replays through their budget)");
   positive("--horizon", c.horizon);
@@ -135,104 +128,6 @@ void validate(const RunConfig& c) {
   for (int h : c.hidden) positive("learner.hidden", h);
 }
 
-json::Value to_json(const RunConfig& c) {
-  json::Value v;
-  v.set("benchmark", c.benchmark);
-  v.set("method", c.method);
-  v.set("generator", uses_generator(c.method) ? json::Value("diffusion") : json::Value());
-  v.set("preset", c.preset);
-  v.set("seed", c.seed);
-  v.set("threads", c.threads);
-  json::Value data;
-  data.set("path", c.data_path);
-  data.set("demos_per_task", c.demos_per_task);
-  data.set("collect_seed", c.data_seed);
-  data.set("fnv1a64", c.data_checksum);
-  v.set("data", data);
-  json::Value learner;
-  learner.set("hidden", c.hidden);
-  learner.set("lr", c.lr);
-  learner.set("batch_size", c.batch_size);
-  learner.set("lr_schedule", c.lr_schedule);
-  learner.set("epochs_per_stage", c.epochs_per_stage);
-  learner.set("multitask_epochs", c.multitask_epochs);
-  learner.set("first_stage_epochs", c.first_stage_epochs);
-  v.set("learner", learner);
-  json::Value eval;
-  eval.set("episodes", c.eval_episodes);
-  eval.set("max_steps", c.eval_max_steps);
-  v.set("eval", eval);
-  json::Value replay;
-  replay.set("ratio", c.replay_ratio);
-  replay.set("unet", c.unet);
-  replay.set("horizon", c.horizon);
-  replay.set("gen_steps", static_cast<long long>(c.gen_steps));
-  replay.set("gen_warmup_steps", static_cast<long long>(c.gen_warmup_steps));
-  replay.set("gen_batch_size", c.gen_batch_size);
-  replay.set("gen_lr", c.gen_lr);
-  replay.set("diffusion_steps", c.diffusion_steps);
-  replay.set("sampler", c.sampler);
-  replay.set("ddim_steps", c.ddim_steps);
-  replay.set("prediction", c.prediction);
-  replay.set("window_norm", c.window_norm);
-  replay.set("source", c.replay_source);
-  v.set("replay", replay);
-  v.set("reference_run", c.reference_run.empty() ? json::Value() : json::Value(c.reference_run));
-  json::Value ver;
-  ver.set("report", version_report("tdgr"));
-  ver.set("tdgr", version());
-  v.set("version", ver);
-  return v;
-}
-
-RunConfig config_from_json(const json::Value& v) {
-  RunConfig c;
-  c.benchmark = v.at("benchmark").as_string();
-  c.method = v.at("method").as_string();
-  c.preset = v.at("preset").as_string();
-  c.seed = v.at("seed").as_uint64();
-  c.threads = static_cast<int>(v.at("threads").as_int());
-  const json::Value& data = v.at("data");
-  c.data_path = data.at("path").as_string();
-  c.demos_per_task = static_cast<int>(data.at("demos_per_task").as_int());
-  c.data_seed = data.at("collect_seed").as_uint64();
-  c.data_checksum = data.at("fnv1a64").as_string();
-  const json::Value& learner = v.at("learner");
-  c.hidden.clear();
-  for (const json::Value& h : learner.at("hidden").as_array())
-    c.hidden.push_back(static_cast<int>(h.as_int()));
-  c.lr = learner.at("lr").as_double();
-  // absent in runs written before the option existed, which kept the lr constant
-  c.lr_schedule = learner.contains("lr_schedule") ? learner.at("lr_schedule").as_string() : "constant";
-  c.batch_size = static_cast<int>(learner.at("batch_size").as_int());
-  c.epochs_per_stage = static_cast<int>(learner.at("epochs_per_stage").as_int());
-  c.multitask_epochs = static_cast<int>(learner.at("multitask_epochs").as_int());
-  if (learner.contains("first_stage_epochs"))  // absent in runs written before the flag existed
-    c.first_stage_epochs = static_cast<int>(learner.at("first_stage_epochs").as_int());
-  const json::Value& eval = v.at("eval");
-  c.eval_episodes = static_cast<int>(eval.at("episodes").as_int());
-  c.eval_max_steps = static_cast<int>(eval.at("max_steps").as_int());
-  if (v.contains("replay")) {  // absent in runs written before generative replay existed
-    const json::Value& r = v.at("replay");
-    c.replay_ratio = r.at("ratio").as_double();
-    c.unet = r.at("unet").as_string();
-    c.horizon = static_cast<int>(r.at("horizon").as_int());
-    c.gen_steps = static_cast<long>(r.at("gen_steps").as_int());
-    c.gen_warmup_steps = static_cast<long>(r.at("gen_warmup_steps").as_int());
-    c.gen_batch_size = static_cast<int>(r.at("gen_batch_size").as_int());
-    c.gen_lr = r.at("gen_lr").as_double();
-    c.diffusion_steps = static_cast<int>(r.at("diffusion_steps").as_int());
-    c.sampler = r.at("sampler").as_string();
-    c.ddim_steps = static_cast<int>(r.at("ddim_steps").as_int());
-    c.prediction = r.contains("prediction") ? r.at("prediction").as_string() : "epsilon";
-    // absent in runs written before the options existed, which replayed raw generated windows
-    c.window_norm = r.contains("window_norm") ? r.at("window_norm").as_string() : "none";
-    c.replay_source = r.contains("source") ? r.at("source").as_string() : "generator";
-  }
-  const json::Value& ref = v.at("reference_run");
-  c.reference_run = ref.is_null() ? "" : ref.as_string();
-  validate(c);
-  return c;
-}
+// to_json and config_from_json walk the field table (config_fields.cpp).
 
 }  // namespace tdgr

@@ -11,7 +11,7 @@ namespace tdgr {
 
 struct RunConfig {
   std::string benchmark = "cw10";   // cw10 | cw20 | bb10
-  std::string method = "finetune";  // finetune | multitask | single
+  std::string method = "finetune";  // a name of methods/method_registry.hpp
   std::string preset = "default";
   std::uint64_t seed = 1;
   int threads = 2;
@@ -68,8 +68,8 @@ struct RunConfig {
 std::vector<std::string> preset_names();
 // The preset's values for everything a preset sets; throws for an unknown name listing the valid ones.
 RunConfig preset_config(const std::string& preset);
-const std::vector<std::string>& method_names();
-// Whether the method trains a generator (tdgr, dgr, cril).
+// Whether the method trains a generator (tdgr, dgr, cril): its registry row says
+// (methods/method_registry.hpp); false for a name that is no method.
 bool uses_generator(const std::string& method);
 
 // Throws std::runtime_error naming the field for any value out of range.

@@ -10,6 +10,7 @@
 #include "trainer/atomic_file.hpp"
 #include "trainer/cli/commands.hpp"
 #include "trainer/collect.hpp"
+#include "trainer/methods/method_registry.hpp"
 
 namespace fs = std::filesystem;
 
@@ -43,10 +44,8 @@ std::string pct(const json::Value& v) {
 }
 
 std::string method_label(const std::string& m) {
-  if (m == "tdgr") return "t-DGR";
-  if (m == "dgr") return "DGR";
-  if (m == "cril") return "CRIL";
-  return m;
+  const MethodInfo* info = find_method_info(m);
+  return info ? info->label : m;
 }
 
 // "ddpm", "ddim:K" -> the config's sampler fields; throws for anything else.

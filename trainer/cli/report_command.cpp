@@ -11,6 +11,7 @@
 
 #include "runtime/task_registry.hpp"
 #include "trainer/cli/commands.hpp"
+#include "trainer/methods/method_registry.hpp"
 #include "trainer/methods/replay_common.hpp"
 #include "trainer/metrics.hpp"
 #include "trainer/run_config.hpp"
@@ -127,7 +128,7 @@ int run_report(const std::vector<std::string>& runs, const std::string& referenc
       matrix.push_back(r);
     }
     const std::string method = m.at("method").as_string();
-    const ContinualMetrics cm = compute_metrics(stages_of(m), matrix, reference, method == "single");
+    const ContinualMetrics cm = compute_metrics(stages_of(m), matrix, reference, method_info(method).single_task);
     // The label names the replay ratio and sampler of generative replay runs (the ablations' axes).
     std::string base = m.at("benchmark").as_string() + " " + method;
     std::optional<RunConfig> cfg;  // none for a run without config.json

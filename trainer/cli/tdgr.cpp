@@ -4,11 +4,14 @@
 #include <cstdio>
 #include <exception>
 #include <string>
+#include <type_traits>
+#include <variant>
 #include <vector>
 
 #include "runtime/version.hpp"
 #include "trainer/build_info.hpp"
 #include "trainer/cli/commands.hpp"
+#include "trainer/config_fields.hpp"
 #include "trainer/export.hpp"
 
 namespace {
@@ -27,50 +30,22 @@ const CLI::Validator kUnsigned(
     },
     "UINT");
 
+// One option per row of the field table that has a flag, bound to that field of args.given.
 void add_run_flags(CLI::App* app, tdgr::TrainArgs& args, std::vector<CLI::Option*>& flags) {
-  flags.push_back(app->add_option("--benchmark", args.given.benchmark, "cw10 | cw20 | bb10"));
-  flags.push_back(
-      app->add_option("--method", args.given.method, "finetune | multitask | single | tdgr | dgr | cril"));
-  flags.push_back(app->add_option("--seed", args.given.seed, "run seed (learner init, shuffling, evaluation)")
-                      ->check(kUnsigned));
-  flags.push_back(
-      app->add_option("--threads", args.given.threads, "worker threads")->check(CLI::Range(1, 256)));
-  flags.push_back(
-      app->add_option("--data", args.given.data_path, "demonstrations (default: collect into the run)"));
-  flags.push_back(
-      app->add_option("--demos-per-task", args.given.demos_per_task, "demonstrations to collect per task"));
-  flags.push_back(app->add_option("--epochs", args.given.epochs_per_stage, "learner epochs per stage"));
-  flags.push_back(
-      app->add_option("--multitask-epochs", args.given.multitask_epochs, "epochs of the multitask learner"));
-  flags.push_back(app->add_option("--first-stage-epochs", args.given.first_stage_epochs,
-                                  "tdgr, dgr, cril: learner epochs at the first stage (0: --epochs)"));
-  flags.push_back(app->add_option("--batch-size", args.given.batch_size, "learner batch size"));
-  flags.push_back(app->add_option("--lr", args.given.lr, "learner learning rate"));
-  flags.push_back(app->add_option("--lr-schedule", args.given.lr_schedule,
-                                  "learner lr over each stage: constant | cosine (to 0)"));
-  flags.push_back(
-      app->add_option("--eval-episodes", args.given.eval_episodes, "evaluation episodes per task"));
-  flags.push_back(app->add_option("--reference", args.given.reference_run,
-                                  "a --method single run directory: the s_ref of forward transfer"));
-  flags.push_back(app->add_option("--replay-ratio", args.given.replay_ratio,
-                                  "generated share r of the learner's data (tdgr, dgr, cril)"));
-  flags.push_back(app->add_option("--unet", args.given.unet,
-                                  "generator U-net: tiny | small | small-skip | default | paper"));
-  flags.push_back(app->add_option("--horizon", args.given.horizon, "generator window length H"));
-  flags.push_back(app->add_option("--gen-steps", args.given.gen_steps, "generator training steps per stage"));
-  flags.push_back(app->add_option("--gen-warmup-steps", args.given.gen_warmup_steps,
-                                  "extra generator steps at the first stage"));
-  flags.push_back(app->add_option("--gen-batch-size", args.given.gen_batch_size, "generator batch size"));
-  flags.push_back(app->add_option("--gen-lr", args.given.gen_lr, "generator learning rate"));
-  flags.push_back(app->add_option("--diffusion-steps", args.given.diffusion_steps, "diffusion steps T"));
-  flags.push_back(app->add_option("--sampler", args.given.sampler, "replay sampler: ddpm | ddim"));
-  flags.push_back(app->add_option("--ddim-steps", args.given.ddim_steps, "DDIM steps K (--sampler ddim)"));
-  flags.push_back(
-      app->add_option("--prediction", args.given.prediction, "generator target: epsilon | x0 | v"));
-  flags.push_back(app->add_option("--window-norm", args.given.window_norm,
-                                  "generator windows: task (standardised per task and channel) | none"));
-  flags.push_back(app->add_option("--replay", args.given.replay_source,
-                                  "tdgr, dgr: generator | oracle (stored real trajectories; a diagnostic)"));
+  for (const tdgr::ConfigField& f : tdgr::config_fields()) {
+    if (!f.flag) continue;
+    CLI::Option* o = std::visit(
+        [&](auto m) -> CLI::Option* {
+          if constexpr (std::is_same_v<decltype(m), tdgr::DerivedValue>)
+            return nullptr;
+          else
+            return app->add_option(f.flag, args.given.*m, f.help);
+        },
+        f.member);
+    if (f.check == tdgr::FlagCheck::unsigned_integer) o->check(kUnsigned);
+    if (f.check == tdgr::FlagCheck::thread_count) o->check(CLI::Range(1, 256));
+    flags.push_back(o);
+  }
 }
 }  // namespace
 

@@ -4,69 +4,16 @@
 
 #include "runtime/task_registry.hpp"
 #include "trainer/cli/commands.hpp"
+#include "trainer/config_fields.hpp"
 
 namespace tdgr {
 
 RunConfig resolve_run_config(const TrainArgs& a) {
   RunConfig c = preset_config(a.preset);
-  const RunConfig& g = a.given;
-  for (const std::string& f : a.overrides) {
-    if (f == "--benchmark")
-      c.benchmark = g.benchmark;
-    else if (f == "--method")
-      c.method = g.method;
-    else if (f == "--seed")
-      c.seed = g.seed;
-    else if (f == "--threads")
-      c.threads = g.threads;
-    else if (f == "--data")
-      c.data_path = g.data_path;
-    else if (f == "--demos-per-task")
-      c.demos_per_task = g.demos_per_task;
-    else if (f == "--epochs")
-      c.epochs_per_stage = g.epochs_per_stage;
-    else if (f == "--multitask-epochs")
-      c.multitask_epochs = g.multitask_epochs;
-    else if (f == "--first-stage-epochs")
-      c.first_stage_epochs = g.first_stage_epochs;
-    else if (f == "--batch-size")
-      c.batch_size = g.batch_size;
-    else if (f == "--lr")
-      c.lr = g.lr;
-    else if (f == "--lr-schedule")
-      c.lr_schedule = g.lr_schedule;
-    else if (f == "--eval-episodes")
-      c.eval_episodes = g.eval_episodes;
-    else if (f == "--reference")
-      c.reference_run = g.reference_run;
-    else if (f == "--replay-ratio")
-      c.replay_ratio = g.replay_ratio;
-    else if (f == "--unet")
-      c.unet = g.unet;
-    else if (f == "--horizon")
-      c.horizon = g.horizon;
-    else if (f == "--gen-steps")
-      c.gen_steps = g.gen_steps;
-    else if (f == "--gen-warmup-steps")
-      c.gen_warmup_steps = g.gen_warmup_steps;
-    else if (f == "--gen-batch-size")
-      c.gen_batch_size = g.gen_batch_size;
-    else if (f == "--gen-lr")
-      c.gen_lr = g.gen_lr;
-    else if (f == "--diffusion-steps")
-      c.diffusion_steps = g.diffusion_steps;
-    else if (f == "--sampler")
-      c.sampler = g.sampler;
-    else if (f == "--ddim-steps")
-      c.ddim_steps = g.ddim_steps;
-    else if (f == "--prediction")
-      c.prediction = g.prediction;
-    else if (f == "--window-norm")
-      c.window_norm = g.window_norm;
-    else if (f == "--replay")
-      c.replay_source = g.replay_source;
-    else
-      throw std::logic_error("unhandled flag " + f);
+  for (const std::string& flag : a.overrides) {
+    const ConfigField* f = config_field_by_flag(flag);
+    if (!f) throw std::logic_error("unhandled flag " + flag);
+    copy_field(*f, a.given, c);
   }
   return c;
 }

@@ -6,6 +6,7 @@
 #include "runtime/rng.hpp"
 #include "runtime/task.hpp"
 #include "trainer/methods/method.hpp"
+#include "trainer/methods/method_registry.hpp"
 #include "trainer/samples.hpp"
 
 namespace tdgr {
@@ -36,7 +37,7 @@ void train_on_stage(StageContext& ctx, int epochs) {
 
 class Finetune final : public Method {
  public:
-  void learn_stage(StageContext& ctx) override { train_on_stage(ctx, ctx.config.epochs_per_stage); }
+  void learn_stage(StageContext& ctx) override { train_on_stage(ctx, learner_epochs(ctx.config, ctx.stage)); }
 };
 
 class Multitask final : public Method {
@@ -44,7 +45,8 @@ class Multitask final : public Method {
   std::vector<Stage> stream(const RunConfig&, const Dataset& data) const override {
     return make_multitask_stream(data);
   }
-  void learn_stage(StageContext& ctx) override { train_on_stage(ctx, ctx.config.multitask_epochs); }
+  int learner_epochs(const RunConfig& cfg, int) const override { return cfg.multitask_epochs; }
+  void learn_stage(StageContext& ctx) override { train_on_stage(ctx, learner_epochs(ctx.config, ctx.stage)); }
 };
 
 class SingleTask final : public Method {
@@ -55,26 +57,24 @@ class SingleTask final : public Method {
   }
   void learn_stage(StageContext& ctx) override {
     ctx.learner.reset(stage_seed(ctx.config, ctx.stage, "single/init"));
-    train_on_stage(ctx, ctx.config.epochs_per_stage);
+    train_on_stage(ctx, learner_epochs(ctx.config, ctx.stage));
   }
   std::vector<int> eval_tasks(const std::vector<Stage>& stages, int stage) const override {
     return {stages[stage].own_task};
   }
-  bool single_task() const override { return true; }
 };
+
+std::unique_ptr<Method> make_finetune(const RunConfig&) { return std::make_unique<Finetune>(); }
+std::unique_ptr<Method> make_multitask(const RunConfig&) { return std::make_unique<Multitask>(); }
+std::unique_ptr<Method> make_single(const RunConfig&) { return std::make_unique<SingleTask>(); }
 
 }  // namespace
 
-std::unique_ptr<Method> make_method(const RunConfig& cfg) {
-  const std::string& name = cfg.method;
-  if (name == "finetune") return std::make_unique<Finetune>();
-  if (name == "multitask") return std::make_unique<Multitask>();
-  if (name == "single") return std::make_unique<SingleTask>();
-  if (name == "tdgr") return make_window_replay(cfg, true);
-  if (name == "dgr") return make_window_replay(cfg, false);
-  if (name == "cril") return make_cril(cfg);
-  throw std::runtime_error("--method: unknown method '" + name +
-                           "'; valid: finetune, multitask, single, tdgr, dgr, cril");
-}
+// name, label, generator, window replay, time-conditioned, single-task, factory
+TDGR_DEFINE_METHOD(finetune){"finetune", "finetune", nullptr, false, false, false, &make_finetune};
+TDGR_DEFINE_METHOD(multitask){"multitask", "multitask", nullptr, false, false, false, &make_multitask};
+TDGR_DEFINE_METHOD(single){"single", "single", nullptr, false, false, true, &make_single};
+
+std::unique_ptr<Method> make_method(const RunConfig& cfg) { return method_info(cfg.method).make(cfg); }
 
 }  // namespace tdgr

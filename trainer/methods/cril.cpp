@@ -20,6 +20,7 @@
 
 #include "trainer/diffusion/mlp_denoiser.hpp"
 #include "trainer/methods/method.hpp"
+#include "trainer/methods/method_registry.hpp"
 #include "trainer/methods/replay_common.hpp"
 #include "trainer/replay/replay_budget.hpp"
 #include "trainer/replay/window_generator.hpp"
@@ -91,7 +92,9 @@ class Cril final : public Method {
       : start_(make_start_generator(cfg)),
         dynamics_(dynamics_config(cfg), derive_seed(cfg.seed, "cril/dynamics")) {}
 
-  const char* generator() const override { return "diffusion"; }
+  int learner_epochs(const RunConfig& cfg, int stage) const override {
+    return stage_learner_epochs(cfg, stage);
+  }
 
   void learn_stage(StageContext& ctx) override {
     const RunConfig& cfg = ctx.config;
@@ -228,8 +231,11 @@ class Cril final : public Method {
   WindowSet probe_;
 };
 
+std::unique_ptr<Method> make_cril(const RunConfig& cfg) { return std::make_unique<Cril>(cfg); }
+
 }  // namespace
 
-std::unique_ptr<Method> make_cril(const RunConfig& cfg) { return std::make_unique<Cril>(cfg); }
+// Its generator makes start states, not windows: no replay fidelity, no generator.tdgrg, no oracle.
+TDGR_DEFINE_METHOD(cril){"cril", "CRIL", "diffusion", false, false, false, &make_cril};
 
 }  // namespace tdgr

@@ -24,6 +24,7 @@
 #include <stdexcept>
 
 #include "trainer/methods/method.hpp"
+#include "trainer/methods/method_registry.hpp"
 #include "trainer/methods/replay_common.hpp"
 #include "trainer/replay/oracle_replay.hpp"
 #include "trainer/replay/replay_budget.hpp"
@@ -44,7 +45,9 @@ class WindowReplay final : public Method {
     fidelity_sampling_.seed = kProbeSeed;  // the same noise after every stage, so the rows compare
   }
 
-  const char* generator() const override { return "diffusion"; }
+  int learner_epochs(const RunConfig& cfg, int stage) const override {
+    return stage_learner_epochs(cfg, stage);
+  }
 
   void learn_stage(StageContext& ctx) override {
     const RunConfig& cfg = ctx.config;
@@ -138,10 +141,13 @@ class WindowReplay final : public Method {
   std::array<std::unique_ptr<FidelityProbe>, kNumTasks> fidelity_probe_;
 };
 
+std::unique_ptr<Method> make_tdgr(const RunConfig& cfg) { return std::make_unique<WindowReplay>(cfg, true); }
+std::unique_ptr<Method> make_dgr(const RunConfig& cfg) { return std::make_unique<WindowReplay>(cfg, false); }
+
 }  // namespace
 
-std::unique_ptr<Method> make_window_replay(const RunConfig& cfg, bool time_conditioned) {
-  return std::make_unique<WindowReplay>(cfg, time_conditioned);
-}
+// name, label, generator, window replay, time-conditioned, single-task, factory
+TDGR_DEFINE_METHOD(tdgr){"tdgr", "t-DGR", "diffusion", true, true, false, &make_tdgr};
+TDGR_DEFINE_METHOD(dgr){"dgr", "DGR", "diffusion", true, false, false, &make_dgr};
 
 }  // namespace tdgr

@@ -39,10 +39,8 @@ class Method {
   virtual void learn_stage(StageContext& ctx) = 0;
   // CW10 indices to evaluate after the stage (default: all ten).
   virtual std::vector<int> eval_tasks(const std::vector<Stage>& stages, int stage) const;
-  // Whether each stage's own task is judged by its own fresh learner (the single-task reference).
-  virtual bool single_task() const { return false; }
-  // The generator family ("diffusion"), or nullptr for methods without one.
-  virtual const char* generator() const { return nullptr; }
+  // Learner epochs of a stage (for the time-left estimate; learn_stage trains that many).
+  virtual int learner_epochs(const RunConfig& cfg, int /*stage*/) const { return cfg.epochs_per_stage; }
   // After a stage: the diffusion generator's average loss on each task's real data (the paper's figure
   // 4), NaN for tasks it has not seen; empty for methods without a diffusion generator.
   virtual std::vector<double> generator_losses(const Dataset& /*data*/) { return {}; }
@@ -58,11 +56,8 @@ class Method {
   virtual void load_state(const std::vector<ModelState>& /*models*/, const std::string& /*source*/) {}
 };
 
-// The method cfg.method names, set up for cfg; throws for an unknown name.
+// The method cfg.method names (methods/method_registry.hpp), set up for cfg; throws for an unknown name.
 std::unique_ptr<Method> make_method(const RunConfig& cfg);
-// The generative-replay methods (generative_replay.cpp, cril.cpp).
-std::unique_ptr<Method> make_window_replay(const RunConfig& cfg, bool time_conditioned);  // tdgr, dgr
-std::unique_ptr<Method> make_cril(const RunConfig& cfg);
 
 // The seed of a stage's learner training (shuffling), independent of what ran before: a resumed run
 // draws exactly what an uninterrupted one did.

@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# Behaviour unchanged? Runs the smoke preset of every method with two tdgr binaries and compares what
+# they wrote: config.json and the policy export byte for byte, metrics.json without the fields that
+# measure time, memory or name the binary.
+#   scripts/compare-binaries.sh OLD_TDGR NEW_TDGR [DATA]
+set -euo pipefail
+old="$1"; new="$2"; data="${3:-}"
+work="$(mktemp -d)"
+trap 'rm -rf "$work"' EXIT
+[ -n "$data" ] || { data="$work/demos.tdgrd"; "$new" collect --out "$data" --per-task 4 --seed 1 >/dev/null; }
+strip() {  # metrics.json less timing, memory and binary
+  python3 -c '
+import json, sys
+m = json.load(open(sys.argv[1]))
+for k in ("timing_s", "peak_rss_bytes", "per_stage_peak_rss_bytes", "binary"): m.pop(k, None)
+print(json.dumps(m, sort_keys=True))' "$1"
+}
+status=0
+for method in finetune multitask single tdgr dgr cril; do
+  for side in old new; do
+    bin="$old"; [ "$side" = new ] && bin="$new"
+    # one folder name for both, as the export records it
+    "$bin" train --preset smoke --method "$method" --seed 3 --threads 1 --data "$data" --quiet \
+      --out "$work/run" >/dev/null
+    "$bin" export --run "$work/run" >/dev/null
+    mv "$work/run" "$work/$method-$side"
+  done
+  same=yes
+  cmp -s "$work/$method-old/config.json" "$work/$method-new/config.json" || same="no (config.json)"
+  [ "$(strip "$work/$method-old/metrics.json")" = "$(strip "$work/$method-new/metrics.json")" ] ||
+    same="no (metrics.json)"
+  for f in "$work/$method-old/export/"*; do
+    cmp -s "$f" "$work/$method-new/export/$(basename "$f")" || same="no ($(basename "$f"))"
+  done
+  echo "$method: identical: $same"
+  [ "$same" = yes ] || status=1
+done
+exit $status

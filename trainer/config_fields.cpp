@@ -1,0 +1,188 @@
+#include "trainer/config_fields.hpp"
+
+#include <climits>
+#include <cstring>
+#include <stdexcept>
+#include <type_traits>
+
+#include "runtime/version.hpp"
+#include "trainer/methods/method_registry.hpp"
+
+namespace tdgr {
+
+namespace {
+
+json::Value generator_family(const RunConfig& c) {
+  const MethodInfo* m = find_method_info(c.method);
+  return m && m->generator ? json::Value(m->generator) : json::Value();
+}
+json::Value version_report_text(const RunConfig&) { return json::Value(version_report("tdgr")); }
+json::Value version_text(const RunConfig&) { return json::Value(version()); }
+
+// Sections that runs written before they existed lack altogether; their fields keep RunConfig's
+// defaults then. (generative replay came after the first runs, which were finetune and multitask.)
+bool section_may_be_absent(const char* section) { return std::strcmp(section, "replay") == 0; }
+
+using R = RunConfig;
+using F = ConfigField;
+using C = FlagCheck;
+
+const std::vector<ConfigField> kFields = {
+    F{"", "benchmark", &R::benchmark, "--benchmark", "cw10 | cw20 | bb10"},
+    F{"", "method", &R::method, "--method", "finetune | multitask | single | tdgr | dgr | cril"},
+    F{"", "generator", &generator_family},
+    F{"", "preset", &R::preset},  // tdgr train's --preset picks the base, before any of these flags
+    F{"", "seed", &R::seed, "--seed", "run seed (learner init, shuffling, evaluation)", nullptr,
+      C::unsigned_integer},
+    F{"", "threads", &R::threads, "--threads", "worker threads", nullptr, C::thread_count},
+    F{"data", "path", &R::data_path, "--data", "demonstrations (default: collect into the run)"},
+    F{"data", "demos_per_task", &R::demos_per_task, "--demos-per-task", "demonstrations to collect per task"},
+    F{"data", "collect_seed", &R::data_seed},
+    F{"data", "fnv1a64", &R::data_checksum},
+    F{"learner", "hidden", &R::hidden},
+    F{"learner", "lr", &R::lr, "--lr", "learner learning rate"},
+    F{"learner", "batch_size", &R::batch_size, "--batch-size", "learner batch size"},
+    F{"learner", "lr_schedule", &R::lr_schedule, "--lr-schedule",
+      "learner lr over each stage: constant | cosine (to 0)", "\"constant\""},
+    F{"learner", "epochs_per_stage", &R::epochs_per_stage, "--epochs", "learner epochs per stage"},
+    F{"learner", "multitask_epochs", &R::multitask_epochs, "--multitask-epochs",
+      "epochs of the multitask learner"},
+    F{"learner", "first_stage_epochs", &R::first_stage_epochs, "--first-stage-epochs",
+      "tdgr, dgr, cril: learner epochs at the first stage (0: --epochs)", "0"},
+    F{"eval", "episodes", &R::eval_episodes, "--eval-episodes", "evaluation episodes per task"},
+    F{"eval", "max_steps", &R::eval_max_steps},
+    F{"replay", "ratio", &R::replay_ratio, "--replay-ratio",
+      "generated share r of the learner's data (tdgr, dgr, cril)"},
+    F{"replay", "unet", &R::unet, "--unet", "generator U-net: tiny | small | small-skip | default | paper"},
+    F{"replay", "horizon", &R::horizon, "--horizon", "generator window length H"},
+    F{"replay", "gen_steps", &R::gen_steps, "--gen-steps", "generator training steps per stage"},
+    F{"replay", "gen_warmup_steps", &R::gen_warmup_steps, "--gen-warmup-steps",
+      "extra generator steps at the first stage"},
+    F{"replay", "gen_batch_size", &R::gen_batch_size, "--gen-batch-size", "generator batch size"},
+    F{"replay", "gen_lr", &R::gen_lr, "--gen-lr", "generator learning rate"},
+    F{"replay", "diffusion_steps", &R::diffusion_steps, "--diffusion-steps", "diffusion steps T"},
+    F{"replay", "sampler", &R::sampler, "--sampler", "replay sampler: ddpm | ddim"},
+    F{"replay", "ddim_steps", &R::ddim_steps, "--ddim-steps", "DDIM steps K (--sampler ddim)"},
+    // the reference's target, which every run before the option had
+    F{"replay", "prediction", &R::prediction, "--prediction", "generator target: epsilon | x0 | v",
+      "\"epsilon\""},
+    // runs before the option replayed raw generated windows
+    F{"replay", "window_norm", &R::window_norm, "--window-norm",
+      "generator windows: task (standardised per task and channel) | none", "\"none\""},
+    F{"replay", "source", &R::replay_source, "--replay",
+      "tdgr, dgr: generator | oracle (stored real trajectories; a diagnostic)", "\"generator\""},
+    F{"", "reference_run", &R::reference_run, "--reference",
+      "a --method single run directory: the s_ref of forward transfer", nullptr, C::none, true},
+    F{"version", "report", &version_report_text},
+    F{"version", "tdgr", &version_text},
+};
+
+json::Value value_of(const ConfigField& f, const RunConfig& c) {
+  return std::visit(
+      [&](auto m) -> json::Value {
+        using M = decltype(m);
+        if constexpr (std::is_same_v<M, DerivedValue>) {
+          return m(c);
+        } else if constexpr (std::is_same_v<M, std::string RunConfig::*>) {
+          if (f.null_when_empty && (c.*m).empty()) return json::Value();
+          return json::Value(c.*m);
+        } else {
+          return json::Value(c.*m);
+        }
+      },
+      f.member);
+}
+
+void read_into(const ConfigField& f, const json::Value& v, RunConfig& c) {
+  std::visit(
+      [&](auto m) {
+        using M = decltype(m);
+        if constexpr (std::is_same_v<M, DerivedValue>) {
+          // written for readers, recomputed from the rest
+        } else if constexpr (std::is_same_v<M, int RunConfig::*>) {
+          const std::int64_t n = v.as_int();
+          if (n < INT_MIN || n > INT_MAX)
+            throw std::runtime_error(v.where() + ": expected a whole number within int range, found " +
+                                     std::to_string(n));
+          c.*m = static_cast<int>(n);
+        } else if constexpr (std::is_same_v<M, long RunConfig::*>) {
+          const std::int64_t n = v.as_int();
+          if (n < LONG_MIN || n > LONG_MAX)
+            throw std::runtime_error(v.where() + ": expected a whole number within long range, found " +
+                                     std::to_string(n));
+          c.*m = static_cast<long>(n);
+        } else if constexpr (std::is_same_v<M, double RunConfig::*>) {
+          c.*m = v.as_double();
+        } else if constexpr (std::is_same_v<M, std::uint64_t RunConfig::*>) {
+          c.*m = v.as_uint64();
+        } else if constexpr (std::is_same_v<M, std::string RunConfig::*>) {
+          c.*m = (f.null_when_empty && v.is_null()) ? std::string() : v.as_string();
+        } else {
+          std::vector<int> out;
+          for (const json::Value& x : v.as_array()) {
+            const std::int64_t n = x.as_int();
+            if (n < INT_MIN || n > INT_MAX)
+              throw std::runtime_error(x.where() + ": expected a whole number within int range");
+            out.push_back(static_cast<int>(n));
+          }
+          c.*m = out;
+        }
+      },
+      f.member);
+}
+
+}  // namespace
+
+const std::vector<ConfigField>& config_fields() { return kFields; }
+
+const ConfigField* config_field_by_flag(const std::string& flag) {
+  for (const ConfigField& f : kFields)
+    if (f.flag && flag == f.flag) return &f;
+  return nullptr;
+}
+
+void copy_field(const ConfigField& field, const RunConfig& from, RunConfig& to) {
+  std::visit(
+      [&](auto m) {
+        if constexpr (!std::is_same_v<decltype(m), DerivedValue>) to.*m = from.*m;
+      },
+      field.member);
+}
+
+// Sections are written where their first row stands, so config.json's order is the table's.
+json::Value to_json(const RunConfig& c) {
+  json::Value v = json::Value::object();
+  for (const ConfigField& f : kFields) {
+    if (*f.section == '\0') {
+      v.set(f.key, value_of(f, c));
+      continue;
+    }
+    json::Value* section = v.find(f.section);
+    if (!section) section = &v.set(f.section, json::Value::object()).at(f.section);
+    section->set(f.key, value_of(f, c));
+  }
+  return v;
+}
+
+RunConfig config_from_json(const json::Value& v) {
+  RunConfig c;
+  for (const ConfigField& f : kFields) {
+    if (std::holds_alternative<DerivedValue>(f.member)) continue;
+    const json::Value* holder = &v;
+    if (*f.section != '\0') {
+      holder = v.find(f.section);
+      if (!holder && section_may_be_absent(f.section)) continue;
+      if (!holder) holder = &v.at(f.section);  // throws, naming the file and the section
+    }
+    const json::Value* value = holder->find(f.key);
+    if (!value && f.absent_means) {
+      read_into(f, json::parse(f.absent_means, "the default of a missing key"), c);
+      continue;
+    }
+    read_into(f, value ? *value : holder->at(f.key), c);  // at() throws naming the missing key
+  }
+  validate(c);
+  return c;
+}
+
+}  // namespace tdgr

@@ -1,0 +1,51 @@
+#pragma once
+// The one table of a run's configuration: for every field of RunConfig, where it lives in config.json,
+// the flag that sets it and its help text, and what a config.json written before the field existed
+// meant. The command line (cli/tdgr.cpp registers each flag from its row), the overrides of a preset
+// (resolve_run_config), to_json and config_from_json all walk this table, so a new setting is one struct
+// member, one row, and (when it has a range) one line of validate().
+//
+// RunConfig stays flat (`cfg.lr`, not `cfg.learner.lr`): its nesting is the rows' `section`, which is
+// what config.json shows, and the few hundred places that read a field keep their short names.
+#include <cstdint>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "trainer/json.hpp"
+#include "trainer/run_config.hpp"
+
+namespace tdgr {
+
+// A value written but never read back: derived from the rest of the config (the generator family, the
+// version that wrote the file).
+using DerivedValue = json::Value (*)(const RunConfig&);
+
+using ConfigMember =
+    std::variant<int RunConfig::*, long RunConfig::*, double RunConfig::*, std::uint64_t RunConfig::*,
+                 std::string RunConfig::*, std::vector<int> RunConfig::*, DerivedValue>;
+
+// How the command line checks a flag's text before it is converted (a seed "-1" must not wrap).
+enum class FlagCheck { none, unsigned_integer, thread_count };
+
+struct ConfigField {
+  const char* section;  // "" (top level), or the object it sits in: "data", "learner", "eval", ...
+  const char* key;
+  ConfigMember member;
+  const char* flag = nullptr;  // nullptr: not set on the command line
+  const char* help = nullptr;
+  // What a config.json without this key meant, as JSON text; nullptr: the key is required. A section
+  // that may be missing altogether (config_fields.cpp says which) leaves RunConfig's defaults instead.
+  const char* absent_means = nullptr;
+  FlagCheck check = FlagCheck::none;
+  bool null_when_empty = false;  // an empty string is written as null (and null read as empty)
+};
+
+// In config.json's order.
+const std::vector<ConfigField>& config_fields();
+// The row of a flag ("--epochs"); nullptr if no field has it.
+const ConfigField* config_field_by_flag(const std::string& flag);
+// Copies one field's value from `from` to `to` (a flag's value over a preset's).
+void copy_field(const ConfigField& field, const RunConfig& from, RunConfig& to);
+
+}  // namespace tdgr
