@@ -16,6 +16,7 @@ add_library(tdgr_trainer STATIC
   progress.cpp
   run.cpp
   run_eta.cpp
+  run_folder.cpp
   build_info.cpp
   figures.cpp
   methods/method_registry.cpp

@@ -19,6 +19,7 @@
 #include "trainer/methods/replay_common.hpp"
 #include "trainer/replay/window_generator.hpp"
 #include "trainer/run_config.hpp"
+#include "trainer/run_folder.hpp"
 
 namespace fs = std::filesystem;
 
@@ -28,35 +29,18 @@ namespace {
 
 std::string producer() { return std::string("tdgr ") + version(); }
 
-std::string stage_checkpoint(const std::string& run_dir, int stage) {
-  char name[64];
-  std::snprintf(name, sizeof name, "stage-%03d.tdgrc", stage);
-  return run_dir + "/checkpoints/" + name;
-}
-
 // The requested checkpoint, or the newest that loads (a torn newest file falls back to the one before).
 CheckpointData find_checkpoint(const ExportOptions& opt, std::string* path) {
   if (!fs::is_directory(opt.run_dir)) throw std::runtime_error(opt.run_dir + ": not a run directory");
+  const RunFolder folder(opt.run_dir);
   if (opt.stage > 0) {
-    *path = stage_checkpoint(opt.run_dir, opt.stage);
+    *path = folder.checkpoint_path(opt.stage);
     if (!fs::exists(*path))
       throw std::runtime_error(*path + ": no checkpoint for --stage " + std::to_string(opt.stage));
     return load_checkpoint(*path);
   }
-  std::vector<std::string> files;
-  if (fs::is_directory(opt.run_dir + "/checkpoints"))
-    for (const auto& e : fs::directory_iterator(opt.run_dir + "/checkpoints"))
-      if (e.path().extension() == ".tdgrc") files.push_back(e.path().string());
-  std::sort(files.rbegin(), files.rend());
-  for (const std::string& f : files) {
-    try {
-      CheckpointData c = load_checkpoint(f);
-      *path = f;
-      return c;
-    } catch (const std::runtime_error& e) {
-      std::fprintf(stderr, "tdgr: warning: skipping %s\n", e.what());
-    }
-  }
+  CheckpointData newest;
+  if (folder.newest_checkpoint(&newest, path)) return newest;
   throw std::runtime_error(opt.run_dir + ": no checkpoint to export (checkpoints/stage-NNN.tdgrc)");
 }
 
@@ -231,7 +215,7 @@ ExportResult export_run(const ExportOptions& opt) {
     if (p.trainer_success.size() != static_cast<std::size_t>(kNumTasks)) p.trainer_success.clear();
   }
 
-  const std::string out = opt.out_dir.empty() ? opt.run_dir + "/export" : opt.out_dir;
+  const std::string out = opt.out_dir.empty() ? RunFolder(opt.run_dir).export_dir() : opt.out_dir;
   std::error_code ec;
   fs::create_directories(out, ec);
   if (ec || !fs::is_directory(out)) throw std::runtime_error(out + ": cannot create directory");

@@ -24,6 +24,7 @@
 #include "trainer/replay/replay_budget.hpp"
 #include "trainer/replay/replay_fidelity.hpp"
 #include "trainer/run_eta.hpp"
+#include "trainer/run_folder.hpp"
 
 namespace fs = std::filesystem;
 
@@ -47,35 +48,10 @@ void reset_peak_rss() {
   if (f) f << "5";
 }
 
-std::string checkpoint_path(const std::string& dir, int stages_done) {
-  char name[64];
-  std::snprintf(name, sizeof name, "stage-%03d.tdgrc", stages_done);
-  return dir + "/checkpoints/" + name;
-}
-
-// The newest checkpoint that loads and verifies; a torn or corrupt newest file falls back to the one before.
-bool newest_checkpoint(const std::string& dir, CheckpointData* out, std::string* path) {
-  std::vector<std::string> files;
-  if (fs::exists(dir + "/checkpoints"))
-    for (const auto& e : fs::directory_iterator(dir + "/checkpoints"))
-      if (e.path().extension() == ".tdgrc") files.push_back(e.path().string());
-  std::sort(files.rbegin(), files.rend());
-  for (const std::string& f : files) {
-    try {
-      *out = load_checkpoint(f);
-      *path = f;
-      return true;
-    } catch (const std::runtime_error& e) {
-      std::fprintf(stderr, "tdgr: warning: skipping %s\n", e.what());
-    }
-  }
-  return false;
-}
-
-Dataset obtain_data(RunConfig& cfg, const std::string& out_dir, ProgressLog& log) {
+Dataset obtain_data(RunConfig& cfg, const RunFolder& folder, ProgressLog& log) {
   std::string path = cfg.data_path;
   if (path.empty()) {
-    path = out_dir + "/demos.tdgrd";
+    path = folder.demos_path();
     if (!fs::exists(path)) {
       log.status("collecting " + std::to_string(cfg.demos_per_task) + " expert demonstrations per task");
       CollectOptions co;
@@ -124,7 +100,7 @@ std::vector<StageWork> stage_work(const RunConfig& cfg, const Method& method,
 }  // namespace
 
 std::vector<double> load_reference_success(const std::string& run_dir) {
-  const json::Value m = json::parse_file(run_dir + "/metrics.json");
+  const json::Value m = json::parse_file(RunFolder(run_dir).metrics_path());
   const MethodInfo* method = find_method_info(m.at("method").as_string());
   if (!method || !method->single_task)
     throw std::runtime_error(run_dir + "/metrics.json: method: expected a 'single' reference run, found '" +
@@ -139,11 +115,12 @@ std::vector<double> load_reference_success(const std::string& run_dir) {
 
 json::Value run_training(RunConfig cfg, const RunOptions& opt) {
   if (opt.out_dir.empty()) throw std::runtime_error("--out: a run directory is required");
+  const RunFolder folder(opt.out_dir);
   CheckpointData resume_from;
   std::string resume_path;
   json::Value saved_metrics;
   if (opt.resume) {
-    if (!newest_checkpoint(opt.out_dir, &resume_from, &resume_path))
+    if (!folder.newest_checkpoint(&resume_from, &resume_path))
       throw std::runtime_error(opt.out_dir + ": no checkpoint to resume from");
     // The run continues with the configuration it started with.
     cfg = config_from_json(json::parse(resume_from.config_json, resume_path + ": config_json"));
@@ -152,20 +129,20 @@ json::Value run_training(RunConfig cfg, const RunOptions& opt) {
     validate(cfg);
     if (!cfg.data_path.empty()) load_dataset(cfg.data_path);  // a bad file fails before anything is written
     if (!cfg.reference_run.empty()) load_reference_success(cfg.reference_run);
-    if (fs::exists(opt.out_dir + "/checkpoints") && !fs::is_empty(opt.out_dir + "/checkpoints"))
+    if (fs::exists(folder.checkpoint_dir()) && !fs::is_empty(folder.checkpoint_dir()))
       throw std::runtime_error(opt.out_dir +
                                ": already holds a run; use --resume to continue it or another --out");
     fs::create_directories(opt.out_dir);
   }
-  fs::create_directories(opt.out_dir + "/checkpoints");
-  ProgressLog log(opt.out_dir + "/progress.jsonl", opt.quiet);
+  fs::create_directories(folder.checkpoint_dir());
+  ProgressLog log(folder.progress_path(), opt.quiet);
 
   const MethodInfo& info = method_info(cfg.method);
   auto method = info.make(cfg);
   std::vector<double> reference;
   if (!cfg.reference_run.empty()) reference = load_reference_success(cfg.reference_run);
-  const Dataset data = obtain_data(cfg, opt.out_dir, log);
-  json::write_file(opt.out_dir + "/config.json", to_json(cfg));
+  const Dataset data = obtain_data(cfg, folder, log);
+  json::write_file(folder.config_path(), to_json(cfg));
   const std::vector<Stage> stages = method->stream(cfg, data);
 
   LearnerConfig lc;
@@ -358,16 +335,16 @@ json::Value run_training(RunConfig cfg, const RunOptions& opt) {
     }
 
     const json::Value metrics = build_metrics(s + 1 == n);
-    json::write_file(opt.out_dir + "/metrics.json", metrics);
+    json::write_file(folder.metrics_path(), metrics);
     const std::string figure = generator_loss_svg(metrics);
-    if (!figure.empty()) write_file_atomic(opt.out_dir + "/generator_loss.svg", figure);
+    if (!figure.empty()) write_file_atomic(folder.generator_loss_figure_path(), figure);
     CheckpointData ck;
     ck.config_json = json::dump(to_json(cfg), 0);
     ck.metrics_json = json::dump(metrics, 0);
     ck.stages_done = static_cast<std::uint32_t>(s + 1);
     ck.models.push_back(capture_model("learner", learner.params(), &learner.optimizer()));
     for (ModelState& m : method->save_state()) ck.models.push_back(std::move(m));
-    save_checkpoint(checkpoint_path(opt.out_dir, s + 1), ck);
+    save_checkpoint(folder.checkpoint_path(s + 1), ck);
     eta_model.stage_done(s, ctx.replay_s, ctx.learner_s >= 0 ? ctx.learner_s : t1 - t0, ctx.generator_s,
                          log.elapsed_s() - t1);
   }

@@ -123,7 +123,8 @@ void validate(const RunConfig& c) {
   if (!(c.gen_lr > 0)) throw std::runtime_error("--gen-lr: expected a positive number");
   if (!(c.lr > 0)) throw std::runtime_error("--lr: expected a positive number");
   if (c.lr_schedule != "constant" && c.lr_schedule != "cosine")
-    throw std::runtime_error("--lr-schedule: unknown schedule '" + c.lr_schedule + "'; valid: constant, cosine");
+    throw std::runtime_error("--lr-schedule: unknown schedule '" + c.lr_schedule +
+                             "'; valid: constant, cosine");
   if (c.hidden.empty()) throw std::runtime_error("learner.hidden: expected at least one layer");
   for (int h : c.hidden) positive("learner.hidden", h);
 }

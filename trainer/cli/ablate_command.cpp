@@ -11,6 +11,7 @@
 #include "trainer/cli/commands.hpp"
 #include "trainer/collect.hpp"
 #include "trainer/methods/method_registry.hpp"
+#include "trainer/run_folder.hpp"
 
 namespace fs = std::filesystem;
 
@@ -24,7 +25,8 @@ struct Setting {
 };
 
 json::Value run_or_reuse(const Setting& s, const std::string& dir, bool quiet) {
-  const std::string metrics = dir + "/metrics.json";
+  const RunFolder folder(dir);
+  const std::string metrics = folder.metrics_path();
   if (fs::exists(metrics)) {
     const json::Value m = json::parse_file(metrics);
     if (m.at("complete").as_bool()) return m;
@@ -32,7 +34,7 @@ json::Value run_or_reuse(const Setting& s, const std::string& dir, bool quiet) {
   RunOptions o;
   o.out_dir = dir;
   o.quiet = quiet;
-  o.resume = fs::exists(dir + "/checkpoints") && !fs::is_empty(dir + "/checkpoints");
+  o.resume = fs::exists(folder.checkpoint_dir()) && !fs::is_empty(folder.checkpoint_dir());
   return run_training(o.resume ? RunConfig{} : s.cfg, o);
 }
 

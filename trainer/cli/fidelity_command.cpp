@@ -12,17 +12,14 @@
 #include "trainer/cli/commands.hpp"
 #include "trainer/dataset.hpp"
 #include "trainer/methods/method.hpp"
+#include "trainer/run_folder.hpp"
 
 namespace fs = std::filesystem;
 
 namespace tdgr {
 
 int run_fidelity(const std::string& run_dir, int stage) {
-  std::vector<std::string> files;
-  if (fs::is_directory(run_dir + "/checkpoints"))
-    for (const auto& e : fs::directory_iterator(run_dir + "/checkpoints"))
-      if (e.path().extension() == ".tdgrc") files.push_back(e.path().string());
-  std::sort(files.begin(), files.end());
+  const std::vector<std::string> files = RunFolder(run_dir).checkpoint_files();
   if (files.empty()) throw std::runtime_error(run_dir + ": no checkpoints to measure");
   Dataset data, held_out;
   std::printf("| stage | task | spread | coverage (floor) | precision (floor) | channel distance |\n");

@@ -15,6 +15,7 @@
 #include "trainer/methods/replay_common.hpp"
 #include "trainer/metrics.hpp"
 #include "trainer/run_config.hpp"
+#include "trainer/run_folder.hpp"
 
 namespace fs = std::filesystem;
 
@@ -119,7 +120,8 @@ int run_report(const std::vector<std::string>& runs, const std::string& referenc
   std::map<std::string, Row> rows;
   std::vector<std::string> order;
   for (const std::string& dir : runs) {
-    const json::Value m = json::parse_file(dir + "/metrics.json");
+    const RunFolder folder(dir);
+    const json::Value m = json::parse_file(folder.metrics_path());
     if (!m.at("complete").as_bool()) throw std::runtime_error(dir + "/metrics.json: the run is not complete");
     SuccessMatrix matrix;
     for (const json::Value& row : m.at("success_matrix").as_array()) {
@@ -128,11 +130,12 @@ int run_report(const std::vector<std::string>& runs, const std::string& referenc
       matrix.push_back(r);
     }
     const std::string method = m.at("method").as_string();
-    const ContinualMetrics cm = compute_metrics(stages_of(m), matrix, reference, method_info(method).single_task);
+    const ContinualMetrics cm =
+        compute_metrics(stages_of(m), matrix, reference, method_info(method).single_task);
     // The label names the replay ratio and sampler of generative replay runs (the ablations' axes).
     std::string base = m.at("benchmark").as_string() + " " + method;
     std::optional<RunConfig> cfg;  // none for a run without config.json
-    if (fs::exists(dir + "/config.json")) cfg = config_from_json(json::parse_file(dir + "/config.json"));
+    if (fs::exists(folder.config_path())) cfg = config_from_json(json::parse_file(folder.config_path()));
     if (cfg && uses_generator(cfg->method)) {
       char buf[96];
       std::snprintf(buf, sizeof buf, " (r %.2f, %s)", cfg->replay_ratio,

@@ -29,10 +29,10 @@ namespace {
 
 void train_on_stage(StageContext& ctx, int epochs) {
   const SampleSet samples = make_samples(ctx.data, ctx.stages[ctx.stage].trajectories);
-  train_epochs(ctx.learner, samples, epochs, ctx.config.batch_size,
-               stage_seed(ctx.config, ctx.stage, "learner"),
-               [&](const EpochReport& r) { ctx.on_epoch("learner", r); },
-               lr_schedule_from_name(ctx.config.lr_schedule));
+  train_epochs(
+      ctx.learner, samples, epochs, ctx.config.batch_size, stage_seed(ctx.config, ctx.stage, "learner"),
+      [&](const EpochReport& r) { ctx.on_epoch("learner", r); },
+      lr_schedule_from_name(ctx.config.lr_schedule));
 }
 
 class Finetune final : public Method {

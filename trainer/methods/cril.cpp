@@ -130,10 +130,11 @@ class Cril final : public Method {
         learner_job(ctx, samples, report),
         [&] {
           dynamics_s = timed([&] {
-            train_epochs(dynamics_, transitions, cfg.epochs_per_stage, cfg.batch_size,
-                         stage_seed(cfg, ctx.stage, "cril/dynamics"),
-                         [&](const EpochReport& r) { report.epoch("dynamics", r); },
-                         lr_schedule_from_name(cfg.lr_schedule));
+            train_epochs(
+                dynamics_, transitions, cfg.epochs_per_stage, cfg.batch_size,
+                stage_seed(cfg, ctx.stage, "cril/dynamics"),
+                [&](const EpochReport& r) { report.epoch("dynamics", r); },
+                lr_schedule_from_name(cfg.lr_schedule));
           });
         },
         [&] {

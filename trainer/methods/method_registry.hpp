@@ -41,6 +41,6 @@ std::string method_name_list();
 
 // Defines the registry row of method `id` (listed by the same id in method_registry.cpp):
 //   TDGR_DEFINE_METHOD(dgr){"dgr", "DGR", "diffusion", true, false, false, &make_dgr};
-#define TDGR_DEFINE_METHOD(id)                   \
+#define TDGR_DEFINE_METHOD(id)                 \
   extern const ::tdgr::MethodInfo id##_method; \
   const ::tdgr::MethodInfo id##_method

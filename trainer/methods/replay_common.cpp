@@ -94,10 +94,10 @@ std::function<void()> learner_job(StageContext& ctx, const SampleSet& samples, S
   return [&ctx, &samples, &report] {
     const RunConfig& cfg = ctx.config;
     ctx.learner_s = timed([&] {
-      train_epochs(ctx.learner, samples, stage_learner_epochs(cfg, ctx.stage), cfg.batch_size,
-                   stage_seed(cfg, ctx.stage, "learner"),
-                   [&](const EpochReport& r) { report.epoch("learner", r); },
-                   lr_schedule_from_name(cfg.lr_schedule));
+      train_epochs(
+          ctx.learner, samples, stage_learner_epochs(cfg, ctx.stage), cfg.batch_size,
+          stage_seed(cfg, ctx.stage, "learner"), [&](const EpochReport& r) { report.epoch("learner", r); },
+          lr_schedule_from_name(cfg.lr_schedule));
     });
   };
 }

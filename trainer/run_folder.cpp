@@ -1,0 +1,41 @@
+#include "trainer/run_folder.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <stdexcept>
+
+namespace fs = std::filesystem;
+
+namespace tdgr {
+
+std::string RunFolder::checkpoint_path(int stages_done) const {
+  char name[64];
+  std::snprintf(name, sizeof name, "stage-%03d.tdgrc", stages_done);
+  return checkpoint_dir() + "/" + name;
+}
+
+std::vector<std::string> RunFolder::checkpoint_files() const {
+  std::vector<std::string> files;
+  if (fs::is_directory(checkpoint_dir()))
+    for (const auto& e : fs::directory_iterator(checkpoint_dir()))
+      if (e.path().extension() == ".tdgrc") files.push_back(e.path().string());
+  std::sort(files.begin(), files.end());  // stage-NNN: the names sort as the stages
+  return files;
+}
+
+bool RunFolder::newest_checkpoint(CheckpointData* out, std::string* path) const {
+  const std::vector<std::string> files = checkpoint_files();
+  for (auto f = files.rbegin(); f != files.rend(); ++f) {
+    try {
+      *out = load_checkpoint(*f);
+      *path = *f;
+      return true;
+    } catch (const std::runtime_error& e) {
+      std::fprintf(stderr, "tdgr: warning: skipping %s\n", e.what());
+    }
+  }
+  return false;
+}
+
+}  // namespace tdgr
