@@ -1,3 +1,4 @@
+// Test oracle (tests/oracle/README.md).
 #pragma once
 // PyTorch's nn.Conv1d (dilation 1, groups 1, zero padding, with bias) on the sequence layout: the input
 // is batch x (in_ch * L), channel-major within a row; the output is batch x (out_ch * L_out) with

@@ -1,3 +1,4 @@
+// Test oracle (tests/oracle/README.md).
 #pragma once
 // Layer normalisation with affine parameters (weight ones, bias zeros), mean and biased variance:
 //   y = (x - mean) / sqrt(var + eps) * weight + bias

@@ -1,3 +1,4 @@
+// Test oracle (tests/oracle/README.md).
 #pragma once
 // PyTorch's nn.GroupNorm(groups, channels, eps=1e-5, affine=True) on the sequence layout
 // batch x (channels * L): for each sample and group, the (channels / groups) * L values are normalised

@@ -1,3 +1,4 @@
+// Test oracle (tests/oracle/README.md).
 #pragma once
 // PyTorch's nn.ConvTranspose1d (dilation 1, groups 1, output_padding 0, with bias) on the sequence
 // layout: batch x (in_ch * L)  ->  batch x (out_ch * L_out), L_out = (L - 1) stride - 2 padding + kernel.
@@ -9,7 +10,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "trainer/nn/conv1d.hpp"
+#include "oracle/conv1d.hpp"
 
 namespace tdgr::nn {
 

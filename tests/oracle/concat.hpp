@@ -1,3 +1,4 @@
+// Test oracle (tests/oracle/README.md).
 #pragma once
 // Concatenation along the feature axis and the split of its gradient.
 // concat_cols: batch x a, batch x b -> batch x (a + b) (torch.cat(dim=1) on 2-D tensors).
