@@ -17,6 +17,7 @@ add_library(tdgr_trainer STATIC
   run.cpp
   run_eta.cpp
   run_folder.cpp
+  parallel.cpp
   build_info.cpp
   figures.cpp
   methods/method_registry.cpp

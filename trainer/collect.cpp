@@ -1,16 +1,14 @@
 #include "trainer/collect.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
-#include <exception>
 #include <mutex>
 #include <stdexcept>
-#include <thread>
 
 #include "runtime/control_loop.hpp"
 #include "runtime/rng.hpp"
 #include "runtime/task_registry.hpp"
+#include "trainer/parallel.hpp"
 
 namespace tdgr {
 
@@ -23,7 +21,6 @@ namespace {
 struct TaskResult {
   std::vector<Trajectory> trajectories;
   CollectSummary summary;
-  std::exception_ptr error;
 };
 
 void collect_task(const TaskEntry& entry, int task_index, const CollectOptions& opt, TaskResult* out) {
@@ -96,27 +93,14 @@ Dataset collect_demonstrations(const CollectOptions& opt, std::vector<CollectSum
 
   // Each task is an independent job with its own seeds, so the thread count cannot change the result.
   std::vector<TaskResult> results(entries.size());
-  std::atomic<size_t> next{0};
   std::mutex progress;
-  auto worker = [&] {
-    for (size_t i; (i = next.fetch_add(1)) < entries.size();) {
-      try {
-        collect_task(*entries[i], static_cast<int>(i), opt, &results[i]);
-        std::lock_guard<std::mutex> lock(progress);
-        if (on_task_done) on_task_done(results[i].summary);
-      } catch (...) {
-        results[i].error = std::current_exception();
-      }
-    }
-  };
-  const int threads = std::max(1, std::min<int>(opt.threads, static_cast<int>(entries.size())));
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& th : pool) th.join();
+  parallel_for(entries.size(), opt.threads, [&](size_t i, int) {
+    collect_task(*entries[i], static_cast<int>(i), opt, &results[i]);
+    std::lock_guard<std::mutex> lock(progress);
+    if (on_task_done) on_task_done(results[i].summary);
+  });
 
   for (TaskResult& r : results) {
-    if (r.error) std::rethrow_exception(r.error);
     if (summaries) summaries->push_back(r.summary);
     for (Trajectory& t : r.trajectories) ds.trajectories.push_back(std::move(t));
   }

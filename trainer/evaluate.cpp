@@ -1,13 +1,11 @@
 #include "trainer/evaluate.hpp"
 
-#include <atomic>
-#include <exception>
 #include <stdexcept>
-#include <thread>
 
 #include "runtime/control_loop.hpp"
 #include "runtime/rng.hpp"
 #include "runtime/task_registry.hpp"
+#include "trainer/parallel.hpp"
 
 namespace tdgr {
 
@@ -45,34 +43,19 @@ std::vector<TaskEval> Evaluator::evaluate(const MlpView& policy, const std::vect
   };
   const size_t per_task = static_cast<size_t>(opt.episodes);
   std::vector<Item> items(task_indices.size() * per_task);
-  std::atomic<size_t> next{0};
-  std::vector<std::exception_ptr> errors(workers_.size());
-  auto run = [&](size_t w) {
-    Worker& worker = *workers_[w];
-    worker.scratch.resize(policy.scratch_floats());
+  for (auto& w : workers_) w->scratch.resize(policy.scratch_floats());
+  EpisodeOptions eo;
+  eo.max_steps = opt.max_steps;
+  // An episode depends only on its task and seed: run_episode resets the worker's task from the seed.
+  parallel_for(items.size(), static_cast<int>(workers_.size()), [&](size_t i, int w) {
+    Worker& worker = *workers_[static_cast<size_t>(w)];
     PolicyController controller(policy, worker.scratch.data());
-    EpisodeOptions eo;
-    eo.max_steps = opt.max_steps;
-    try {
-      for (size_t i; (i = next.fetch_add(1)) < items.size();) {
-        const int task_index = task_indices[i / per_task];
-        const int episode = static_cast<int>(i % per_task);
-        const EpisodeResult r = run_episode(worker.task(task_index), controller,
-                                            eval_episode_seed(opt.seed, task_index, episode), eo);
-        items[i] = {r.success, r.steps};
-      }
-    } catch (...) {
-      errors[w] = std::current_exception();
-      next = items.size();
-    }
-  };
-  const size_t threads = std::min(workers_.size(), std::max<size_t>(1, items.size()));
-  std::vector<std::thread> pool;
-  for (size_t w = 1; w < threads; ++w) pool.emplace_back(run, w);
-  run(0);
-  for (auto& t : pool) t.join();
-  for (auto& e : errors)
-    if (e) std::rethrow_exception(e);
+    const int task_index = task_indices[i / per_task];
+    const int episode = static_cast<int>(i % per_task);
+    const EpisodeResult r = run_episode(worker.task(task_index), controller,
+                                        eval_episode_seed(opt.seed, task_index, episode), eo);
+    items[i] = {r.success, r.steps};
+  });
 
   std::vector<TaskEval> out(task_indices.size());
   for (size_t t = 0; t < task_indices.size(); ++t) {

@@ -1,15 +1,12 @@
 #include "trainer/diffusion/gaussian_diffusion.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <exception>
 #include <memory>
-#include <mutex>
 #include <stdexcept>
-#include <thread>
 
 #include "trainer/nn/losses.hpp"
+#include "trainer/parallel.hpp"
 
 namespace tdgr::diffusion {
 
@@ -403,26 +400,13 @@ SampleResult GaussianDiffusion::sample(Denoiser<float>& net, int n, const MatF* 
   res.x.resize(n, net.data_dim());
   const int chunks = (n + opt.chunk - 1) / opt.chunk;
   const int threads = std::max(1, std::min(opt.threads, chunks));
-  std::atomic<int> next{0};
-  std::exception_ptr error;
-  std::mutex error_mutex;
-  auto work = [&](Denoiser<float>& d) {
-    try {
-      for (int c = next++; c < chunks; c = next++)
-        sample_chunk(d, c * opt.chunk, std::min(n, (c + 1) * opt.chunk), cond, traj_t, opt, res.x);
-    } catch (...) {
-      std::lock_guard<std::mutex> lock(error_mutex);
-      if (!error) error = std::current_exception();
-      next = chunks;
-    }
-  };
-  std::vector<std::unique_ptr<Denoiser<float>>> clones;
+  std::vector<std::unique_ptr<Denoiser<float>>> clones;  // a denoiser per worker: its buffers are its own
   for (int i = 1; i < threads; ++i) clones.push_back(net.clone());
-  std::vector<std::thread> pool;
-  for (int i = 1; i < threads; ++i) pool.emplace_back(work, std::ref(*clones[static_cast<size_t>(i - 1)]));
-  work(net);
-  for (std::thread& th : pool) th.join();
-  if (error) std::rethrow_exception(error);
+  parallel_for(static_cast<size_t>(chunks), threads, [&](size_t c, int w) {
+    Denoiser<float>& d = w == 0 ? net : *clones[static_cast<size_t>(w - 1)];
+    const int begin = static_cast<int>(c) * opt.chunk;
+    sample_chunk(d, begin, std::min(n, begin + opt.chunk), cond, traj_t, opt, res.x);
+  });
   normalizer_.decode(res.x);
   return res;
 }

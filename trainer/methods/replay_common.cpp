@@ -1,9 +1,8 @@
 #include "trainer/methods/replay_common.hpp"
+#include "trainer/parallel.hpp"
 
 #include <chrono>
 #include <cstdio>
-#include <exception>
-#include <thread>
 
 namespace tdgr {
 
@@ -40,26 +39,8 @@ SampleSet label_with_learner(Learner& learner, nn::Matrix<float> inputs) {
 }
 
 void run_concurrently(const std::vector<std::function<void()>>& jobs) {
-  std::vector<std::exception_ptr> errors(jobs.size());
-  std::vector<std::thread> threads;
-  for (size_t i = 1; i < jobs.size(); ++i)
-    threads.emplace_back([&, i] {
-      try {
-        jobs[i]();
-      } catch (...) {
-        errors[i] = std::current_exception();
-      }
-    });
-  if (!jobs.empty()) {
-    try {
-      jobs[0]();
-    } catch (...) {
-      errors[0] = std::current_exception();
-    }
-  }
-  for (std::thread& t : threads) t.join();
-  for (const std::exception_ptr& e : errors)
-    if (e) std::rethrow_exception(e);
+  if (jobs.empty()) return;
+  run_workers(static_cast<int>(jobs.size()), [&](int w) { jobs[static_cast<size_t>(w)](); });
 }
 
 void StageReporter::epoch(const char* phase, const EpochReport& r) {
