@@ -39,6 +39,7 @@ add_library(tdgr_runtime STATIC
   task.cpp
   task_registry.cpp
   policy_loop.cpp
+  process_memory.cpp
   ${TDGR_TASK_SOURCES})
 target_include_directories(tdgr_runtime PUBLIC "${PROJECT_SOURCE_DIR}")
 target_compile_definitions(tdgr_runtime

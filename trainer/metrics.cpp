@@ -1,6 +1,7 @@
 #include "trainer/metrics.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include "runtime/task.hpp"
@@ -91,6 +92,13 @@ json::Value metrics_to_json(const ContinualMetrics& m) {
   }
   v.set("per_task", per);
   return v;
+}
+
+std::string percent_text(const json::Value& share) {
+  if (share.is_null() || !std::isfinite(share.as_double())) return "-";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.1f", 100 * share.as_double());
+  return buf;
 }
 
 }  // namespace tdgr

@@ -33,5 +33,7 @@ ContinualMetrics compute_metrics(const std::vector<Stage>& stages, const Success
                                  const std::vector<double>& reference, bool single_task_method);
 
 json::Value metrics_to_json(const ContinualMetrics& m);
+// A share in metrics.json as a percentage with one decimal ("84.8"); "-" for null or non-finite.
+std::string percent_text(const json::Value& share);
 
 }  // namespace tdgr

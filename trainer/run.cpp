@@ -4,10 +4,10 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <limits>
 #include <stdexcept>
 
+#include "runtime/process_memory.hpp"
 #include "runtime/task_registry.hpp"
 #include "trainer/atomic_file.hpp"
 #include "trainer/build_info.hpp"
@@ -33,20 +33,6 @@ namespace tdgr {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-// Peak resident set (VmHWM) in bytes; 0 where /proc is missing.
-long long peak_rss_bytes() {
-  std::ifstream f("/proc/self/status");
-  std::string line;
-  while (std::getline(f, line))
-    if (line.rfind("VmHWM:", 0) == 0) return std::stoll(line.substr(6)) * 1024;
-  return 0;
-}
-// Restarts the peak so the next stage's high-water mark is its own (Linux: clear_refs 5).
-void reset_peak_rss() {
-  std::ofstream f("/proc/self/clear_refs");
-  if (f) f << "5";
-}
 
 Dataset obtain_data(RunConfig& cfg, const RunFolder& folder, ProgressLog& log) {
   std::string path = cfg.data_path;

@@ -17,6 +17,7 @@
 #include "runtime/model_file.hpp"
 #include "runtime/policy_loop.hpp"
 #include "runtime/policy_model.hpp"
+#include "runtime/process_memory.hpp"
 #include "runtime/rng.hpp"
 #include "runtime/task_registry.hpp"
 #include "runtime/version.hpp"
@@ -46,17 +47,6 @@ using Block = std::unique_ptr<void, AlignedFree>;
 Block reserve(std::size_t bytes) {
   const std::size_t n = (bytes + tdgr::kArenaAlignment - 1) / tdgr::kArenaAlignment * tdgr::kArenaAlignment;
   return Block(std::aligned_alloc(tdgr::kArenaAlignment, n ? n : tdgr::kArenaAlignment));
-}
-
-long long peak_rss_bytes() {
-  std::FILE* f = std::fopen("/proc/self/status", "r");
-  if (!f) return 0;
-  char line[256];
-  long long kb = 0;
-  while (std::fgets(line, sizeof line, f))
-    if (std::strncmp(line, "VmHWM:", 6) == 0) kb = std::atoll(line + 6);
-  std::fclose(f);
-  return kb * 1024;
 }
 
 int fail(const std::string& what) {
@@ -243,7 +233,7 @@ int run_model(const Options& opt, const std::vector<const tdgr::TaskEntry*>& ent
   std::printf(
       "  total plan = arena + model file (%zu, weights used in place) + MuJoCo model + data + loop object "
       "(%zu); peak resident %lld\n",
-      model.file_bytes, sizeof(tdgr::PolicyLoop), peak_rss_bytes());
+      model.file_bytes, sizeof(tdgr::PolicyLoop), tdgr::peak_rss_bytes());
 
   std::printf("\nlatency (us)       %8s %8s %8s %8s %8s %8s %10s\n", "steps", "p50", "p99", "p99.9", "max",
               "mean", "misses");

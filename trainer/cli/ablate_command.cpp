@@ -11,6 +11,7 @@
 #include "trainer/cli/commands.hpp"
 #include "trainer/collect.hpp"
 #include "trainer/methods/method_registry.hpp"
+#include "trainer/metrics.hpp"
 #include "trainer/run_folder.hpp"
 
 namespace fs = std::filesystem;
@@ -36,13 +37,6 @@ json::Value run_or_reuse(const Setting& s, const std::string& dir, bool quiet) {
   o.quiet = quiet;
   o.resume = fs::exists(folder.checkpoint_dir()) && !fs::is_empty(folder.checkpoint_dir());
   return run_training(o.resume ? RunConfig{} : s.cfg, o);
-}
-
-std::string pct(const json::Value& v) {
-  if (v.is_null() || !std::isfinite(v.as_double())) return "-";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.1f", 100 * v.as_double());
-  return buf;
 }
 
 std::string method_label(const std::string& m) {
@@ -142,7 +136,7 @@ int run_ablate(const AblateArgs& args) {
     for (size_t i = 0; i < ratios.size(); ++i) {
       table += "| " + ratio_label(ratios[i]) + " |";
       for (size_t k = 0; k < methods.size(); ++k)
-        table += " " + pct(results[i * methods.size() + k].at("average_success")) + " |";
+        table += " " + percent_text(results[i * methods.size() + k].at("average_success")) + " |";
       table += "\n";
     }
   } else {
@@ -174,7 +168,7 @@ int run_ablate(const AblateArgs& args) {
       const int evals = c.sampler == "ddpm" ? c.diffusion_steps : c.ddim_steps;
       char row[256];
       std::snprintf(row, sizeof row, "| %s | %d | %s | %s | %.0f | %.0f |\n", settings[i].name.c_str(), evals,
-                    pct(m.at("average_success")).c_str(), pct(m.at("forgetting")).c_str(),
+                    percent_text(m.at("average_success")).c_str(), percent_text(m.at("forgetting")).c_str(),
                     m.at("timing_s").at("replay").as_double(), m.at("timing_s").at("total").as_double());
       table += row;
     }

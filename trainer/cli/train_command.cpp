@@ -5,6 +5,7 @@
 #include "runtime/task_registry.hpp"
 #include "trainer/cli/commands.hpp"
 #include "trainer/config_fields.hpp"
+#include "trainer/metrics.hpp"
 
 namespace tdgr {
 
@@ -17,15 +18,6 @@ RunConfig resolve_run_config(const TrainArgs& a) {
   }
   return c;
 }
-
-namespace {
-std::string pct(const json::Value& v) {
-  if (v.is_null() || !std::isfinite(v.as_double())) return "-";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.1f", 100 * v.as_double());
-  return buf;
-}
-}  // namespace
 
 int run_train(const TrainArgs& args) {
   if (args.run.resume && !args.overrides.empty())
@@ -45,14 +37,15 @@ int run_train(const TrainArgs& args) {
   for (int i = 0; i < kNumTasks; ++i) {
     const json::Value& t = per.at(task_entry(i).info.name);
     const auto& own = t.at("after_own_stage").as_array();
-    std::printf("%-18s %8s %12s %11s %9s\n", task_entry(i).info.name, pct(t.at("final")).c_str(),
-                own.empty() ? "-" : pct(own.back()).c_str(), pct(t.at("forgetting")).c_str(),
-                pct(t.at("forward_transfer")).c_str());
+    std::printf("%-18s %8s %12s %11s %9s\n", task_entry(i).info.name, percent_text(t.at("final")).c_str(),
+                own.empty() ? "-" : percent_text(own.back()).c_str(),
+                percent_text(t.at("forgetting")).c_str(), percent_text(t.at("forward_transfer")).c_str());
   }
   const json::Value& timing = m.at("timing_s");
   std::printf("average success %s%% | forgetting %s | forward transfer %s (fixed 0.5 reference: %s)\n",
-              pct(m.at("average_success")).c_str(), pct(m.at("forgetting")).c_str(),
-              pct(m.at("forward_transfer")).c_str(), pct(m.at("forward_transfer_fixed_reference")).c_str());
+              percent_text(m.at("average_success")).c_str(), percent_text(m.at("forgetting")).c_str(),
+              percent_text(m.at("forward_transfer")).c_str(),
+              percent_text(m.at("forward_transfer_fixed_reference")).c_str());
   std::printf(
       "wall time %.0f s (replay %.0f s, learner %.0f s, generator %.0f s, eval %.0f s), peak RSS %.0f MiB; "
       "results in %s/metrics.json\n",
