@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include "bench/bench_cli.hpp"
 #include "runtime/control_loop.hpp"
 #include "runtime/rng.hpp"
 #include "runtime/task_registry.hpp"
@@ -17,7 +18,10 @@ mjtNum now_us() { return std::chrono::duration<mjtNum, std::micro>(Clock::now().
 }  // namespace
 
 int main(int argc, char** argv) {
-  const int episodes = argc > 1 ? std::atoi(argv[1]) : 50;
+  int episodes = 50;
+  CLI::App app{"environment steps per second of every task, scripted expert acting", "tdgr_bench_env"};
+  app.add_option("EPISODES", episodes, "episodes per task")->check(kPositive);
+  if (const int code = parse_bench_flags(app, argc, argv); code >= 0) return code;
   mjcb_time = now_us;
   std::printf("env steps/s on one core, scripted expert acting, %d episodes per task\n", episodes);
   std::printf("%-18s %10s %11s %11s %10s %9s\n", "task", "steps/s", "us/step", "mj_step us", "overhead",

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/bench_cli.hpp"
 #include "runtime/rng.hpp"
 #include "trainer/learner.hpp"
 
@@ -85,25 +86,12 @@ int main(int argc, char** argv) {
   bool json = false, adaptive = false;
   double seconds = 6.0;  // per configuration and measure, over all rounds
   int only = 0;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--json") {
-      json = true;
-    } else if (a == "--adaptive") {
-      adaptive = true;
-    } else if (a == "--threads" && i + 1 < argc) {
-      only = std::atoi(argv[++i]);
-      if (only < 1) {
-        std::fprintf(stderr, "--threads: expected a positive number\n");
-        return 2;
-      }
-    } else if (a == "--seconds" && i + 1 < argc) {
-      seconds = std::atof(argv[++i]);
-    } else {
-      std::fprintf(stderr, "usage: %s [--threads N] [--adaptive] [--seconds S] [--json]\n", argv[0]);
-      return 2;
-    }
-  }
+  CLI::App app{"learner training steps per second and GFLOP/s, 1 and 2 threads", "tdgr_bench_learner"};
+  app.add_option("--threads", only, "measure this thread count only")->check(kPositive);
+  app.add_flag("--adaptive", adaptive, "let the learner choose 1 or 2 threads per step");
+  app.add_option("--seconds", seconds, "per configuration and measure")->check(kPositive);
+  app.add_flag("--json", json, "one JSON object instead of the table");
+  if (const int code = parse_bench_flags(app, argc, argv); code >= 0) return code;
   const int rounds = 6;
   const double slice = seconds / rounds / 4;  // four measures per round
   tdgr::Rng rng(1);

@@ -24,6 +24,7 @@
 #include <immintrin.h>
 #endif
 
+#include "bench/bench_cli.hpp"
 #include "runtime/policy_model.hpp"
 #include "runtime/rng.hpp"
 #include "trainer/export.hpp"
@@ -92,20 +93,12 @@ int main(int argc, char** argv) {
   long calls = 20000;
   bool torch = false;
   std::string peer = "../shared/bench/torch_peer.sh";
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--calls" && i + 1 < argc) {
-      calls = std::atol(argv[++i]);
-    } else if (a == "--torch") {
-      torch = true;
-    } else if (a == "--peer" && i + 1 < argc) {
-      peer = argv[++i];
-      torch = true;
-    } else {
-      std::fprintf(stderr, "usage: %s [--calls N] [--torch] [--peer PATH]\n", argv[0]);
-      return 2;
-    }
-  }
+  CLI::App app{"policy forward latency, batch 1, beside the PyTorch peer", "tdgr_bench_policy"};
+  app.add_option("--calls", calls, "forward calls per measure")->check(kPositive);
+  app.add_flag("--torch", torch, "run the PyTorch peer beside it");
+  CLI::Option* peer_flag = app.add_option("--peer", peer, "the peer's launcher (implies --torch)");
+  if (const int code = parse_bench_flags(app, argc, argv); code >= 0) return code;
+  if (peer_flag->count()) torch = true;
   tdgr::LearnerConfig lc;
   tdgr::Learner learner(lc, 1);
   const std::string bytes = tdgr::policy_file_bytes(learner.view(), tdgr::PolicyProvenance{});

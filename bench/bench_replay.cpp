@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/bench_cli.hpp"
 #include "runtime/task_registry.hpp"
 #include "trainer/dataset.hpp"
 #include "trainer/evaluate.hpp"
@@ -62,48 +63,23 @@ int main(int argc, char** argv) {
   double lr = 6e-4, ratio = 1.0;
   int epochs = 30, episodes = 50;
   bool dgr = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto next = [&]() -> std::string {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "tdgr_bench_replay: error: %s needs a value\n", a.c_str());
-        std::exit(2);
-      }
-      return argv[++i];
-    };
-    if (a == "--data")
-      data_path = next();
-    else if (a == "--task")
-      task_name = next();
-    else if (a == "--steps")
-      steps_arg = next();
-    else if (a == "--lr")
-      lr = std::atof(next().c_str());
-    else if (a == "--unet")
-      unet = next();
-    else if (a == "--dgr")
-      dgr = true;
-    else if (a == "--samplers")
-      samplers_arg = next();
-    else if (a == "--epochs")
-      epochs = std::atoi(next().c_str());
-    else if (a == "--episodes")
-      episodes = std::atoi(next().c_str());
-    else if (a == "--ratio")
-      ratio = std::atof(next().c_str());
-    else if (a == "--prediction")
-      prediction = next();
-    else if (a == "--window-norm")
-      window_norm = next();
-    else {
-      std::fprintf(stderr, "tdgr_bench_replay: error: unknown flag '%s'\n", a.c_str());
-      return 2;
-    }
-  }
-  if (data_path.empty()) {
-    std::fprintf(stderr, "tdgr_bench_replay: error: --data FILE is required\n");
-    return 2;
-  }
+  CLI::App app{
+      "a window generator trained from scratch on one task: replay fidelity and a replay-only "
+      "student's success at each step count",
+      "tdgr_bench_replay"};
+  app.add_option("--data", data_path, "demonstrations (.tdgrd)")->required();
+  app.add_option("--task", task_name, "tasks, comma-separated");
+  app.add_option("--steps", steps_arg, "generator steps to measure at, comma-separated");
+  app.add_option("--lr", lr, "generator learning rate")->check(kPositive);
+  app.add_option("--unet", unet, "U-net layout");
+  app.add_flag("--dgr", dgr, "no trajectory-time conditioning (DGR)");
+  app.add_option("--samplers", samplers_arg, "samplers, comma-separated: ddpm, ddim:K");
+  app.add_option("--epochs", epochs, "student epochs")->check(kPositive);
+  app.add_option("--episodes", episodes, "evaluation episodes")->check(kPositive);
+  app.add_option("--ratio", ratio, "generated states per real one")->check(kPositive);
+  app.add_option("--prediction", prediction, "epsilon | x0 | v");
+  app.add_option("--window-norm", window_norm, "task | none");
+  if (const int code = parse_bench_flags(app, argc, argv); code >= 0) return code;
   try {
     const Dataset ds = load_dataset(data_path);
     if (window_norm != "task" && window_norm != "none")
@@ -151,7 +127,9 @@ int main(int argc, char** argv) {
       const long long want = static_cast<long long>(ratio * real.size());
       long done = 0;
       for (const std::string& s : split(steps_arg)) {
-        const long target = std::atol(s.c_str());
+        if (s.empty() || s.find_first_not_of("0123456789") != std::string::npos)
+          throw std::runtime_error("--steps: expected whole numbers, found '" + s + "'");
+        const long target = std::stol(s);
         if (target > done) gen.train(windows, target - done, 100 + done, nullptr);
         done = std::max(done, target);
         const double loss = gen.average_loss(probe, 5, 2);
@@ -159,9 +137,12 @@ int main(int argc, char** argv) {
           diffusion::SampleOptions so;
           if (sp == "ddpm") {
             so.sampler = diffusion::Sampler::DDPM;
-          } else {
+          } else if (sp.rfind("ddim:", 0) == 0 && sp.size() > 5 &&
+                     sp.find_first_not_of("0123456789", 5) == std::string::npos) {
             so.sampler = diffusion::Sampler::DDIM;
-            so.ddim_steps = std::atoi(sp.substr(5).c_str());
+            so.ddim_steps = std::stoi(sp.substr(5));
+          } else {
+            throw std::runtime_error("--samplers: expected ddpm or ddim:K, found '" + sp + "'");
           }
           so.threads = 2;
           so.seed = 17;

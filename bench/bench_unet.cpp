@@ -35,6 +35,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/bench_cli.hpp"
 #include "runtime/rng.hpp"
 #include "trainer/diffusion/gaussian_diffusion.hpp"
 #include "trainer/diffusion/temporal_unet.hpp"
@@ -149,23 +150,6 @@ Result run(const std::string& name, const TemporalUnetConfig& cfg, double min_s)
   r.windows_per_s = BS / fwd.wall;
   r.windows_per_cpu_s = BS / fwd.cpu;
   return r;
-}
-
-std::vector<int> parse_ints(const char* s) {
-  std::vector<int> v;
-  std::stringstream ss(s);
-  std::string item;
-  while (std::getline(ss, item, ',')) v.push_back(std::atoi(item.c_str()));
-  return v;
-}
-
-std::vector<std::string> parse_names(const char* s) {
-  std::vector<std::string> v;
-  std::stringstream ss(s);
-  std::string item;
-  while (std::getline(ss, item, ','))
-    if (!item.empty()) v.push_back(item);
-  return v;
 }
 
 // ---------------------------------------------------------------------------------------------------
@@ -352,52 +336,34 @@ int main(int argc, char** argv) {
   std::vector<std::string> configs;  // empty: all three
   SamplingOptions so;
   TemporalUnetConfig custom_cfg = TemporalUnetConfig::cpu_small();  // attention off unless --attention
-  auto usage = [&] {
-    std::fprintf(stderr,
-                 "usage: %s [--json] [--configs default,small,paper] [--only NAME]"
-                 " [--sampling-only | --no-sampling] [--windows N] [--chunk N] [--ddim-steps 10,50]"
-                 " [--threads 1,2] [--full-paper-ddpm | --paper-ddpm-evals N]"
-                 " [--dim D --mults a,b,c [--attention] [--no-traj]]\n",
-                 argv[0]);
-    return 2;
-  };
+  bool sampling_only = false, no_sampling = false;
+  CLI::App app{"U-net denoiser training and sampling speed beside the PyTorch peer's figures",
+               "tdgr_bench_unet"};
+  app.add_flag("--json", json, "one JSON object instead of the tables");
+  app.add_option("--configs,--only", configs, "layouts: default, small, paper (default: all)")
+      ->delimiter(',');
+  app.add_flag("--sampling-only", sampling_only, "only the sampling table");
+  app.add_flag("--no-sampling", no_sampling, "no sampling table");
+  app.add_option("--windows", so.windows, "windows sampled per measure");
+  app.add_option("--chunk", so.chunk, "windows per sampling chunk (0: all)");
+  app.add_option("--ddim-steps", so.ddim_steps, "DDIM step counts")->delimiter(',');
+  app.add_option("--threads", so.threads, "thread counts")->delimiter(',');
+  app.add_flag("--full-paper-ddpm", so.full_paper_ddpm, "time the paper U-net's full DDPM");
+  app.add_option("--paper-ddpm-evals", so.paper_ddpm_evals, "denoiser evaluations timed for paper DDPM");
+  CLI::Option* dim = app.add_option("--dim", custom_cfg.dim, "a custom layout's base width");
+  CLI::Option* mults =
+      app.add_option("--mults", custom_cfg.dim_mults, "a custom layout's width multipliers")->delimiter(',');
+  app.add_flag("--attention", custom_cfg.attention, "a custom layout with attention");
+  bool no_traj = false;
+  app.add_flag("--no-traj", no_traj, "a custom layout without trajectory-time conditioning");
+  if (const int code = parse_bench_flags(app, argc, argv); code >= 0) return code;
+  if (no_traj) custom_cfg.traj_time = false;
+  custom = dim->count() > 0 || mults->count() > 0;
+  if (sampling_only) denoiser = false, sampling = true;
+  if (no_sampling) sampling = false;
   auto positive = [](const std::vector<int>& v) {
     return !v.empty() && std::all_of(v.begin(), v.end(), [](int x) { return x > 0; });
   };
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    const bool has_value = i + 1 < argc;
-    if (a == "--json")
-      json = true;
-    else if ((a == "--only" || a == "--configs") && has_value)
-      configs = parse_names(argv[++i]);
-    else if (a == "--sampling-only")
-      denoiser = false, sampling = true;
-    else if (a == "--no-sampling")
-      sampling = false;
-    else if (a == "--windows" && has_value)
-      so.windows = std::atoi(argv[++i]);
-    else if (a == "--chunk" && has_value)
-      so.chunk = std::atoi(argv[++i]);
-    else if (a == "--ddim-steps" && has_value)
-      so.ddim_steps = parse_ints(argv[++i]);
-    else if (a == "--threads" && has_value)
-      so.threads = parse_ints(argv[++i]);
-    else if (a == "--full-paper-ddpm")
-      so.full_paper_ddpm = true;
-    else if (a == "--paper-ddpm-evals" && has_value)
-      so.paper_ddpm_evals = std::atoi(argv[++i]);
-    else if (a == "--dim" && has_value)
-      custom = true, custom_cfg.dim = std::atoi(argv[++i]);
-    else if (a == "--mults" && has_value)
-      custom = true, custom_cfg.dim_mults = parse_ints(argv[++i]);
-    else if (a == "--attention")
-      custom_cfg.attention = true;
-    else if (a == "--no-traj")
-      custom_cfg.traj_time = false;
-    else
-      return usage();
-  }
   for (const std::string& c : configs)
     if (c != "default" && c != "small" && c != "paper") {
       std::fprintf(stderr, "%s: unknown config '%s' (default, small, paper)\n", argv[0], c.c_str());
