@@ -60,4 +60,10 @@ void faucet_close_expert(const double obs[kObsDim], double a[kActionDim]) {
   move_to(v.hand, target, 25.0, 1.0, a);
 }
 
+// name, CW10 index, scene (models/), hand start, mocap box (cw10-tasks.md §3), the expert's gain
+TDGR_DEFINE_TASK(faucet_close){
+    {"faucet-close", 2, "faucet_close.xml", kHandNear, {-0.5, 0.40, -0.15}, kHandHigh, 25},
+    create_faucet_close,
+    faucet_close_expert};
+
 }  // namespace tdgr

@@ -70,4 +70,8 @@ void hammer_expert(const double obs[kObsDim], double a[kActionDim]) {
   move_to(v.hand, target, 10.0, grab, a);
 }
 
+// name, CW10 index, scene (models/), hand start, mocap box (cw10-tasks.md §3), the expert's gain
+TDGR_DEFINE_TASK(hammer){
+    {"hammer", 0, "hammer.xml", kHandNear, kHandLow, kHandHigh, 10}, create_hammer, hammer_expert};
+
 }  // namespace tdgr

@@ -54,4 +54,10 @@ void handle_press_side_expert(const double obs[kObsDim], double a[kActionDim]) {
   move_to(v.hand, target, 25.0, 1.0, a);
 }
 
+// name, CW10 index, scene (models/), hand start, mocap box (cw10-tasks.md §3), the expert's gain
+TDGR_DEFINE_TASK(handle_press_side){
+    {"handle-press-side", 5, "handle_press_side.xml", kHandMid, kHandLow, kHandHigh, 25},
+    create_handle_press_side,
+    handle_press_side_expert};
+
 }  // namespace tdgr

@@ -65,4 +65,10 @@ void peg_unplug_side_expert(const double obs[kObsDim], double a[kActionDim]) {
   move_to(v.hand, target, 25.0, grab, a);
 }
 
+// name, CW10 index, scene (models/), hand start, mocap box (cw10-tasks.md §3), the expert's gain
+TDGR_DEFINE_TASK(peg_unplug_side){
+    {"peg-unplug-side", 9, "peg_unplug_side.xml", kHandMid, kHandLow, kHandHigh, 25},
+    create_peg_unplug_side,
+    peg_unplug_side_expert};
+
 }  // namespace tdgr

@@ -66,4 +66,7 @@ void push_expert(const double obs[kObsDim], double a[kActionDim]) {
   move_to(v.hand, target, 10.0, grab, a);
 }
 
+// name, CW10 index, scene (models/), hand start, mocap box (cw10-tasks.md §3), the expert's gain
+TDGR_DEFINE_TASK(push){{"push", 6, "push.xml", kHandMid, kHandLow, kHandHigh, 10}, create_push, push_expert};
+
 }  // namespace tdgr

@@ -68,4 +68,8 @@ void push_back_expert(const double obs[kObsDim], double a[kActionDim]) {
   move_to(v.hand, target, 10.0, grab, a);
 }
 
+// name, CW10 index, scene (models/), hand start, mocap box (cw10-tasks.md §3), the expert's gain
+TDGR_DEFINE_TASK(push_back){
+    {"push-back", 3, "push_back.xml", kHandMid, kHandLow, kHandHigh, 10}, create_push_back, push_back_expert};
+
 }  // namespace tdgr

@@ -75,4 +75,8 @@ void push_wall_expert(const double obs[kObsDim], double a[kActionDim]) {
   move_to(v.hand, target, 10.0, grab, a);
 }
 
+// name, CW10 index, scene (models/), hand start, mocap box (cw10-tasks.md §3), the expert's gain
+TDGR_DEFINE_TASK(push_wall){
+    {"push-wall", 1, "push_wall.xml", kHandMid, kHandLow, kHandHigh, 10}, create_push_wall, push_wall_expert};
+
 }  // namespace tdgr

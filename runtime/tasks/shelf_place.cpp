@@ -77,4 +77,9 @@ void shelf_place_expert(const double obs[kObsDim], double a[kActionDim]) {
   move_to(v.hand, target, 25.0, grab, a);
 }
 
+// name, CW10 index, scene (models/), hand start, mocap box (cw10-tasks.md §3), the expert's gain
+TDGR_DEFINE_TASK(shelf_place){{"shelf-place", 7, "shelf_place.xml", kHandMid, kHandLow, kHandHigh, 25},
+                              create_shelf_place,
+                              shelf_place_expert};
+
 }  // namespace tdgr

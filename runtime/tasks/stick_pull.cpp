@@ -93,4 +93,9 @@ void stick_pull_expert(const double obs[kObsDim], double a[kActionDim]) {
   move_to(v.hand, target, 25.0, grab, a);
 }
 
+// name, CW10 index, scene (models/), hand start, mocap box (cw10-tasks.md §3), the expert's gain
+TDGR_DEFINE_TASK(stick_pull){{"stick-pull", 4, "stick_pull.xml", kHandMid, {-0.5, 0.35, 0.05}, kHandHigh, 25},
+                             create_stick_pull,
+                             stick_pull_expert};
+
 }  // namespace tdgr

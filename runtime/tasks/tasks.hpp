@@ -1,27 +1,24 @@
 #pragma once
-// Factories and experts of the ten tasks, one file each under runtime/tasks/.
+// What a task's file (one under runtime/tasks/) defines: its factory, its scripted expert and its
+// registry row (TDGR_DEFINE_TASK), and the hand settings the rows share. runtime/task_registry.cpp lists
+// the rows by id, in CW10 order; adding a task is its file, its scene under models/ and that one id.
 #include <memory>
 
 #include "runtime/expert.hpp"
 #include "runtime/task.hpp"
+#include "runtime/task_registry.hpp"
 
 namespace tdgr {
 
-#define TDGR_DECLARE_TASK(id)                                              \
-  std::unique_ptr<Task> create_##id(const TaskInfo& info, Status* status); \
-  void id##_expert(const double obs[kObsDim], double action[kActionDim]);
-
-TDGR_DECLARE_TASK(hammer)
-TDGR_DECLARE_TASK(push_wall)
-TDGR_DECLARE_TASK(faucet_close)
-TDGR_DECLARE_TASK(push_back)
-TDGR_DECLARE_TASK(stick_pull)
-TDGR_DECLARE_TASK(handle_press_side)
-TDGR_DECLARE_TASK(push)
-TDGR_DECLARE_TASK(shelf_place)
-TDGR_DECLARE_TASK(window_close)
-TDGR_DECLARE_TASK(peg_unplug_side)
-
-#undef TDGR_DECLARE_TASK
+// cw10-tasks.md §3: the mocap clip box of most tasks (two widen it) and the two hand starts.
+constexpr Vec3 kHandLow{-0.5, 0.40, 0.05};
+constexpr Vec3 kHandHigh{0.5, 1.0, 0.5};
+constexpr Vec3 kHandNear{0, 0.4, 0.2};  // hand_init of hammer, faucet-close, window-close
+constexpr Vec3 kHandMid{0, 0.6, 0.2};   // hand_init of the others
 
 }  // namespace tdgr
+
+// Defines the registry row of task `id` (listed by the same id in runtime/task_registry.cpp).
+#define TDGR_DEFINE_TASK(id)                \
+  extern const ::tdgr::TaskEntry id##_task; \
+  const ::tdgr::TaskEntry id##_task

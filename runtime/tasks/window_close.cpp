@@ -56,4 +56,9 @@ void window_close_expert(const double obs[kObsDim], double a[kActionDim]) {
   move_to(v.hand, target, 25.0, 1.0, a);
 }
 
+// name, CW10 index, scene (models/), hand start, mocap box (cw10-tasks.md §3), the expert's gain
+TDGR_DEFINE_TASK(window_close){{"window-close", 8, "window_close.xml", kHandNear, kHandLow, kHandHigh, 25},
+                               create_window_close,
+                               window_close_expert};
+
 }  // namespace tdgr

@@ -1,7 +1,7 @@
 #include <cmath>
 
+#include "runtime/task_registry.hpp"
 #include "runtime/task_test_util.hpp"
-#include "runtime/tasks/tasks.hpp"
 
 using namespace tdgr;
 
@@ -76,7 +76,7 @@ TEST_CASE("faucet-close: success fires within 0.07 of the goal and not before") 
 
 TEST_CASE("faucet-close: the expert turns the handle closed") {
   auto task = test::make("faucet-close");
-  ExpertController expert(faucet_close_expert);
+  ExpertController expert(find_task("faucet-close")->expert);
   for (std::uint64_t seed = 0; seed < 5; ++seed) {
     const EpisodeResult r = run_episode(*task, expert, seed);
     CHECK(r.success);

@@ -1,5 +1,5 @@
+#include "runtime/task_registry.hpp"
 #include "runtime/task_test_util.hpp"
-#include "runtime/tasks/tasks.hpp"
 
 using namespace tdgr;
 
@@ -50,7 +50,7 @@ TEST_CASE("handle-press-side: success fires within 0.02 of the press goal and no
 
 TEST_CASE("handle-press-side: the expert presses the lever down") {
   auto task = test::make("handle-press-side");
-  ExpertController expert(handle_press_side_expert);
+  ExpertController expert(find_task("handle-press-side")->expert);
   for (std::uint64_t seed = 0; seed < 5; ++seed) {
     const EpisodeResult r = run_episode(*task, expert, seed);
     CHECK(r.success);

@@ -1,5 +1,5 @@
+#include "runtime/task_registry.hpp"
 #include "runtime/task_test_util.hpp"
-#include "runtime/tasks/tasks.hpp"
 
 using namespace tdgr;
 
@@ -65,7 +65,7 @@ TEST_CASE("peg-unplug-side: success fires within 0.07 of the goal and not before
 
 TEST_CASE("peg-unplug-side: an episode depends on its seed only, not on the previous episode") {
   auto task = test::make("peg-unplug-side");
-  ExpertController expert(peg_unplug_side_expert);
+  ExpertController expert(find_task("peg-unplug-side")->expert);
   EpisodeOptions opt;
   opt.max_steps = 60;
   const EpisodeResult fresh = run_episode(*task, expert, 4, opt);
@@ -82,7 +82,7 @@ TEST_CASE("peg-unplug-side: an episode depends on its seed only, not on the prev
 
 TEST_CASE("peg-unplug-side: the expert pulls the plug out") {
   auto task = test::make("peg-unplug-side");
-  ExpertController expert(peg_unplug_side_expert);
+  ExpertController expert(find_task("peg-unplug-side")->expert);
   for (std::uint64_t seed = 0; seed < 5; ++seed) {
     const EpisodeResult r = run_episode(*task, expert, seed);
     CHECK(r.success);

@@ -1,5 +1,5 @@
+#include "runtime/task_registry.hpp"
 #include "runtime/task_test_util.hpp"
-#include "runtime/tasks/tasks.hpp"
 
 using namespace tdgr;
 
@@ -49,7 +49,7 @@ TEST_CASE("window-close: success fires within 0.05 of the goal in x and not befo
 
 TEST_CASE("window-close: the expert slides the window shut") {
   auto task = test::make("window-close");
-  ExpertController expert(window_close_expert);
+  ExpertController expert(find_task("window-close")->expert);
   for (std::uint64_t seed = 0; seed < 5; ++seed) {
     const EpisodeResult r = run_episode(*task, expert, seed);
     CHECK(r.success);
