@@ -12,6 +12,7 @@ namespace {
 struct PresetRow {
   const char* name;
   int demos_per_task, epochs_per_stage, multitask_epochs, eval_episodes;
+  const char* lr_schedule;
   const char* unet;
   long gen_steps, gen_warmup_steps;
   int gen_batch_size;
@@ -23,16 +24,19 @@ struct PresetRow {
 };
 // The one preset table. smoke: seconds, for CI. quick: minutes. default: the laptop CW10 run (multitask
 // reaches ~95% after 10 epochs here; 30 leaves margin). paper: the appendix's values (finetune 250 epochs
-// per task, multitask 500, 100 evaluation episodes).
+// per task, multitask 500, 100 evaluation episodes) and the reference's constant learning rate.
+// The CPU presets decay the learner's lr over each stage (train_loop.hpp): with a constant 1e-4, CW10
+// multitask ended 89.6 / 88.1 / 99.3 % on seeds 1-3 (one task at 0 % in two of them), with the cosine
+// 99.9 / 99.9 / 99.7 %.
 // Generators: smoke a tiny U-net for a few steps; default the 1.05 M-parameter small U-net, 8k steps per
 // stage plus 12k at the first (the reference: 10k plus 50k) at a 6x larger step size (with 5k steps at
 // 3e-4 a CW10 run forgot push-wall entirely at the next stage), and DDIM with 50 steps for replay; paper the
 // reference's U-net, steps, effective batch (32 x 2 accumulated) and lr, and full DDPM.
 constexpr PresetRow kPresets[] = {
-    {"smoke", 4, 1, 1, 2, "tiny", 20, 20, 8, 1e-3, "ddim", 4, "x0", "task"},
-    {"quick", 100, 5, 5, 20, "small", 1000, 2000, 32, 3e-4, "ddim", 20, "x0", "task"},
-    {"default", 100, 30, 30, 100, "small", 8000, 12000, 32, 6e-4, "ddim", 50, "x0", "task"},
-    {"paper", 100, 250, 500, 100, "paper", 10000, 50000, 64, 1e-4, "ddpm", 50, "epsilon", "none"},
+    {"smoke", 4, 1, 1, 2, "cosine", "tiny", 20, 20, 8, 1e-3, "ddim", 4, "x0", "task"},
+    {"quick", 100, 5, 5, 20, "cosine", "small", 1000, 2000, 32, 3e-4, "ddim", 20, "x0", "task"},
+    {"default", 100, 30, 30, 100, "cosine", "small", 8000, 12000, 32, 6e-4, "ddim", 50, "x0", "task"},
+    {"paper", 100, 250, 500, 100, "constant", "paper", 10000, 50000, 64, 1e-4, "ddpm", 50, "epsilon", "none"},
 };
 }  // namespace
 
@@ -56,6 +60,7 @@ RunConfig preset_config(const std::string& preset) {
     c.epochs_per_stage = p.epochs_per_stage;
     c.multitask_epochs = p.multitask_epochs;
     c.eval_episodes = p.eval_episodes;
+    c.lr_schedule = p.lr_schedule;
     c.unet = p.unet;
     c.gen_steps = p.gen_steps;
     c.gen_warmup_steps = p.gen_warmup_steps;
