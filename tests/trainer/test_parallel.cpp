@@ -42,7 +42,7 @@ TEST_CASE("parallel_for: rethrows the lowest item that threw and starts no item 
   }
 }
 
-TEST_CASE("run_workers: every worker finishes; the lowest worker's exception wins") {
+TEST_CASE("run_workers: every worker finishes, and the lowest worker's exception wins") {
   std::vector<int> done(4, 0);
   try {
     run_workers(4, [&](int w) {
