@@ -3,6 +3,8 @@
 # they wrote: config.json and the policy export byte for byte, metrics.json without the fields that
 # measure time, memory or name the binary.
 #   scripts/compare-binaries.sh OLD_TDGR NEW_TDGR [DATA]
+# EXTRA_FLAGS are added to every tdgr train (e.g. "--lr-schedule constant" to compare binaries whose
+# smoke presets differ in that one value).
 set -euo pipefail
 old="$1"; new="$2"; data="${3:-}"
 work="$(mktemp -d)"
@@ -21,7 +23,7 @@ for method in finetune multitask single tdgr dgr cril; do
     bin="$old"; [ "$side" = new ] && bin="$new"
     # one folder name for both, as the export records it
     "$bin" train --preset smoke --method "$method" --seed 3 --threads 1 --data "$data" --quiet \
-      --out "$work/run" >/dev/null
+      ${EXTRA_FLAGS:-} --out "$work/run" >/dev/null
     "$bin" export --run "$work/run" >/dev/null
     mv "$work/run" "$work/$method-$side"
   done

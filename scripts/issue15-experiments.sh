@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Every run and table of the README's "Results with standardised windows" (issue 15), resumable: a
+# Every run and table of the README's "Results on the current default" and the sections after it (issue 15), resumable: a
 # finished run is skipped, a stopped one resumed (scripts/experiment.sh pins the binary each used).
 # About 25-45 minutes a t-DGR run on 2 idle cores; run it in pieces with STEP=NAME.
 set -euo pipefail
@@ -11,20 +11,30 @@ D="--data runs/cw10.tdgrd --preset default --benchmark cw10"
 step="${STEP:-all}"
 want() { [ "$step" = all ] || [ "$step" = "$1" ]; }
 
-if want tdgr; then  # the new default, 5 seeds (seeds 3-5 are still to be run)
-  for s in ${SEEDS:-1 2 3 4 5}; do scripts/experiment.sh runs/tdgr-s$s --method tdgr --seed "$s" $D; done
+if want tdgr; then  # the default (cosine learner lr), 5 seeds
+  for s in ${SEEDS:-1 2 3 4 5}; do scripts/experiment.sh runs/tdgrcos-s$s --method tdgr --seed "$s" $D; done
+fi
+if want constant; then  # the default before the cosine: standardised windows, constant learner lr
+  for s in ${SEEDS:-1 2}; do
+    scripts/experiment.sh runs/tdgr-s$s --method tdgr --lr-schedule constant --seed "$s" $D
+  done
+  for s in ${SEEDS:-1 2 3}; do
+    scripts/experiment.sh runs/multitask-s$s --method multitask --lr-schedule constant --seed "$s" $D
+  done
 fi
 if want oracle; then  # the protocol's ceiling: stored real trajectories through the same budget
+  # (runs/oracle-s1 was made with the constant lr: STEP=constant's setting)
   for s in ${SEEDS:-1 2 3}; do
-    scripts/experiment.sh runs/oracle-s$s --method tdgr --replay oracle --seed "$s" $D
+    scripts/experiment.sh runs/oraclecos-s$s --method tdgr --replay oracle --seed "$s" $D
   done
 fi
 if want multitask; then
-  for s in ${SEEDS:-1 2 3}; do scripts/experiment.sh runs/multitask-s$s --method multitask --seed "$s" $D; done
+  for s in ${SEEDS:-1 2 3}; do scripts/experiment.sh runs/mtcos-s$s --method multitask --seed "$s" $D; done
 fi
 if want report; then
+  "$tdgr" report runs/tdgrcos-s* runs/mtcos-s*
   "$tdgr" report runs/tdgr-s* runs/oracle-s* runs/multitask-s*
-  "$tdgr" fidelity --run runs/tdgr-s1
+  "$tdgr" fidelity --run runs/tdgrcos-s1
 fi
 if want bench; then  # the collapse and its repair, from scratch on one task
   "$bench" --data runs/cw10.tdgrd --task push-wall --steps 4000,8000,12000 --window-norm none
