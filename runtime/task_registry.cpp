@@ -4,10 +4,11 @@ namespace tdgr {
 
 // Every task, by the id its file gives TDGR_DEFINE_TASK, in CW10 order (a row's index is its place
 // here; tests/runtime/test_registry.cpp checks it).
-#define TDGR_TASKS(X)                                                                                 \
-  X(hammer)                                                                                           \
-  X(push_wall) X(faucet_close) X(push_back) X(stick_pull) X(handle_press_side) X(push) X(shelf_place) \
-      X(window_close) X(peg_unplug_side)
+// clang-format off
+#define TDGR_TASKS(X) \
+  X(hammer) X(push_wall) X(faucet_close) X(push_back) X(stick_pull) X(handle_press_side) X(push) \
+  X(shelf_place) X(window_close) X(peg_unplug_side)
+// clang-format on
 
 #define TDGR_DECLARE_TASK(id) extern const TaskEntry id##_task;
 TDGR_TASKS(TDGR_DECLARE_TASK)

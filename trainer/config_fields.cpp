@@ -1,7 +1,7 @@
 #include "trainer/config_fields.hpp"
 
-#include <climits>
 #include <cstring>
+#include <limits>
 #include <stdexcept>
 #include <type_traits>
 
@@ -77,6 +77,16 @@ const std::vector<ConfigField> kFields = {
     F{"version", "tdgr", &version_text},
 };
 
+// A whole number of v that fits T; throws naming where v is otherwise.
+template <class T>
+T whole_number(const json::Value& v) {
+  const std::int64_t n = v.as_int();
+  if (n < std::numeric_limits<T>::min() || n > std::numeric_limits<T>::max())
+    throw std::runtime_error(v.where() + ": expected a whole number within " + std::to_string(sizeof(T) * 8) +
+                             "-bit range, found " + std::to_string(n));
+  return static_cast<T>(n);
+}
+
 json::Value value_of(const ConfigField& f, const RunConfig& c) {
   return std::visit(
       [&](auto m) -> json::Value {
@@ -100,17 +110,9 @@ void read_into(const ConfigField& f, const json::Value& v, RunConfig& c) {
         if constexpr (std::is_same_v<M, DerivedValue>) {
           // written for readers, recomputed from the rest
         } else if constexpr (std::is_same_v<M, int RunConfig::*>) {
-          const std::int64_t n = v.as_int();
-          if (n < INT_MIN || n > INT_MAX)
-            throw std::runtime_error(v.where() + ": expected a whole number within int range, found " +
-                                     std::to_string(n));
-          c.*m = static_cast<int>(n);
+          c.*m = whole_number<int>(v);
         } else if constexpr (std::is_same_v<M, long RunConfig::*>) {
-          const std::int64_t n = v.as_int();
-          if (n < LONG_MIN || n > LONG_MAX)
-            throw std::runtime_error(v.where() + ": expected a whole number within long range, found " +
-                                     std::to_string(n));
-          c.*m = static_cast<long>(n);
+          c.*m = whole_number<long>(v);
         } else if constexpr (std::is_same_v<M, double RunConfig::*>) {
           c.*m = v.as_double();
         } else if constexpr (std::is_same_v<M, std::uint64_t RunConfig::*>) {
@@ -119,12 +121,7 @@ void read_into(const ConfigField& f, const json::Value& v, RunConfig& c) {
           c.*m = (f.null_when_empty && v.is_null()) ? std::string() : v.as_string();
         } else {
           std::vector<int> out;
-          for (const json::Value& x : v.as_array()) {
-            const std::int64_t n = x.as_int();
-            if (n < INT_MIN || n > INT_MAX)
-              throw std::runtime_error(x.where() + ": expected a whole number within int range");
-            out.push_back(static_cast<int>(n));
-          }
+          for (const json::Value& x : v.as_array()) out.push_back(whole_number<int>(x));
           c.*m = out;
         }
       },

@@ -115,7 +115,7 @@ json::Value run_training(RunConfig cfg, const RunOptions& opt) {
     validate(cfg);
     if (!cfg.data_path.empty()) load_dataset(cfg.data_path);  // a bad file fails before anything is written
     if (!cfg.reference_run.empty()) load_reference_success(cfg.reference_run);
-    if (fs::exists(folder.checkpoint_dir()) && !fs::is_empty(folder.checkpoint_dir()))
+    if (folder.checkpoint_dir_in_use())
       throw std::runtime_error(opt.out_dir +
                                ": already holds a run; use --resume to continue it or another --out");
     fs::create_directories(opt.out_dir);

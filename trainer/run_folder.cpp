@@ -24,6 +24,10 @@ std::vector<std::string> RunFolder::checkpoint_files() const {
   return files;
 }
 
+bool RunFolder::checkpoint_dir_in_use() const {
+  return fs::exists(checkpoint_dir()) && !fs::is_empty(checkpoint_dir());
+}
+
 bool RunFolder::newest_checkpoint(CheckpointData* out, std::string* path) const {
   const std::vector<std::string> files = checkpoint_files();
   for (auto f = files.rbegin(); f != files.rend(); ++f) {

@@ -32,7 +32,8 @@ class RunFolder {
 
   // The checkpoint files present, oldest first.
   std::vector<std::string> checkpoint_files() const;
-  bool has_checkpoints() const { return !checkpoint_files().empty(); }
+  // Whether checkpoints/ holds anything at all (a started run: a fresh `train` there is refused).
+  bool checkpoint_dir_in_use() const;
   // The newest checkpoint that loads; false if none does (each one skipped is named on stderr).
   bool newest_checkpoint(CheckpointData* out, std::string* path) const;
 

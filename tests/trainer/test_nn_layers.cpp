@@ -5,15 +5,15 @@
 #include <string>
 #include <vector>
 
-#include "trainer/gradcheck.hpp"
-#include "trainer/nn/activations.hpp"
-#include "trainer/nn/batch_norm1d.hpp"
 #include "oracle/concat.hpp"
 #include "oracle/conv1d.hpp"
 #include "oracle/conv_transpose1d.hpp"
-#include "trainer/nn/embedding.hpp"
 #include "oracle/group_norm.hpp"
 #include "oracle/layer_norm.hpp"
+#include "trainer/gradcheck.hpp"
+#include "trainer/nn/activations.hpp"
+#include "trainer/nn/batch_norm1d.hpp"
+#include "trainer/nn/embedding.hpp"
 #include "trainer/nn/losses.hpp"
 
 using namespace tdgr;

@@ -6,12 +6,12 @@
 #include <string>
 #include <vector>
 
-#include "trainer/diffusion/temporal_unet.hpp"
-#include "trainer/gradcheck.hpp"
-#include "trainer/nn/activations.hpp"
 #include "oracle/conv1d.hpp"
 #include "oracle/conv_transpose1d.hpp"
 #include "oracle/group_norm.hpp"
+#include "trainer/diffusion/temporal_unet.hpp"
+#include "trainer/gradcheck.hpp"
+#include "trainer/nn/activations.hpp"
 #include "trainer/nn/linear_attention.hpp"
 
 using namespace tdgr;

@@ -35,7 +35,7 @@ json::Value run_or_reuse(const Setting& s, const std::string& dir, bool quiet) {
   RunOptions o;
   o.out_dir = dir;
   o.quiet = quiet;
-  o.resume = fs::exists(folder.checkpoint_dir()) && !fs::is_empty(folder.checkpoint_dir());
+  o.resume = folder.checkpoint_dir_in_use();
   return run_training(o.resume ? RunConfig{} : s.cfg, o);
 }
 
