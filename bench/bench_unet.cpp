@@ -1,7 +1,8 @@
 // The temporal U-net denoiser's speed on this machine, float32, one thread: training steps per second at
 // batch 32 (forward, L1 epsilon loss over the 39 state channels, backward, Adam) and windows per second
-// of one denoiser evaluation at batch 64 (one step of the 1000-step sampler), for the default, the
-// small CPU and the paper configurations. Beside them, the PyTorch peer (shared/bench/torch_unet_peer.py
+// of one denoiser evaluation at batch 64 (one step of the 1000-step sampler), for the layouts quarter
+// (the paper's at a quarter width), small (the default preset's) and paper
+// (trainer/replay/window_generator.cpp). Beside them, the PyTorch peer (shared/bench/torch_unet_peer.py
 // through torch_peer.sh: Debian's torch 1.13 with OpenBLAS) measured on this machine with --threads 1
 // --sample-batch 64, best of two runs on 2025-12-13 (its attention norm is GroupNorm(1) rather than the
 // reference's channel LayerNorm, at the same cost). The platform notes' two-thread peer figures: paper
@@ -19,7 +20,7 @@
 // fit taken to T; the row says so. Samples are checked to be finite and bitwise identical across
 // thread counts (as GaussianDiffusion promises). No FLOP count: the code has none for the U-net.
 //
-//   tdgr_bench_unet [--json] [--configs default,small,paper] [--only NAME] [--sampling-only | --no-sampling]
+//   tdgr_bench_unet [--json] [--configs quarter,small,paper] [--only NAME] [--sampling-only | --no-sampling]
 //                   [--windows N] [--chunk N] [--ddim-steps 10,50] [--threads 1,2]
 //                   [--full-paper-ddpm | --paper-ddpm-evals N]
 //                   [--dim D --mults 1,2,4 [--attention] [--no-traj]]
@@ -335,12 +336,12 @@ int main(int argc, char** argv) {
   bool json = false, custom = false, sampling = true, denoiser = true;
   std::vector<std::string> configs;  // empty: all three
   SamplingOptions so;
-  TemporalUnetConfig custom_cfg = TemporalUnetConfig::cpu_small();  // attention off unless --attention
+  TemporalUnetConfig custom_cfg = TemporalUnetConfig::small();  // attention off unless --attention
   bool sampling_only = false, no_sampling = false;
   CLI::App app{"U-net denoiser training and sampling speed beside the PyTorch peer's figures",
                "tdgr_bench_unet"};
   app.add_flag("--json", json, "one JSON object instead of the tables");
-  app.add_option("--configs,--only", configs, "layouts: default, small, paper (default: all)")
+  app.add_option("--configs,--only", configs, "layouts: quarter, small, paper (default: all)")
       ->delimiter(',');
   app.add_flag("--sampling-only", sampling_only, "only the sampling table");
   app.add_flag("--no-sampling", no_sampling, "no sampling table");
@@ -365,8 +366,8 @@ int main(int argc, char** argv) {
     return !v.empty() && std::all_of(v.begin(), v.end(), [](int x) { return x > 0; });
   };
   for (const std::string& c : configs)
-    if (c != "default" && c != "small" && c != "paper") {
-      std::fprintf(stderr, "%s: unknown config '%s' (default, small, paper)\n", argv[0], c.c_str());
+    if (c != "quarter" && c != "small" && c != "paper") {
+      std::fprintf(stderr, "%s: unknown config '%s' (quarter, small, paper)\n", argv[0], c.c_str());
       return 2;
     }
   if (so.windows < 1 || so.chunk < 0 || so.paper_ddpm_evals < 1 || !positive(so.ddim_steps) ||
@@ -391,8 +392,8 @@ int main(int argc, char** argv) {
       TemporalUnetConfig cfg;
       double peer_steps, peer_windows;  // torch_unet_peer.py, one thread, this machine
     };
-    const Preset presets[] = {{"default", TemporalUnetConfig::default_config(), 10.9, 1462},
-                              {"small", TemporalUnetConfig::cpu_small(), 31.2, 3910},
+    const Preset presets[] = {{"quarter", TemporalUnetConfig::quarter_paper(), 10.9, 1462},
+                              {"small", TemporalUnetConfig::small(), 31.2, 3910},
                               {"paper", TemporalUnetConfig::paper(), 1.1, 142}};
     if (denoiser)
       for (const Preset& p : presets) {

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Behaviour unchanged? Runs the smoke preset of every method with two tdgr binaries and compares what
-# they wrote: config.json and the policy export byte for byte, metrics.json without the fields that
-# measure time, memory or name the binary.
+# they wrote: config.json, the figure and the policy export byte for byte, metrics.json (its keys in
+# their order) without the fields that measure time, memory or name the binary, and what `tdgr report`
+# prints about the run less its time and memory columns.
 #   scripts/compare-binaries.sh OLD_TDGR NEW_TDGR [DATA]
 # EXTRA_FLAGS are added to every tdgr train (e.g. "--lr-schedule constant" to compare binaries whose
 # smoke presets differ in that one value).
@@ -12,10 +13,10 @@ trap 'rm -rf "$work"' EXIT
 [ -n "$data" ] || { data="$work/demos.tdgrd"; "$new" collect --out "$data" --per-task 4 --seed 1 >/dev/null; }
 strip() {  # metrics.json less timing, memory and binary
   python3 -c '
-import json, sys
-m = json.load(open(sys.argv[1]))
+import collections, json, sys
+m = json.load(open(sys.argv[1]), object_pairs_hook=collections.OrderedDict)
 for k in ("timing_s", "peak_rss_bytes", "per_stage_peak_rss_bytes", "binary"): m.pop(k, None)
-print(json.dumps(m, sort_keys=True))' "$1"
+print(json.dumps(m))' "$1"
 }
 status=0
 for method in finetune multitask single tdgr dgr cril; do
@@ -31,8 +32,11 @@ for method in finetune multitask single tdgr dgr cril; do
   cmp -s "$work/$method-old/config.json" "$work/$method-new/config.json" || same="no (config.json)"
   [ "$(strip "$work/$method-old/metrics.json")" = "$(strip "$work/$method-new/metrics.json")" ] ||
     same="no (metrics.json)"
-  for f in "$work/$method-old/export/"*; do
-    cmp -s "$f" "$work/$method-new/export/$(basename "$f")" || same="no ($(basename "$f"))"
+  report() { "$1" report "$2" | cut -d'|' -f2-5; }
+  [ "$(report "$old" "$work/$method-old")" = "$(report "$new" "$work/$method-new")" ] || same="no (report)"
+  for f in "$work/$method-old/"*.svg "$work/$method-old/export/"*; do
+    [ -e "$f" ] || continue
+    cmp -s "$f" "${f/$method-old/$method-new}" || same="no ($(basename "$f"))"
   done
   echo "$method: identical: $same"
   [ "$same" = yes ] || status=1

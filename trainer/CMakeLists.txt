@@ -1,5 +1,8 @@
 # The trainer: data collection, (later) learners, generators, methods and the protocol, and the tdgr CLI.
+# A method is its file under methods/ and its name in TDGR_METHODS (methods/method_registry.cpp).
+file(GLOB TDGR_METHOD_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/methods/*.cpp")
 add_library(tdgr_trainer STATIC
+  ${TDGR_METHOD_SOURCES}
   atomic_file.cpp
   json.cpp
   dataset.cpp
@@ -12,6 +15,7 @@ add_library(tdgr_trainer STATIC
   run_config.cpp
   config_fields.cpp
   metrics.cpp
+  run_metrics.cpp
   checkpoint.cpp
   progress.cpp
   run.cpp
@@ -20,11 +24,6 @@ add_library(tdgr_trainer STATIC
   parallel.cpp
   build_info.cpp
   figures.cpp
-  methods/method_registry.cpp
-  methods/basic_methods.cpp
-  methods/replay_common.cpp
-  methods/generative_replay.cpp
-  methods/cril.cpp
   replay/windows.cpp
   replay/replay_budget.cpp
   replay/replay_plan.cpp

@@ -7,6 +7,7 @@
 
 #include "runtime/version.hpp"
 #include "trainer/methods/method_registry.hpp"
+#include "trainer/replay/window_generator.hpp"
 
 namespace tdgr {
 
@@ -29,7 +30,8 @@ using C = FlagCheck;
 
 const std::vector<ConfigField> kFields = {
     F{"", "benchmark", &R::benchmark, "--benchmark", "cw10 | cw20 | bb10"},
-    F{"", "method", &R::method, "--method", "finetune | multitask | single | tdgr | dgr | cril"},
+    F{"", "method", &R::method, "--method", "continual-learning method", nullptr, C::none, false,
+      &method_name_list},
     F{"", "generator", &generator_family},
     F{"", "preset", &R::preset},  // tdgr train's --preset picks the base, before any of these flags
     F{"", "seed", &R::seed, "--seed", "run seed (learner init, shuffling, evaluation)", nullptr,
@@ -53,7 +55,8 @@ const std::vector<ConfigField> kFields = {
     F{"eval", "max_steps", &R::eval_max_steps},
     F{"replay", "ratio", &R::replay_ratio, "--replay-ratio",
       "generated share r of the learner's data (tdgr, dgr, cril)"},
-    F{"replay", "unet", &R::unet, "--unet", "generator U-net: tiny | small | small-skip | default | paper"},
+    F{"replay", "unet", &R::unet, "--unet", "generator U-net layout", nullptr, C::none, false,
+      &unet_layout_list},
     F{"replay", "horizon", &R::horizon, "--horizon", "generator window length H"},
     F{"replay", "gen_steps", &R::gen_steps, "--gen-steps", "generator training steps per stage"},
     F{"replay", "gen_warmup_steps", &R::gen_warmup_steps, "--gen-warmup-steps",
@@ -161,6 +164,12 @@ json::Value to_json(const RunConfig& c) {
   return v;
 }
 
+std::string field_help(const ConfigField& field) {
+  std::string help = field.help ? field.help : "";
+  if (field.choices) help += ": " + field.choices();
+  return help;
+}
+
 RunConfig config_from_json(const json::Value& v) {
   RunConfig c;
   for (const ConfigField& f : kFields) {
@@ -178,6 +187,7 @@ RunConfig config_from_json(const json::Value& v) {
     }
     read_into(f, value ? *value : holder->at(f.key), c);  // at() throws naming the missing key
   }
+  c.unet = current_unet_layout_name(c.unet);  // a run from before the layout's rename
   validate(c);
   return c;
 }

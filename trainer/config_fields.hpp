@@ -39,7 +39,12 @@ struct ConfigField {
   const char* absent_means = nullptr;
   FlagCheck check = FlagCheck::none;
   bool null_when_empty = false;  // an empty string is written as null (and null read as empty)
+  // The valid values' owner ("finetune, multitask, ..."), appended to the help; nullptr: none to list.
+  std::string (*choices)() = nullptr;
 };
+
+// The flag's help text: its help, then the valid values where a registry owns them.
+std::string field_help(const ConfigField& field);
 
 // In config.json's order.
 const std::vector<ConfigField>& config_fields();

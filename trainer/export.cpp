@@ -1,6 +1,7 @@
 #include "trainer/export.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <stdexcept>
@@ -20,6 +21,7 @@
 #include "trainer/replay/window_generator.hpp"
 #include "trainer/run_config.hpp"
 #include "trainer/run_folder.hpp"
+#include "trainer/run_metrics.hpp"
 
 namespace fs = std::filesystem;
 
@@ -184,7 +186,8 @@ ExportResult export_run(const ExportOptions& opt) {
   r.stage = static_cast<int>(ck.stages_done);
   const json::Value config = json::parse(ck.config_json, r.checkpoint + ": config_json");
   const RunConfig cfg = config_from_json(config);
-  const json::Value metrics = json::parse(ck.metrics_json, r.checkpoint + ": metrics_json");
+  const RunMetrics metrics =
+      run_metrics_from_json(json::parse(ck.metrics_json, r.checkpoint + ": metrics_json"));
 
   const ModelState* learner_state = find_model(ck, "learner");
   if (!learner_state) throw std::runtime_error(r.checkpoint + ": no model 'learner'");
@@ -204,14 +207,10 @@ ExportResult export_run(const ExportOptions& opt) {
   p.stage = r.stage;
   p.eval_episodes = cfg.eval_episodes;
   p.eval_max_steps = cfg.eval_max_steps;
-  if (const json::Value* st = metrics.find("stages");
-      st && st->is_array() && r.stage >= 1 && static_cast<std::size_t>(r.stage) <= st->size())
-    p.stage_name = st->at(static_cast<std::size_t>(r.stage - 1)).as_string();
-  if (const json::Value* m = metrics.find("success_matrix");
-      m && m->is_array() && static_cast<std::size_t>(r.stage) <= m->size() && r.stage >= 1) {
-    const json::Value& row = m->at(static_cast<std::size_t>(r.stage - 1));
-    for (std::size_t i = 0; i < row.size(); ++i)
-      p.trainer_success.push_back(row.at(i).is_number() ? row.at(i).as_double() : -1.0);
+  const std::size_t stage = static_cast<std::size_t>(r.stage);
+  if (r.stage >= 1 && stage <= metrics.stages.size()) p.stage_name = metrics.stages[stage - 1];
+  if (r.stage >= 1 && stage <= metrics.success_matrix.size()) {
+    for (double x : metrics.success_matrix[stage - 1]) p.trainer_success.push_back(std::isnan(x) ? -1.0 : x);
     if (p.trainer_success.size() != static_cast<std::size_t>(kNumTasks)) p.trainer_success.clear();
   }
 

@@ -21,18 +21,16 @@ std::string fmt(const char* f, double a, double b = 0, double c = 0, double d = 
 }
 }  // namespace
 
-std::string generator_loss_svg(const json::Value& m) {
-  if (!m.contains("generator_loss_matrix") || m.at("generator_loss_matrix").is_null()) return "";
-  const auto& rows = m.at("generator_loss_matrix").as_array();
-  if (rows.empty()) return "";
-  const auto& tasks = m.at("tasks").as_array();
-  const auto& stage_names = m.at("stages").as_array();
+std::string generator_loss_svg(const RunMetrics& m) {
+  if (!m.generator_loss_matrix || m.generator_loss_matrix->empty()) return "";
+  const SuccessMatrix& rows = *m.generator_loss_matrix;
+  const std::vector<std::string>& tasks = m.tasks;
+  const std::vector<std::string>& stage_names = m.stages;
   const int S = static_cast<int>(stage_names.size()), done = static_cast<int>(rows.size());
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-  for (const json::Value& r : rows)
-    for (const json::Value& x : r.as_array())
-      if (!x.is_null() && std::isfinite(x.as_double()))
-        lo = std::min(lo, x.as_double()), hi = std::max(hi, x.as_double());
+  for (const std::vector<double>& r : rows)
+    for (double x : r)
+      if (std::isfinite(x)) lo = std::min(lo, x), hi = std::max(hi, x);
   if (!(hi >= lo)) return "";
   const double pad = std::max(1e-3, 0.08 * (hi - lo));
   lo -= pad;
@@ -46,9 +44,8 @@ std::string generator_loss_svg(const json::Value& m) {
           W, H);
   svg += "<rect width='100%' height='100%' fill='white'/>\n";
   svg += "<text x='" + fmt("%.0f", L) +
-         "' y='16' font-size='15'>Generator loss on each task's real data after each stage (" +
-         m.at("benchmark").as_string() + " " + m.at("method").as_string() + ", seed " +
-         std::to_string(m.at("seed").as_uint64()) + ")</text>\n";
+         "' y='16' font-size='15'>Generator loss on each task's real data after each stage (" + m.benchmark +
+         " " + m.method + ", seed " + std::to_string(m.seed) + ")</text>\n";
   svg += fmt("<line x1='%.1f' y1='%.1f' x2='%.1f' y2='%.1f' stroke='black'/>\n", L, H - B, W - R, H - B);
   svg += fmt("<line x1='%.1f' y1='%.1f' x2='%.1f' y2='%.1f' stroke='black'/>\n", L, T, L, H - B);
   for (int k = 0; k <= 4; ++k) {
@@ -61,8 +58,7 @@ std::string generator_loss_svg(const json::Value& m) {
   // Stage names below the axis, in rows (no rotated text: not every SVG renderer draws it).
   std::vector<std::string> lines{"stages:"};
   for (int s = 0; s < S; ++s) {
-    const std::string item =
-        " " + std::to_string(s + 1) + " " + stage_names[s].as_string() + (s + 1 < S ? "," : "");
+    const std::string item = " " + std::to_string(s + 1) + " " + stage_names[s] + (s + 1 < S ? "," : "");
     if (lines.back().size() + item.size() > 90) lines.emplace_back("       ");
     lines.back() += item;
   }
@@ -73,19 +69,18 @@ std::string generator_loss_svg(const json::Value& m) {
     std::string pts, marks;
     int n = 0;
     for (int s = 0; s < done; ++s) {
-      const json::Value& x = rows[s].at(t);
-      if (x.is_null() || !std::isfinite(x.as_double())) continue;
-      pts += fmt("%.1f,%.1f ", X(s), Y(x.as_double()));
-      marks +=
-          fmt("<circle cx='%.1f' cy='%.1f' r='3' fill='", X(s), Y(x.as_double())) + kColours[t] + "'/>\n";
+      if (t >= rows[s].size() || !std::isfinite(rows[s][t])) continue;
+      const double x = rows[s][t];
+      pts += fmt("%.1f,%.1f ", X(s), Y(x));
+      marks += fmt("<circle cx='%.1f' cy='%.1f' r='3' fill='", X(s), Y(x)) + kColours[t] + "'/>\n";
       ++n;
     }
     if (n == 0) continue;
     svg += std::string("<polyline fill='none' stroke-width='2' stroke='") + kColours[t] + "' points='" + pts +
            "'/>\n" + marks;
     svg += fmt("<rect x='%.1f' y='%.1f' width='12' height='3' fill='", W - R + 14, T + 18 * t + 6) +
-           kColours[t] + "'/>" + fmt("<text x='%.1f' y='%.1f'>", W - R + 32, T + 18 * t + 12) +
-           tasks[t].as_string() + "</text>\n";
+           kColours[t] + "'/>" + fmt("<text x='%.1f' y='%.1f'>", W - R + 32, T + 18 * t + 12) + tasks[t] +
+           "</text>\n";
   }
   svg += "</svg>\n";
   return svg;

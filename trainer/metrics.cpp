@@ -94,10 +94,47 @@ json::Value metrics_to_json(const ContinualMetrics& m) {
   return v;
 }
 
-std::string percent_text(const json::Value& share) {
-  if (share.is_null() || !std::isfinite(share.as_double())) return "-";
+double number_or_nan(const json::Value& v) { return v.is_null() ? kNaN : v.as_double(); }
+
+std::vector<double> numbers_or_nan(const json::Value& array) {
+  std::vector<double> out;
+  for (const json::Value& x : array.as_array()) out.push_back(number_or_nan(x));
+  return out;
+}
+
+ContinualMetrics metrics_from_json(const json::Value& v) {
+  ContinualMetrics m;
+  auto read = [](const json::Value& obj, const char* key) {
+    const json::Value* x = obj.find(key);
+    return x ? number_or_nan(*x) : kNaN;
+  };
+  m.average_success = read(v, "average_success");
+  m.forgetting = read(v, "forgetting");
+  m.forward_transfer = read(v, "forward_transfer");
+  m.forward_transfer_fixed_reference = read(v, "forward_transfer_fixed_reference");
+  m.final_success.assign(kNumTasks, kNaN);
+  m.after_own_stage.assign(kNumTasks, {});
+  m.task_forgetting.assign(kNumTasks, kNaN);
+  m.task_forward_transfer.assign(kNumTasks, kNaN);
+  m.task_forward_transfer_fixed.assign(kNumTasks, kNaN);
+  const json::Value* per = v.find("per_task");
+  if (!per) return m;
+  for (int i = 0; i < kNumTasks; ++i) {
+    const json::Value* t = per->find(task_entry(i).info.name);
+    if (!t) continue;
+    m.final_success[i] = read(*t, "final");
+    if (const json::Value* own = t->find("after_own_stage")) m.after_own_stage[i] = numbers_or_nan(*own);
+    m.task_forgetting[i] = read(*t, "forgetting");
+    m.task_forward_transfer[i] = read(*t, "forward_transfer");
+    m.task_forward_transfer_fixed[i] = read(*t, "forward_transfer_fixed_reference");
+  }
+  return m;
+}
+
+std::string percent_text(double share) {
+  if (!std::isfinite(share)) return "-";
   char buf[32];
-  std::snprintf(buf, sizeof buf, "%.1f", 100 * share.as_double());
+  std::snprintf(buf, sizeof buf, "%.1f", 100 * share);
   return buf;
 }
 

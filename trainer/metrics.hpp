@@ -32,8 +32,14 @@ struct ContinualMetrics {
 ContinualMetrics compute_metrics(const std::vector<Stage>& stages, const SuccessMatrix& matrix,
                                  const std::vector<double>& reference, bool single_task_method);
 
+// The summary's keys of metrics.json (average_success ... per_task); NaN is written as null and read back
+// as NaN. metrics_from_json reads the members metrics_to_json wrote into v (absent ones stay NaN).
 json::Value metrics_to_json(const ContinualMetrics& m);
-// A share in metrics.json as a percentage with one decimal ("84.8"); "-" for null or non-finite.
-std::string percent_text(const json::Value& share);
+ContinualMetrics metrics_from_json(const json::Value& v);
+// A number that may be null (NaN).
+double number_or_nan(const json::Value& v);
+std::vector<double> numbers_or_nan(const json::Value& array);
+// A share as a percentage with one decimal ("84.8"); "-" for NaN (null in metrics.json) or non-finite.
+std::string percent_text(double share);
 
 }  // namespace tdgr

@@ -25,6 +25,7 @@
 #include "trainer/replay/replay_fidelity.hpp"
 #include "trainer/run_eta.hpp"
 #include "trainer/run_folder.hpp"
+#include "trainer/run_metrics.hpp"
 
 namespace fs = std::filesystem;
 
@@ -86,31 +87,33 @@ std::vector<StageWork> stage_work(const RunConfig& cfg, const Method& method,
 }  // namespace
 
 std::vector<double> load_reference_success(const std::string& run_dir) {
-  const json::Value m = json::parse_file(RunFolder(run_dir).metrics_path());
-  const MethodInfo* method = find_method_info(m.at("method").as_string());
+  const RunMetrics m = load_run_metrics(run_dir);
+  const MethodInfo* method = find_method_info(m.method);
   if (!method || !method->single_task)
     throw std::runtime_error(run_dir + "/metrics.json: method: expected a 'single' reference run, found '" +
-                             m.at("method").as_string() + "'");
-  if (!m.at("complete").as_bool())
-    throw std::runtime_error(run_dir + "/metrics.json: the reference run is not complete");
-  std::vector<double> ref;
-  const json::Value& per = m.at("per_task");
-  for (int i = 0; i < kNumTasks; ++i) ref.push_back(per.at(task_entry(i).info.name).at("final").as_double());
-  return ref;
+                             m.method + "'");
+  if (!m.complete) throw std::runtime_error(run_dir + "/metrics.json: the reference run is not complete");
+  return m.summary.final_success;
 }
 
-json::Value run_training(RunConfig cfg, const RunOptions& opt) {
+namespace {
+
+// The folder a run writes to, checked, and (when resuming) the checkpoint it continues from.
+struct RunStart {
+  RunConfig cfg;
+  CheckpointData checkpoint;    // resuming: the newest one that loads
+  std::string checkpoint_path;  // "" for a fresh run
+};
+
+RunStart open_run_folder(RunConfig cfg, const RunOptions& opt, const RunFolder& folder) {
   if (opt.out_dir.empty()) throw std::runtime_error("--out: a run directory is required");
-  const RunFolder folder(opt.out_dir);
-  CheckpointData resume_from;
-  std::string resume_path;
-  json::Value saved_metrics;
+  RunStart start;
   if (opt.resume) {
-    if (!folder.newest_checkpoint(&resume_from, &resume_path))
+    if (!folder.newest_checkpoint(&start.checkpoint, &start.checkpoint_path))
       throw std::runtime_error(opt.out_dir + ": no checkpoint to resume from");
     // The run continues with the configuration it started with.
-    cfg = config_from_json(json::parse(resume_from.config_json, resume_path + ": config_json"));
-    saved_metrics = json::parse(resume_from.metrics_json, resume_path + ": metrics_json");
+    cfg =
+        config_from_json(json::parse(start.checkpoint.config_json, start.checkpoint_path + ": config_json"));
   } else {
     validate(cfg);
     if (!cfg.data_path.empty()) load_dataset(cfg.data_path);  // a bad file fails before anything is written
@@ -121,16 +124,11 @@ json::Value run_training(RunConfig cfg, const RunOptions& opt) {
     fs::create_directories(opt.out_dir);
   }
   fs::create_directories(folder.checkpoint_dir());
-  ProgressLog log(folder.progress_path(), opt.quiet);
+  start.cfg = std::move(cfg);
+  return start;
+}
 
-  const MethodInfo& info = method_info(cfg.method);
-  auto method = info.make(cfg);
-  std::vector<double> reference;
-  if (!cfg.reference_run.empty()) reference = load_reference_success(cfg.reference_run);
-  const Dataset data = obtain_data(cfg, folder, log);
-  json::write_file(folder.config_path(), to_json(cfg));
-  const std::vector<Stage> stages = method->stream(cfg, data);
-
+LearnerConfig learner_config(const RunConfig& cfg) {
   LearnerConfig lc;
   lc.hidden = cfg.hidden;
   lc.lr = cfg.lr;
@@ -138,210 +136,237 @@ json::Value run_training(RunConfig cfg, const RunOptions& opt) {
   // Replay methods train their generator on another thread at the same time: the learner keeps one core.
   lc.threads = uses_generator(cfg.method) ? 1 : cfg.threads;
   lc.adaptive_threads = lc.threads > 1;
-  Learner learner(lc, derive_seed(cfg.seed, "learner"));
-  Evaluator evaluator(cfg.threads);
+  return lc;
+}
 
-  SuccessMatrix matrix, gen_loss;
-  json::Value fidelity_rows = json::Value::array();  // replay_fidelity: one object per stage
-  Dataset held_out;                                  // the fidelity probes' real side, collected on need
-  auto obtain_held_out = [&]() -> const Dataset& {
-    if (held_out.trajectories.empty()) {
-      log.status("collecting held-out demonstrations for the replay-fidelity measures");
-      held_out =
-          collect_held_out(cfg.data_seed, std::min(kFidelityHeldOutPerTask, cfg.demos_per_task), cfg.threads);
-    }
-    return held_out;
-  };
-  std::vector<long long> stage_rss;
-  double t_replay = 0, t_learner = 0, t_generator = 0, t_eval = 0, t_prev_total = 0;
-  int first_stage = 0;
-  if (opt.resume) {
-    for (const ModelState& m : resume_from.models)
-      if (m.name == "learner") restore_model(m, learner.params(), &learner.optimizer(), resume_path);
-    method->load_state(resume_from.models, resume_path);
-    auto read_matrix = [](const json::Value& rows, SuccessMatrix& out) {
-      if (rows.is_null()) return;
-      for (const json::Value& row : rows.as_array()) {
-        std::vector<double> r;
-        for (const json::Value& x : row.as_array()) r.push_back(x.is_null() ? kNaN : x.as_double());
-        out.push_back(r);
-      }
-    };
-    read_matrix(saved_metrics.at("success_matrix"), matrix);
-    read_matrix(saved_metrics.at("generator_loss_matrix"), gen_loss);
-    if (const json::Value* fr = saved_metrics.find("replay_fidelity"); fr && fr->is_array())
-      fidelity_rows = *fr;
-    for (const json::Value& x : saved_metrics.at("per_stage_peak_rss_bytes").as_array())
-      stage_rss.push_back(x.as_int());
-    const json::Value& t = saved_metrics.at("timing_s");
-    t_replay = t.at("replay").as_double();
-    t_learner = t.at("learner").as_double();
-    t_generator = t.at("generator").as_double();
-    t_eval = t.at("eval").as_double();
-    t_prev_total = t.at("total").as_double();
-    first_stage = static_cast<int>(resume_from.stages_done);
+// One run's objects, from opening the folder to the last checkpoint: learn, evaluate and save each stage.
+class TrainingRun {
+ public:
+  TrainingRun(RunConfig cfg, const RunOptions& opt)
+      : opt_(opt),
+        folder_(opt.out_dir),
+        start_(open_run_folder(std::move(cfg), opt, folder_)),
+        cfg_(start_.cfg),
+        log_(folder_.progress_path(), opt.quiet),
+        info_(method_info(cfg_.method)),
+        method_(info_.make(cfg_)),
+        reference_(cfg_.reference_run.empty() ? std::vector<double>{}
+                                              : load_reference_success(cfg_.reference_run)),
+        data_(obtain_data(cfg_, folder_, log_)),
+        learner_(learner_config(cfg_), derive_seed(cfg_.seed, "learner")),
+        evaluator_(cfg_.threads) {
+    json::write_file(folder_.config_path(), to_json(cfg_));
+    stages_ = method_->stream(cfg_, data_);
+    if (info_.generator) metrics_.generator_loss_matrix.emplace();
+    if (method_->measures_fidelity()) metrics_.replay_fidelity.emplace();
+    if (!start_.checkpoint_path.empty()) restore();
+    binary_ = binary_info();
     json::Value f;
-    f.set("checkpoint", resume_path);
-    log.record(first_stage, "resume", f);
+    f.set("binary", binary_);
+    log_.record(first_stage_, start_.checkpoint_path.empty() ? "binary" : "binary (resume)", f);
   }
 
-  const json::Value binary = binary_info();
-  {
-    json::Value f;
-    f.set("binary", binary);
-    log.record(first_stage, opt.resume ? "binary (resume)" : "binary", f);
-  }
-  auto build_metrics = [&](bool complete) {
-    const ContinualMetrics cm = compute_metrics(stages, matrix, reference, info.single_task);
-    json::Value m;
-    m.set("benchmark", cfg.benchmark);
-    m.set("method", cfg.method);
-    m.set("generator", info.generator ? json::Value(info.generator) : json::Value());
-    m.set("preset", cfg.preset);
-    m.set("seed", cfg.seed);
-    m.set("complete", complete);
-    std::vector<std::string> tasks, stage_names;
-    for (int i = 0; i < kNumTasks; ++i) tasks.push_back(task_entry(i).info.name);
-    for (const Stage& s : stages) stage_names.push_back(s.name);
-    m.set("tasks", tasks);
-    m.set("stages", stage_names);
-    m.set("stages_done", static_cast<int>(matrix.size()));
-    m.set("episodes_per_task", cfg.eval_episodes);
-    json::Value rows = json::Value::array();
-    for (const auto& r : matrix) rows.push_back(r);
-    m.set("success_matrix", rows);
-    const json::Value summary = metrics_to_json(cm);
-    for (const auto& [k, v] : summary.as_object()) m.set(k, v);
-    m.set("reference_run", cfg.reference_run.empty() ? json::Value() : json::Value(cfg.reference_run));
-    if (info.generator) {
-      json::Value g = json::Value::array();
-      for (const auto& r : gen_loss) g.push_back(r);
-      m.set("generator_loss_matrix", g);
-    } else {
-      m.set("generator_loss_matrix", nullptr);
+  RunMetrics run() {
+    const int n = static_cast<int>(stages_.size());
+    RunEta eta(stage_work(cfg_, *method_, stages_, data_), uses_generator(cfg_.method));
+    for (int s = first_stage_; s < n; ++s) {
+      if (opt_.stop_after_stages > 0 && s >= opt_.stop_after_stages) break;
+      run_stage(s, eta);
     }
-    m.set("replay_fidelity", method->measures_fidelity() ? fidelity_rows : json::Value());
-    json::Value timing;
-    timing.set("replay", t_replay);
-    timing.set("learner", t_learner);
-    timing.set("generator", t_generator);
-    timing.set("eval", t_eval);
-    timing.set("total", t_prev_total + log.elapsed_s());
-    m.set("timing_s", timing);
-    long long peak = 0;
-    for (long long r : stage_rss) peak = std::max(peak, r);
-    m.set("peak_rss_bytes", peak);
-    m.set("per_stage_peak_rss_bytes", stage_rss);
-    m.set("binary", binary);  // the binary that wrote this file (a resumed run: the resuming one)
+    log_.finish_status();
+    const bool complete = metrics_.stages_done() == n;
+    if (complete) {  // a finished run exports its last stage (trainer/export.hpp)
+      ExportOptions export_opt;
+      export_opt.run_dir = opt_.out_dir;
+      export_opt.quiet = opt_.quiet;
+      export_run(export_opt);
+    }
+    return metrics_now(complete);
+  }
+
+ private:
+  // The learner's and the method's state and what was measured, from the checkpoint.
+  void restore() {
+    const CheckpointData& ck = start_.checkpoint;
+    for (const ModelState& m : ck.models)
+      if (m.name == "learner")
+        restore_model(m, learner_.params(), &learner_.optimizer(), start_.checkpoint_path);
+    method_->load_state(ck.models, start_.checkpoint_path);
+    const RunMetrics saved =
+        run_metrics_from_json(json::parse(ck.metrics_json, start_.checkpoint_path + ": metrics_json"));
+    metrics_.success_matrix = saved.success_matrix;
+    if (info_.generator)
+      metrics_.generator_loss_matrix = saved.generator_loss_matrix.value_or(SuccessMatrix{});
+    if (method_->measures_fidelity() && saved.replay_fidelity)
+      metrics_.replay_fidelity = saved.replay_fidelity;
+    metrics_.per_stage_peak_rss_bytes = saved.per_stage_peak_rss_bytes;
+    metrics_.timing = saved.timing;
+    previous_sessions_s_ = saved.timing.total;
+    first_stage_ = static_cast<int>(ck.stages_done);
+    json::Value f;
+    f.set("checkpoint", start_.checkpoint_path);
+    log_.record(first_stage_, "resume", f);
+  }
+
+  // metrics.json's content now.
+  RunMetrics metrics_now(bool complete) {
+    RunMetrics& m = metrics_;
+    m.benchmark = cfg_.benchmark;
+    m.method = cfg_.method;
+    m.generator = info_.generator ? info_.generator : "";
+    m.preset = cfg_.preset;
+    m.seed = cfg_.seed;
+    m.complete = complete;
+    m.tasks.clear();
+    for (int i = 0; i < kNumTasks; ++i) m.tasks.push_back(task_entry(i).info.name);
+    m.stages.clear();
+    for (const Stage& s : stages_) m.stages.push_back(s.name);
+    m.episodes_per_task = cfg_.eval_episodes;
+    m.summary = compute_metrics(stages_, m.success_matrix, reference_, info_.single_task);
+    m.reference_run = cfg_.reference_run;
+    m.timing.total = previous_sessions_s_ + log_.elapsed_s();
+    m.binary = binary_;  // the binary that wrote this file (a resumed run: the resuming one)
     return m;
-  };
+  }
 
-  const int n = static_cast<int>(stages.size());
-  RunEta eta_model(stage_work(cfg, *method, stages, data), uses_generator(cfg.method));
-  for (int s = first_stage; s < n; ++s) {
-    if (opt.stop_after_stages > 0 && s >= opt.stop_after_stages) break;
+  void run_stage(int s, RunEta& eta_model) {
     reset_peak_rss();
-    const double stage_start = log.elapsed_s();
+    const double stage_start = log_.elapsed_s();
     eta_model.stage_started();
-    auto eta = [&] { return format_duration(eta_model.remaining(s, log.elapsed_s() - stage_start)); };
-    StageContext ctx{cfg, data, stages, s, learner, nullptr, nullptr};
-    const std::string prefix =
-        "[stage " + std::to_string(s + 1) + "/" + std::to_string(n) + " " + stages[s].name + "] ";
+    auto eta = [&] { return format_duration(eta_model.remaining(s, log_.elapsed_s() - stage_start)); };
+    const std::string prefix = "[stage " + std::to_string(s + 1) + "/" + std::to_string(stages_.size()) +
+                               " " + stages_[s].name + "] ";
+    StageContext ctx{cfg_, data_, stages_, s, learner_, nullptr, nullptr};
     ctx.on_epoch = [&](const char* phase, const EpochReport& r) {
       json::Value f;
       f.set("epoch", r.epoch);
       f.set("epochs", r.epochs);
       f.set("loss", r.mean_loss);
-      log.record(s, phase, f);
-      eta_model.learner_at(static_cast<double>(r.epoch) / r.epochs, log.elapsed_s() - stage_start);
+      log_.record(s, phase, f);
+      eta_model.learner_at(static_cast<double>(r.epoch) / r.epochs, log_.elapsed_s() - stage_start);
       char buf[160];
       std::snprintf(buf, sizeof buf, "%s%s epoch %d/%d loss %.5f | run time left ~%s", prefix.c_str(), phase,
                     r.epoch, r.epochs, r.mean_loss, eta().c_str());
-      log.status(buf);
+      log_.status(buf);
     };
     ctx.on_phase = [&](const char* phase, const json::Value& fields, const std::string& status) {
-      log.record(s, phase, fields);
-      const double t = log.elapsed_s() - stage_start;
+      log_.record(s, phase, fields);
+      const double t = log_.elapsed_s() - stage_start;
       if (std::string(phase) == "replay") eta_model.replay_done(t);
       if (const json::Value* step = fields.find("step"); step && std::string(phase) == "generator")
         eta_model.generator_at(step->as_double(), t);
-      log.status(prefix + status + " | run time left ~" + eta());
+      log_.status(prefix + status + " | run time left ~" + eta());
     };
-    const double t0 = log.elapsed_s();
-    method->learn_stage(ctx);
-    t_replay += ctx.replay_s;
-    t_learner += ctx.learner_s >= 0 ? ctx.learner_s : log.elapsed_s() - t0;
-    t_generator += ctx.generator_s;
+    const double t0 = log_.elapsed_s();
+    method_->learn_stage(ctx);
+    const double learner_s = ctx.learner_s >= 0 ? ctx.learner_s : log_.elapsed_s() - t0;
+    metrics_.timing.replay += ctx.replay_s;
+    metrics_.timing.learner += learner_s;
+    metrics_.timing.generator += ctx.generator_s;
 
-    log.status(prefix + "evaluating " + std::to_string(cfg.eval_episodes) +
-               " episodes per task | run time left ~" + eta());
-    const double t1 = log.elapsed_s();
+    log_.status(prefix + "evaluating " + std::to_string(cfg_.eval_episodes) +
+                " episodes per task | run time left ~" + eta());
+    const double t1 = log_.elapsed_s();
+    evaluate_stage(s, prefix);
+    metrics_.timing.eval += log_.elapsed_s() - t1;
+    save_stage(s);
+    eta_model.stage_done(s, ctx.replay_s, ctx.learner_s >= 0 ? ctx.learner_s : t1 - t0, ctx.generator_s,
+                         log_.elapsed_s() - t1);
+  }
+
+  // Success on the stage's evaluation tasks, the generator's loss and its replay's fidelity.
+  void evaluate_stage(int s, const std::string& prefix) {
     EvalOptions eo;
-    eo.episodes = cfg.eval_episodes;
-    eo.max_steps = cfg.eval_max_steps;
-    eo.seed = cfg.seed;
+    eo.episodes = cfg_.eval_episodes;
+    eo.max_steps = cfg_.eval_max_steps;
+    eo.seed = cfg_.seed;
     std::vector<double> row(kNumTasks, kNaN);
-    for (const TaskEval& te : evaluator.evaluate(learner.view(), method->eval_tasks(stages, s), eo))
+    for (const TaskEval& te : evaluator_.evaluate(learner_.view(), method_->eval_tasks(stages_, s), eo))
       row[te.task_index] = te.rate();
-    t_eval += log.elapsed_s() - t1;
-    matrix.push_back(row);
+    metrics_.success_matrix.push_back(row);
     json::Value f;
     f.set("success", row);
-    if (info.generator) {
-      const std::vector<double> losses = method->generator_losses(data);
+    if (metrics_.generator_loss_matrix) {
+      const std::vector<double> losses = method_->generator_losses(data_);
       if (!losses.empty()) {
-        gen_loss.push_back(losses);
+        metrics_.generator_loss_matrix->push_back(losses);
         f.set("generator_loss", losses);
       }
     }
     std::string fidelity_text;
-    if (method->measures_fidelity()) {
-      const std::vector<TaskFidelity> fid = method->replay_fidelity(data, obtain_held_out());
+    if (metrics_.replay_fidelity) {
+      const StageFidelity fid = method_->replay_fidelity(data_, held_out());
       json::Value per = json::Value::object({});
       for (const TaskFidelity& tf : fid) per.set(task_entry(tf.task).info.name, fidelity_to_json(tf));
-      fidelity_rows.push_back(per);
+      metrics_.replay_fidelity->push_back(fid);
       f.set("replay_fidelity", per);
       fidelity_text = fidelity_summary(fid);
     }
-    stage_rss.push_back(peak_rss_bytes());
-    log.record(s, "eval", f);
-    {
-      double sum = 0;
-      int evaluated = 0;
-      for (double x : row)
-        if (std::isfinite(x)) {
-          sum += x;
-          ++evaluated;
-        }
-      char buf[128];
-      std::snprintf(buf, sizeof buf, "average success %.1f%% over %d tasks",
-                    evaluated ? 100 * sum / evaluated : 0.0, evaluated);
-      log.note(prefix + "evaluated: " + buf +
-               (fidelity_text.empty() ? "" : "; replay fidelity " + fidelity_text));
-    }
+    metrics_.per_stage_peak_rss_bytes.push_back(peak_rss_bytes());
+    log_.record(s, "eval", f);
+    double sum = 0;
+    int evaluated = 0;
+    for (double x : row)
+      if (std::isfinite(x)) {
+        sum += x;
+        ++evaluated;
+      }
+    char buf[128];
+    std::snprintf(buf, sizeof buf, "average success %.1f%% over %d tasks",
+                  evaluated ? 100 * sum / evaluated : 0.0, evaluated);
+    log_.note(prefix + "evaluated: " + buf +
+              (fidelity_text.empty() ? "" : "; replay fidelity " + fidelity_text));
+  }
 
-    const json::Value metrics = build_metrics(s + 1 == n);
-    json::write_file(folder.metrics_path(), metrics);
-    const std::string figure = generator_loss_svg(metrics);
-    if (!figure.empty()) write_file_atomic(folder.generator_loss_figure_path(), figure);
+  // metrics.json, the figure and the stage's checkpoint.
+  void save_stage(int s) {
+    const RunMetrics& m = metrics_now(s + 1 == static_cast<int>(stages_.size()));
+    const json::Value metrics = to_json(m);
+    json::write_file(folder_.metrics_path(), metrics);
+    const std::string figure = generator_loss_svg(m);
+    if (!figure.empty()) write_file_atomic(folder_.generator_loss_figure_path(), figure);
     CheckpointData ck;
-    ck.config_json = json::dump(to_json(cfg), 0);
+    ck.config_json = json::dump(to_json(cfg_), 0);
     ck.metrics_json = json::dump(metrics, 0);
     ck.stages_done = static_cast<std::uint32_t>(s + 1);
-    ck.models.push_back(capture_model("learner", learner.params(), &learner.optimizer()));
-    for (ModelState& m : method->save_state()) ck.models.push_back(std::move(m));
-    save_checkpoint(folder.checkpoint_path(s + 1), ck);
-    eta_model.stage_done(s, ctx.replay_s, ctx.learner_s >= 0 ? ctx.learner_s : t1 - t0, ctx.generator_s,
-                         log.elapsed_s() - t1);
+    ck.models.push_back(capture_model("learner", learner_.params(), &learner_.optimizer()));
+    for (ModelState& model : method_->save_state()) ck.models.push_back(std::move(model));
+    save_checkpoint(folder_.checkpoint_path(s + 1), ck);
   }
-  log.finish_status();
-  if (static_cast<int>(matrix.size()) == n) {  // a finished run exports its last stage (trainer/export.hpp)
-    ExportOptions export_opt;
-    export_opt.run_dir = opt.out_dir;
-    export_opt.quiet = opt.quiet;
-    export_run(export_opt);
+
+  // The fidelity probes' real side, collected on first need.
+  const Dataset& held_out() {
+    if (held_out_.trajectories.empty()) {
+      log_.status("collecting held-out demonstrations for the replay-fidelity measures");
+      held_out_ = collect_held_out(cfg_.data_seed, std::min(kFidelityHeldOutPerTask, cfg_.demos_per_task),
+                                   cfg_.threads);
+    }
+    return held_out_;
   }
-  return build_metrics(static_cast<int>(matrix.size()) == n);
+
+  const RunOptions& opt_;
+  const RunFolder folder_;
+  RunStart start_;
+  RunConfig cfg_;
+  ProgressLog log_;
+  const MethodInfo& info_;
+  std::unique_ptr<Method> method_;
+  std::vector<double> reference_;
+  Dataset data_;
+  Learner learner_;
+  Evaluator evaluator_;
+  std::vector<Stage> stages_;
+  RunMetrics metrics_;
+  json::Value binary_;
+  double previous_sessions_s_ = 0;  // a resumed run's wall time before this session
+  int first_stage_ = 0;
+  Dataset held_out_;
+};
+
+}  // namespace
+
+RunMetrics run_training(RunConfig cfg, const RunOptions& opt) {
+  return TrainingRun(std::move(cfg), opt).run();
 }
 
 }  // namespace tdgr

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "trainer/run_config.hpp"
+#include "trainer/run_metrics.hpp"
 
 namespace tdgr {
 
@@ -14,9 +15,9 @@ struct RunOptions {
   int stop_after_stages = 0;  // > 0: stop (as if killed) once this many stages are done; for tests
 };
 
-// Runs (or resumes) a training run and returns the final metrics.json content. Throws
+// Runs (or resumes) a training run and returns what its metrics.json holds at the end. Throws
 // std::runtime_error with one clear line on bad input.
-json::Value run_training(RunConfig cfg, const RunOptions& opt);
+RunMetrics run_training(RunConfig cfg, const RunOptions& opt);
 
 // Reads a `--method single` run's per-task success, s_ref for forward transfer.
 std::vector<double> load_reference_success(const std::string& run_dir);

@@ -99,10 +99,7 @@ void validate(const RunConfig& c) {
   if (!(c.replay_ratio > 0 && c.replay_ratio < 1))
     throw std::runtime_error("--replay-ratio: expected a number in (0, 1), found " +
                              std::to_string(c.replay_ratio));
-  const auto& layouts = unet_layout_names();
-  if (std::find(layouts.begin(), layouts.end(), c.unet) == layouts.end())
-    throw std::runtime_error("--unet: unknown layout '" + c.unet +
-                             "'; valid: tiny, small, small-skip, default, paper");
+  unet_layout(c.unet);  // throws naming the valid layouts
   if (c.sampler != "ddpm" && c.sampler != "ddim")
     throw std::runtime_error("--sampler: unknown sampler '" + c.sampler + "'; valid: ddpm, ddim");
   if (c.prediction != "epsilon" && c.prediction != "x0" && c.prediction != "v")

@@ -43,7 +43,7 @@ struct RunConfig {
   // generative replay (tdgr, dgr, cril): the generated share of the learner's data, the diffusion
   // generator and its training, and the replay sampler
   double replay_ratio = 0.9;
-  std::string unet = "small";     // tiny | small | default | paper (replay/window_generator.hpp)
+  std::string unet = "small";     // tiny | small | small-skip | quarter | paper (replay/window_generator.hpp)
   int horizon = 16;               // window length H
   long gen_steps = 5000;          // generator training steps per stage
   long gen_warmup_steps = 10000;  // added to the first stage's

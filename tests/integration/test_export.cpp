@@ -74,7 +74,7 @@ TEST_CASE("export: a finished run exports its policy, which reaches the trainer'
   // Trained once, although doctest runs this body once per subcase.
   static const json::Value metrics = [&] {
     fs::remove_all(dir);
-    return run_training(cfg, RunOptions{dir, false, true, 0});
+    return to_json(run_training(cfg, RunOptions{dir, false, true, 0}));
   }();
   REQUIRE(fs::exists(dir + "/export/policy.tdgrp"));
   CHECK(!fs::exists(dir + "/export/generator.tdgrg"));  // finetune has no generator

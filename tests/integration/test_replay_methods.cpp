@@ -136,7 +136,7 @@ TEST_CASE("smoke runs of tdgr, dgr and cril on cw10: metrics.json and replay rec
     CAPTURE(method);
     const RunConfig cfg = smoke(method);
     const std::string dir = out_dir("cw10-" + method);
-    const json::Value m = run_training(cfg, RunOptions{dir, false, true, 0});
+    const json::Value m = to_json(run_training(cfg, RunOptions{dir, false, true, 0}));
     check_shape(m, cfg, 10);
     CHECK(m.at("generator").as_string() == "diffusion");
     check_generator_losses(m, cw10_seen());
@@ -185,7 +185,7 @@ TEST_CASE("tdgr --replay oracle: real trajectories through the same budget, no g
   RunConfig cfg = smoke("tdgr");
   cfg.replay_source = "oracle";
   const std::string dir = out_dir("oracle");
-  const json::Value m = run_training(cfg, RunOptions{dir, false, true, 0});
+  const json::Value m = to_json(run_training(cfg, RunOptions{dir, false, true, 0}));
   check_shape(m, cfg, 10);
   CHECK(m.at("timing_s").at("generator").as_double() == 0);
   const auto replays = records(dir, "replay");
@@ -211,7 +211,7 @@ TEST_CASE("smoke runs of finetune and multitask have no generator") {
   for (const std::string method : {"finetune", "multitask"}) {
     CAPTURE(method);
     const RunConfig cfg = smoke(method);
-    const json::Value m = run_training(cfg, RunOptions{out_dir("cw10-" + method), false, true, 0});
+    const json::Value m = to_json(run_training(cfg, RunOptions{out_dir("cw10-" + method), false, true, 0}));
     check_shape(m, cfg, method == "multitask" ? 1 : 10);
     CHECK(m.at("generator_loss_matrix").is_null());
     CHECK(m.at("timing_s").at("replay").as_double() == 0);
@@ -224,7 +224,7 @@ TEST_CASE("tdgr on cw20 replays all ten tasks in the second pass and dgr on bb10
     RunConfig cfg = smoke("tdgr", "cw20");
     cfg.eval_max_steps = 5;
     const std::string dir = out_dir("cw20-tdgr");
-    const json::Value m = run_training(cfg, RunOptions{dir, false, true, 0});
+    const json::Value m = to_json(run_training(cfg, RunOptions{dir, false, true, 0}));
     check_shape(m, cfg, 20);
     const auto replays = records(dir, "replay");
     REQUIRE(replays.size() == 19);
@@ -234,7 +234,7 @@ TEST_CASE("tdgr on cw20 replays all ten tasks in the second pass and dgr on bb10
   {
     RunConfig cfg = smoke("dgr", "bb10");
     const std::string dir = out_dir("bb10-dgr");
-    const json::Value m = run_training(cfg, RunOptions{dir, false, true, 0});
+    const json::Value m = to_json(run_training(cfg, RunOptions{dir, false, true, 0}));
     check_shape(m, cfg, 10);
     // bucket k holds demonstrations of tasks k-1, k and k+1 (2 per task: bb10 gives the middle
     // third of each task's to bucket k), so the generator has seen tasks 0 .. k+1 after bucket k
@@ -251,10 +251,10 @@ TEST_CASE("tdgr on cw20 replays all ten tasks in the second pass and dgr on bb10
 TEST_CASE("tdgr: stop after 3 stages, resume, and match the uninterrupted run") {
   begin_case("resume");
   const RunConfig cfg = smoke("tdgr");
-  const json::Value a = run_training(cfg, RunOptions{out_dir("tdgr-whole"), false, true, 0});
+  const json::Value a = to_json(run_training(cfg, RunOptions{out_dir("tdgr-whole"), false, true, 0}));
   const std::string part = out_dir("tdgr-part");
   run_training(cfg, RunOptions{part, false, true, 3});
-  const json::Value b = run_training(RunConfig{}, RunOptions{part, true, true, 0});
+  const json::Value b = to_json(run_training(RunConfig{}, RunOptions{part, true, true, 0}));
   for (const char* k : {"success_matrix", "generator_loss_matrix", "average_success"})
     CHECK_MESSAGE(json::dump(a.at(k)) == json::dump(b.at(k)), k);
 }

@@ -48,12 +48,12 @@ TEST_CASE("train: stop after 4 stages, resume, and match the uninterrupted run")
   const RunConfig cfg = tiny_config(dir + "/demos.tdgrd");
 
   RunOptions whole{dir + "/whole", false, true, 0};
-  const json::Value a = run_training(cfg, whole);
+  const json::Value a = to_json(run_training(cfg, whole));
   CHECK(a.at("complete").as_bool());
   CHECK(a.at("success_matrix").size() == 10);
 
   RunOptions part{dir + "/part", false, true, 4};
-  const json::Value p = run_training(cfg, part);
+  const json::Value p = to_json(run_training(cfg, part));
   CHECK_FALSE(p.at("complete").as_bool());
   CHECK(p.at("stages_done").as_int() == 4);
   CHECK(fs::exists(dir + "/part/checkpoints/stage-004.tdgrc"));
@@ -61,7 +61,7 @@ TEST_CASE("train: stop after 4 stages, resume, and match the uninterrupted run")
   CHECK_THROWS_WITH_AS(run_training(cfg, part), doctest::Contains("already holds a run"), std::runtime_error);
 
   RunOptions resume{dir + "/part", true, true, 0};
-  const json::Value b = run_training(RunConfig{}, resume);
+  const json::Value b = to_json(run_training(RunConfig{}, resume));
   CHECK(b.at("complete").as_bool());
   CHECK(json::dump(comparable(a)) == json::dump(comparable(b)));
   const json::Value on_disk = json::parse_file(dir + "/part/metrics.json");
@@ -79,6 +79,16 @@ TEST_CASE("train: a torn newest checkpoint falls back to the one before") {
   cfg.epochs_per_stage = 1;
   run_training(cfg, RunOptions{dir + "/run", false, true, 3});
   fs::resize_file(dir + "/run/checkpoints/stage-003.tdgrc", 100);  // as if killed mid-write
-  const json::Value m = run_training(RunConfig{}, RunOptions{dir + "/run", true, true, 0});
+  const json::Value m = to_json(run_training(RunConfig{}, RunOptions{dir + "/run", true, true, 0}));
   CHECK(m.at("complete").as_bool());
+}
+
+TEST_CASE("config: a config.json from before the U-net layout's rename reads with today's name") {
+  RunConfig c = preset_config("smoke");
+  c.unet = "quarter";
+  json::Value v = to_json(c);
+  CHECK(v.at("replay").at("unet").as_string() == "quarter");
+  v.at("replay").set("unet", "default");  // what such a run wrote
+  CHECK(config_from_json(v).unet == "quarter");
+  CHECK(json::dump(to_json(config_from_json(v))) == json::dump(to_json(c)));
 }

@@ -486,7 +486,7 @@ TEST_CASE("diffusion: x0 prediction learns a fixed window that epsilon predictio
       for (int h = 0; h < H; ++h) x0(i, c * H + h) = static_cast<float>(0.8 * std::sin(0.3 * c + 0.1 * h));
   }
   auto sample_error = [&](Prediction p, bool input_skip = false) {
-    TemporalUnetConfig u = TemporalUnetConfig::cpu_small();
+    TemporalUnetConfig u = TemporalUnetConfig::small();
     u.dim = 16;
     u.dim_mults = {1, 2};
     u.input_skip = input_skip;

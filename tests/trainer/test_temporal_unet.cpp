@@ -390,7 +390,7 @@ TEST_CASE("unet: parameter counts of the reference's configurations") {
     if (p->name.find("traj_time_mlp") != std::string::npos) traj += p->size();
   CHECK(net.num_params() - traj == 65093809);
   // The default: the paper's layout at dim 32.
-  const TemporalUnetConfig def = TemporalUnetConfig::default_config();
+  const TemporalUnetConfig def = TemporalUnetConfig::quarter_paper();
   CHECK(def.dim == 32);
   CHECK(def.dim_mults == std::vector<int>{1, 2, 4, 8});
   CHECK(def.attention);
@@ -398,7 +398,7 @@ TEST_CASE("unet: parameter counts of the reference's configurations") {
   CHECK(def.parameter_count() == 4530289);
   CHECK(TemporalUnet<float>(def, 1).num_params() == 4530289);
   // The peer's CPU-sized configuration (torch_unet_peer.py --dim 32 --mults 1,2,4): 1,045,169.
-  const TemporalUnetConfig small = TemporalUnetConfig::cpu_small();
+  const TemporalUnetConfig small = TemporalUnetConfig::small();
   CHECK(small.parameter_count() == 1045169);
   CHECK(small.with_traj_time(false).parameter_count() == 1007249);
   CHECK(TemporalUnet<float>(small, 1).num_params() == 1045169);

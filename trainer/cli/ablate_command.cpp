@@ -13,6 +13,7 @@
 #include "trainer/methods/method_registry.hpp"
 #include "trainer/metrics.hpp"
 #include "trainer/run_folder.hpp"
+#include "trainer/run_metrics.hpp"
 
 namespace fs = std::filesystem;
 
@@ -25,12 +26,11 @@ struct Setting {
   RunConfig cfg;
 };
 
-json::Value run_or_reuse(const Setting& s, const std::string& dir, bool quiet) {
+RunMetrics run_or_reuse(const Setting& s, const std::string& dir, bool quiet) {
   const RunFolder folder(dir);
-  const std::string metrics = folder.metrics_path();
-  if (fs::exists(metrics)) {
-    const json::Value m = json::parse_file(metrics);
-    if (m.at("complete").as_bool()) return m;
+  if (fs::exists(folder.metrics_path())) {
+    RunMetrics m = load_run_metrics(dir);
+    if (m.complete) return m;
   }
   RunOptions o;
   o.out_dir = dir;
@@ -120,7 +120,7 @@ int run_ablate(const AblateArgs& args) {
         validate(s.cfg);
         settings.push_back(s);
       }
-    std::vector<json::Value> results;
+    std::vector<RunMetrics> results;
     for (size_t i = 0; i < settings.size(); ++i) {
       std::fprintf(stderr, "tdgr ablate: run %zu/%zu: %s\n", i + 1, settings.size(),
                    settings[i].name.c_str());
@@ -136,7 +136,7 @@ int run_ablate(const AblateArgs& args) {
     for (size_t i = 0; i < ratios.size(); ++i) {
       table += "| " + ratio_label(ratios[i]) + " |";
       for (size_t k = 0; k < methods.size(); ++k)
-        table += " " + percent_text(results[i * methods.size() + k].at("average_success")) + " |";
+        table += " " + percent_text(results[i * methods.size() + k].summary.average_success) + " |";
       table += "\n";
     }
   } else {
@@ -163,13 +163,13 @@ int run_ablate(const AblateArgs& args) {
     for (size_t i = 0; i < settings.size(); ++i) {
       std::fprintf(stderr, "tdgr ablate: run %zu/%zu: %s\n", i + 1, settings.size(),
                    settings[i].name.c_str());
-      const json::Value m = run_or_reuse(settings[i], out + "/" + settings[i].name, args.base.run.quiet);
+      const RunMetrics m = run_or_reuse(settings[i], out + "/" + settings[i].name, args.base.run.quiet);
       const RunConfig& c = settings[i].cfg;
       const int evals = c.sampler == "ddpm" ? c.diffusion_steps : c.ddim_steps;
       char row[256];
       std::snprintf(row, sizeof row, "| %s | %d | %s | %s | %.0f | %.0f |\n", settings[i].name.c_str(), evals,
-                    percent_text(m.at("average_success")).c_str(), percent_text(m.at("forgetting")).c_str(),
-                    m.at("timing_s").at("replay").as_double(), m.at("timing_s").at("total").as_double());
+                    percent_text(m.summary.average_success).c_str(),
+                    percent_text(m.summary.forgetting).c_str(), m.timing.replay, m.timing.total);
       table += row;
     }
   }

@@ -16,6 +16,7 @@
 #include "trainer/metrics.hpp"
 #include "trainer/run_config.hpp"
 #include "trainer/run_folder.hpp"
+#include "trainer/run_metrics.hpp"
 
 namespace fs = std::filesystem;
 
@@ -52,14 +53,14 @@ struct Cell {
   }
 };
 
-std::vector<Stage> stages_of(const json::Value& m) {
+std::vector<Stage> stages_of(const RunMetrics& m) {
   std::vector<Stage> stages;
-  const auto& names = m.at("stages").as_array();
+  const std::vector<std::string>& names = m.stages;
   for (size_t i = 0; i < names.size(); ++i) {
-    const TaskEntry* e = find_task(names[i].as_string());
+    const TaskEntry* e = find_task(names[i]);
     Stage s;
-    s.name = names[i].as_string();
-    s.own_task = (e && m.at("benchmark").as_string() != "bb10") ? e->info.index : -1;
+    s.name = names[i];
+    s.own_task = (e && m.benchmark != "bb10") ? e->info.index : -1;
     s.pass = static_cast<int>(i / kNumTasks);
     stages.push_back(s);
   }
@@ -121,19 +122,13 @@ int run_report(const std::vector<std::string>& runs, const std::string& referenc
   std::vector<std::string> order;
   for (const std::string& dir : runs) {
     const RunFolder folder(dir);
-    const json::Value m = json::parse_file(folder.metrics_path());
-    if (!m.at("complete").as_bool()) throw std::runtime_error(dir + "/metrics.json: the run is not complete");
-    SuccessMatrix matrix;
-    for (const json::Value& row : m.at("success_matrix").as_array()) {
-      std::vector<double> r;
-      for (const json::Value& x : row.as_array()) r.push_back(x.is_null() ? NAN : x.as_double());
-      matrix.push_back(r);
-    }
-    const std::string method = m.at("method").as_string();
+    const RunMetrics m = load_run_metrics(dir);
+    if (!m.complete) throw std::runtime_error(dir + "/metrics.json: the run is not complete");
+    // Recomputed: the report's reference run may differ from the run's own.
     const ContinualMetrics cm =
-        compute_metrics(stages_of(m), matrix, reference, method_info(method).single_task);
+        compute_metrics(stages_of(m), m.success_matrix, reference, method_info(m.method).single_task);
     // The label names the replay ratio and sampler of generative replay runs (the ablations' axes).
-    std::string base = m.at("benchmark").as_string() + " " + method;
+    std::string base = m.benchmark + " " + m.method;
     std::optional<RunConfig> cfg;  // none for a run without config.json
     if (fs::exists(folder.config_path())) cfg = config_from_json(json::parse_file(folder.config_path()));
     if (cfg && uses_generator(cfg->method)) {
@@ -159,19 +154,18 @@ int run_report(const std::vector<std::string>& runs, const std::string& referenc
     r.sr.values.push_back(cm.average_success);
     r.ft.values.push_back(cm.forward_transfer);
     r.f.values.push_back(cm.forgetting);
-    const json::Value& t = m.at("timing_s");
-    r.wall.push_back(t.at("total").as_double());
-    r.replay.push_back(t.at("replay").as_double());
-    r.learner.push_back(t.at("learner").as_double());
-    r.generator.push_back(t.at("generator").as_double());
-    r.eval.push_back(t.at("eval").as_double());
-    r.rss.push_back(m.at("peak_rss_bytes").as_double());
-    if (const json::Value* fid = m.find("replay_fidelity"); fid && fid->is_array() && fid->size() > 0) {
+    r.wall.push_back(m.timing.total);
+    r.replay.push_back(m.timing.replay);
+    r.learner.push_back(m.timing.learner);
+    r.generator.push_back(m.timing.generator);
+    r.eval.push_back(m.timing.eval);
+    r.rss.push_back(static_cast<double>(m.peak_rss_bytes()));
+    if (m.replay_fidelity && !m.replay_fidelity->empty()) {
       double sp = 0, cov = 0;
       int n = 0;
-      for (const auto& [task, f] : fid->at(fid->size() - 1).as_object()) {
-        sp += f.at("spread_ratio").as_double();
-        cov += f.at("coverage").as_double() / f.at("coverage_floor").as_double();
+      for (const TaskFidelity& f : m.replay_fidelity->back()) {
+        sp += f.spread_ratio;
+        cov += f.coverage / f.coverage_floor;
         ++n;
       }
       if (n) {

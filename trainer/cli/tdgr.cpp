@@ -39,7 +39,7 @@ void add_run_flags(CLI::App* app, tdgr::TrainArgs& args, std::vector<CLI::Option
           if constexpr (std::is_same_v<decltype(m), tdgr::DerivedValue>)
             return nullptr;
           else
-            return app->add_option(f.flag, args.given.*m, f.help);
+            return app->add_option(f.flag, args.given.*m, tdgr::field_help(f));
         },
         f.member);
     if (f.check == tdgr::FlagCheck::unsigned_integer) o->check(kUnsigned);

@@ -26,7 +26,7 @@ TemporalUnetConfig TemporalUnetConfig::paper() {
   return c;
 }
 
-TemporalUnetConfig TemporalUnetConfig::default_config() {
+TemporalUnetConfig TemporalUnetConfig::quarter_paper() {
   TemporalUnetConfig c;
   c.dim = 32;
   c.dim_mults = {1, 2, 4, 8};
@@ -34,7 +34,7 @@ TemporalUnetConfig TemporalUnetConfig::default_config() {
   return c;
 }
 
-TemporalUnetConfig TemporalUnetConfig::cpu_small() {
+TemporalUnetConfig TemporalUnetConfig::small() {
   TemporalUnetConfig c;
   c.dim = 32;
   c.dim_mults = {1, 2, 4};

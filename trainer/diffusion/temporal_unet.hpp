@@ -49,14 +49,14 @@ struct TemporalUnetConfig {
   // The reference's generator: dim 128, mults 1,2,4,8, attention; 66,216,241 parameters with the
   // trajectory-time path (t-DGR), 65,093,809 without (DGR, paper().with_traj_time(false)).
   static TemporalUnetConfig paper();
-  // Sized for one core of this 2-core machine: the paper's layout (4 levels, attention, both time paths)
-  // at a quarter of its width: dim 32, mults 1,2,4,8, attention, H 16; 4,530,289 parameters (t-DGR),
-  // about 30 training steps/s at batch 32 on one uncontended thread (bench/bench_unet.cpp). The
-  // member defaults above are this configuration.
-  static TemporalUnetConfig default_config();
-  // Smaller and about 3x faster to train and sample: dim 32, mults 1,2,4, no attention; 1,045,169
-  // parameters (t-DGR), the PyTorch peer's CPU configuration.
-  static TemporalUnetConfig cpu_small();
+  // The paper's layout (4 levels, attention, both time paths) at a quarter of its width (layout
+  // "quarter", called "default" before it was clear no preset uses it): dim 32, mults 1,2,4,8,
+  // attention, H 16; 4,530,289 parameters (t-DGR), about 30 training steps/s at batch 32 on one thread
+  // (bench/bench_unet.cpp). The member defaults above are this configuration.
+  static TemporalUnetConfig quarter_paper();
+  // Smaller and about 3x faster to train and sample (layout "small", the quick and default presets'):
+  // dim 32, mults 1,2,4, no attention; 1,045,169 parameters (t-DGR), the PyTorch peer's CPU configuration.
+  static TemporalUnetConfig small();
   TemporalUnetConfig with_traj_time(bool on) const {
     TemporalUnetConfig c = *this;
     c.traj_time = on;

@@ -178,6 +178,23 @@ json::Value fidelity_to_json(const TaskFidelity& f) {
   return v;
 }
 
+TaskFidelity fidelity_from_json(const json::Value& v, int task) {
+  auto number = [&](const char* key) {  // NaN is written as null
+    const json::Value& x = v.at(key);
+    return x.is_null() ? std::numeric_limits<double>::quiet_NaN() : x.as_double();
+  };
+  TaskFidelity f;
+  f.task = task;
+  f.windows = static_cast<int>(v.at("windows").as_int());
+  f.spread_ratio = number("spread_ratio");
+  f.coverage = number("coverage");
+  f.coverage_floor = number("coverage_floor");
+  f.precision = number("precision");
+  f.precision_floor = number("precision_floor");
+  f.channel_distance = number("channel_distance");
+  return f;
+}
+
 std::string fidelity_summary(const std::vector<TaskFidelity>& tasks) {
   if (tasks.empty()) return "";
   double s = 0, c = 0, cf = 0, p = 0, pf = 0;

@@ -56,7 +56,9 @@ TaskFidelity measure_fidelity(const FidelityProbe& probe, const WindowSet& gener
 TaskFidelity generator_fidelity(WindowGenerator& gen, const FidelityProbe& probe,
                                 const diffusion::SampleOptions& opt);
 
+// metrics.json's form of one task's measures (the task is the key it is stored under, not a member).
 json::Value fidelity_to_json(const TaskFidelity& f);
+TaskFidelity fidelity_from_json(const json::Value& v, int task);
 // "spread 0.84 cover 0.031/0.021 prec 0.029/0.020" means over tasks, for progress lines and tables.
 std::string fidelity_summary(const std::vector<TaskFidelity>& tasks);
 

@@ -8,29 +8,57 @@
 
 namespace tdgr {
 
-diffusion::TemporalUnetConfig unet_layout(const std::string& name) {
-  using diffusion::TemporalUnetConfig;
-  if (name == "paper") return TemporalUnetConfig::paper();
-  if (name == "default") return TemporalUnetConfig::default_config();
-  if (name == "small") return TemporalUnetConfig::cpu_small();
-  if (name == "small-skip") {
-    TemporalUnetConfig c = TemporalUnetConfig::cpu_small();
-    c.input_skip = true;
-    return c;
-  }
-  if (name == "tiny") {
-    TemporalUnetConfig c = TemporalUnetConfig::cpu_small();
-    c.dim = 8;
-    c.dim_mults = {1, 2};
-    return c;
-  }
-  throw std::runtime_error("--unet: unknown layout '" + name +
-                           "'; valid: tiny, small, small-skip, default, paper");
+namespace {
+
+diffusion::TemporalUnetConfig small_with_input_skip() {
+  diffusion::TemporalUnetConfig c = diffusion::TemporalUnetConfig::small();
+  c.input_skip = true;
+  return c;
 }
 
-const std::vector<std::string>& unet_layout_names() {
-  static const std::vector<std::string> n{"tiny", "small", "small-skip", "default", "paper"};
-  return n;
+diffusion::TemporalUnetConfig tiny() {
+  diffusion::TemporalUnetConfig c = diffusion::TemporalUnetConfig::small();
+  c.dim = 8;
+  c.dim_mults = {1, 2};
+  return c;
+}
+
+}  // namespace
+
+const std::vector<UnetLayout>& unet_layouts() {
+  using diffusion::TemporalUnetConfig;
+  static const std::vector<UnetLayout> layouts{
+      {"tiny", "dim 8, 2 levels (the smoke preset's)", tiny()},
+      {"small", "dim 32, 3 levels, no attention (the quick and default presets')",
+       TemporalUnetConfig::small()},
+      {"small-skip", "small with the noisy input fed to its last conv", small_with_input_skip()},
+      {"quarter", "the paper's layout at a quarter of its width (dim 32)",
+       TemporalUnetConfig::quarter_paper()},
+      {"paper", "the reference's generator (dim 128; the paper preset's)", TemporalUnetConfig::paper()},
+  };
+  return layouts;
+}
+
+std::string unet_layout_list() {
+  std::string list;
+  for (const UnetLayout& l : unet_layouts()) list += (list.empty() ? "" : ", ") + std::string(l.name);
+  return list;
+}
+
+const UnetLayout* find_unet_layout(const std::string& name) {
+  for (const UnetLayout& l : unet_layouts())
+    if (name == l.name) return &l;
+  return nullptr;
+}
+
+std::string current_unet_layout_name(const std::string& name) { return name == "default" ? "quarter" : name; }
+
+diffusion::TemporalUnetConfig unet_layout(const std::string& name) {
+  if (const UnetLayout* l = find_unet_layout(name)) return l->config;
+  if (current_unet_layout_name(name) != name)
+    throw std::runtime_error("--unet: the layout '" + name + "' is now called '" +
+                             current_unet_layout_name(name) + "' (the default preset uses 'small')");
+  throw std::runtime_error("--unet: unknown layout '" + name + "'; valid: " + unet_layout_list());
 }
 
 WindowGenerator make_unet_generator(const std::string& layout, int horizon, bool time_conditioned,

@@ -90,12 +90,25 @@ class WindowGenerator {
   TaskStandardizer standardizer_;
 };
 
-// A temporal U-net window generator of the layout a run names (tiny: CI smoke runs; small: the
-// default; default; paper), with or without trajectory-time conditioning, initialised from seed.
+// A temporal U-net window generator of the layout a run names (unet_layouts()), with or without
+// trajectory-time conditioning, initialised from seed.
 WindowGenerator make_unet_generator(const std::string& layout, int horizon, bool time_conditioned,
                                     const GeneratorTraining& cfg, std::uint64_t seed);
-// The U-net layouts by name.
+
+// The U-net layouts a run may name (`--unet`, config.json's replay.unet, generator.tdgrg's layout): the
+// one list of them.
+struct UnetLayout {
+  const char* name;
+  const char* summary;
+  diffusion::TemporalUnetConfig config;
+};
+const std::vector<UnetLayout>& unet_layouts();
+const UnetLayout* find_unet_layout(const std::string& name);  // nullptr: no such layout
+// The layout's config; throws std::runtime_error naming the valid layouts (or what an old name became).
 diffusion::TemporalUnetConfig unet_layout(const std::string& name);
-const std::vector<std::string>& unet_layout_names();
+std::string unet_layout_list();  // "tiny, small, small-skip, quarter, paper"
+// Today's name of a layout a run from before a rename names ("default" became "quarter": it never was
+// the default preset's layout); other names unchanged.
+std::string current_unet_layout_name(const std::string& name);
 
 }  // namespace tdgr
