@@ -50,6 +50,26 @@ Status Task::find_joint(const char* name, int* qpos_adr, int* dof_adr) const {
   return s;
 }
 
+Status Task::find_free_body(const char* body, const char* geom_or_null, const char* joint,
+                            FreeBody* out) const {
+  Status s = find(mjOBJ_BODY, body, &out->body);
+  if (s && geom_or_null) s = find(mjOBJ_GEOM, geom_or_null, &out->geom);
+  if (s) s = find_joint(joint, &out->qpos, &out->dof);
+  return s;
+}
+
+void Task::place_free_body(int qpos_adr, int dof_adr, const Vec3& pos) {
+  mjtNum* q = data()->qpos + qpos_adr;
+  q[0] = pos[0], q[1] = pos[1], q[2] = pos[2];
+  q[3] = 1, q[4] = q[5] = q[6] = 0;
+  for (int i = 0; i < 6; ++i) data()->qvel[dof_adr + i] = 0;
+}
+
+void Task::one_object_slots(const Vec3& p, double s[14]) {
+  s[0] = p[0], s[1] = p[1], s[2] = p[2];
+  for (int i = 7; i < 14; ++i) s[i] = 0;
+}
+
 Status bind_task(Task& task) {
   const mjModel* m = task.model();
   Status s = task.find(mjOBJ_BODY, "hand", &task.hand_body_);

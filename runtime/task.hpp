@@ -99,6 +99,16 @@ class Task {
   // Helpers for subclasses. Each returns a status naming the missing element.
   Status find(mjtObj type, const char* name, int* id) const;
   Status find_joint(const char* name, int* qpos_adr, int* dof_adr) const;
+  // A body on a free joint: the body, a geom of it (-1 if none was asked for) and the joint's addresses.
+  struct FreeBody {
+    int body = -1, geom = -1, qpos = -1, dof = -1;
+  };
+  Status find_free_body(const char* body, const char* geom_or_null, const char* joint, FreeBody* out) const;
+  // Puts a free joint's body at pos, unrotated (quaternion 1, 0, 0, 0) and at rest.
+  void place_free_body(int qpos_adr, int dof_adr, const Vec3& pos);
+  // Object slots of a one-object task: object 1 at p (its quaternion, slots 3..6, is the caller's) and
+  // an empty object 2.
+  static void one_object_slots(const Vec3& p, double slots[14]);
 
   // Moves a static fixture (a body without joints) by writing the model's body position, as
   // Meta-World does; the task owns its model, so this touches no one else. Takes effect at the next

@@ -16,6 +16,7 @@ add_library(tdgr_trainer STATIC
   config_fields.cpp
   metrics.cpp
   run_metrics.cpp
+  regularizers/ewc_penalty.cpp
   checkpoint.cpp
   progress.cpp
   run.cpp

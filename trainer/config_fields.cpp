@@ -22,7 +22,10 @@ json::Value version_text(const RunConfig&) { return json::Value(version()); }
 
 // Sections that runs written before they existed lack altogether; their fields keep RunConfig's
 // defaults then. (generative replay came after the first runs, which were finetune and multitask.)
-bool section_may_be_absent(const char* section) { return std::strcmp(section, "replay") == 0; }
+// Sections that runs from before them lack (they then keep RunConfig's defaults).
+bool section_may_be_absent(const char* section) {
+  return std::strcmp(section, "replay") == 0 || std::strcmp(section, "ewc") == 0;
+}
 
 using R = RunConfig;
 using F = ConfigField;
@@ -51,6 +54,10 @@ const std::vector<ConfigField> kFields = {
       "epochs of the multitask learner"},
     F{"learner", "first_stage_epochs", &R::first_stage_epochs, "--first-stage-epochs",
       "tdgr, dgr, cril: learner epochs at the first stage (0: --epochs)", "0"},
+    F{"ewc", "lambda", &R::ewc_lambda, "--ewc-lambda",
+      "oewc: penalty multiplier (the paper's 100; the reference ran 400)"},
+    F{"ewc", "gamma", &R::ewc_gamma, "--ewc-gamma",
+      "oewc: decay of the running Fisher per stage, in [0, 1] (the reference: 0)"},
     F{"eval", "episodes", &R::eval_episodes, "--eval-episodes", "evaluation episodes per task"},
     F{"eval", "max_steps", &R::eval_max_steps},
     F{"replay", "ratio", &R::replay_ratio, "--replay-ratio",

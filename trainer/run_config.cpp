@@ -1,6 +1,7 @@
 #include "trainer/run_config.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include "trainer/methods/method_registry.hpp"
@@ -96,6 +97,12 @@ void validate(const RunConfig& c) {
   positive("--demos-per-task", c.demos_per_task);
   positive("--threads", c.threads);
   positive("eval max_steps", c.eval_max_steps);
+  if (!(c.ewc_lambda >= 0) || !std::isfinite(c.ewc_lambda))
+    throw std::runtime_error("--ewc-lambda: expected a finite number >= 0, found " +
+                             std::to_string(c.ewc_lambda));
+  if (!(c.ewc_gamma >= 0 && c.ewc_gamma <= 1))
+    throw std::runtime_error("--ewc-gamma: expected a number in [0, 1], found " +
+                             std::to_string(c.ewc_gamma));
   if (!(c.replay_ratio > 0 && c.replay_ratio < 1))
     throw std::runtime_error("--replay-ratio: expected a number in (0, 1), found " +
                              std::to_string(c.replay_ratio));

@@ -36,6 +36,12 @@ struct RunConfig {
   // more epochs here cost no wall time until the learner outlasts the warm-up.
   int first_stage_epochs = 0;
 
+  // oEWC (trainer/regularizers/ewc_penalty.hpp): the penalty's multiplier lambda (the paper's 10^2; the
+  // reference's code runs 400) and the online decay gamma of the running Fisher (the reference's 0
+  // anchors only the last stage; the paper names none, and 1 keeps every stage's importance)
+  double ewc_lambda = 100;
+  double ewc_gamma = 1;
+
   // evaluation
   int eval_episodes = 100;
   int eval_max_steps = 200;

@@ -22,7 +22,8 @@ double scheduled_lr(LrSchedule schedule, double base, long step, long total) {
 }
 
 double train_epochs(Learner& learner, const SampleSet& data, int epochs, int batch_size, std::uint64_t seed,
-                    const std::function<void(const EpochReport&)>& on_epoch, LrSchedule schedule) {
+                    const std::function<void(const EpochReport&)>& on_epoch, LrSchedule schedule,
+                    const LossTerm& extra_term) {
   if (batch_size <= 0) throw std::runtime_error("batch_size: expected a positive number");
   const Eigen::Index n = data.size();
   if (n == 0) throw std::runtime_error("training data is empty");
@@ -57,7 +58,13 @@ double train_epochs(Learner& learner, const SampleSet& data, int epochs, int bat
         yb.row(r) = data.targets.row(order[start + r]);
       }
       adam.set_lr(scheduled_lr(schedule, base_lr, report.steps + batches, total_steps));
-      loss_sum += learner.train_step(xb, yb);
+      if (extra_term) {
+        loss_sum += learner.compute_gradients(xb, yb);
+        loss_sum += extra_term(learner);
+        adam.step();
+      } else {
+        loss_sum += learner.train_step(xb, yb);  // Adam fused into the backward
+      }
       ++batches;
     }
     report.epoch = e + 1;

@@ -30,9 +30,14 @@ LrSchedule lr_schedule_from_name(const std::string& name);
 // The rate of step k of total under the schedule, from base.
 double scheduled_lr(LrSchedule schedule, double base, long step, long total);
 
-// Returns the mean loss of the last epoch. on_epoch is called after every epoch.
+// A term added to every minibatch's loss (a regulariser such as oEWC's): adds its gradient to the learner's
+// params()' grad and returns its value. With one, a step is compute_gradients, the term, then Adam.
+using LossTerm = std::function<double(Learner&)>;
+
+// Returns the mean loss of the last epoch (with the extra term's value). on_epoch is called after every
+// epoch.
 double train_epochs(Learner& learner, const SampleSet& data, int epochs, int batch_size, std::uint64_t seed,
                     const std::function<void(const EpochReport&)>& on_epoch = {},
-                    LrSchedule schedule = LrSchedule::Constant);
+                    LrSchedule schedule = LrSchedule::Constant, const LossTerm& extra_term = {});
 
 }  // namespace tdgr

@@ -29,10 +29,8 @@ class FaucetCloseTask final : public Task {
   Vec3 tip() const { return site_pos(tip_site_) + Vec3{0, 0, -0.01}; }
 
   void object_slots(double s[14]) const override {
-    const Vec3 p = tip();
-    s[0] = p[0], s[1] = p[1], s[2] = p[2];
+    one_object_slots(tip(), s);
     body_quat_wxyz(base_body_, s + 3);  // static base: stays (1, 0, 0, 0)
-    for (int i = 7; i < 14; ++i) s[i] = 0;
   }
 
   bool evaluate_success() const override { return dist3(tip(), goal_) <= 0.07; }

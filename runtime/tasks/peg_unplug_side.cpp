@@ -22,21 +22,15 @@ class PegUnplugSideTask final : public Task {
     const Vec3 b{rng.uniform(-0.25, -0.15), rng.uniform(0.6, 0.8), rng.uniform(-0.001, 0.001)};
     move_fixture(wall_body_, b);
     const Vec3 plug = b + Vec3{0.044, 0, 0.131};
-    mjData* d = data();
-    mjtNum* q = d->qpos + plug_qpos_;
-    q[0] = plug[0], q[1] = plug[1], q[2] = plug[2];
-    q[3] = 1, q[4] = q[5] = q[6] = 0;
     // Meta-World zeroes only the linear velocity; the plug fell freely without turning during the
     // hand reset (see the scene), so its angular velocity is zero as well.
-    for (int i = 0; i < 6; ++i) d->qvel[plug_dof_ + i] = 0;
+    place_free_body(plug_qpos_, plug_dof_, plug);
     goal_ = plug + Vec3{0.15, 0, 0};
   }
 
   void object_slots(double s[14]) const override {
-    const Vec3 e = site_pos(end_site_);
-    s[0] = e[0], s[1] = e[1], s[2] = e[2];
+    one_object_slots(site_pos(end_site_), s);
     body_quat_wxyz(plug_body_, s + 3);
-    for (int i = 7; i < 14; ++i) s[i] = 0;
   }
 
   bool evaluate_success() const override { return dist3(site_pos(end_site_), goal_) <= 0.07; }

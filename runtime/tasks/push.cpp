@@ -10,12 +10,7 @@ class PushTask final : public Task {
   using Task::Task;
 
  private:
-  Status bind() override {
-    Status s = find(mjOBJ_BODY, "obj", &puck_body_);
-    if (s) s = find(mjOBJ_GEOM, "objGeom", &puck_geom_);
-    if (s) s = find_joint("objjoint", &puck_qpos_, &puck_dof_);
-    return s;
-  }
+  Status bind() override { return find_free_body("obj", "objGeom", "objjoint", &puck_); }
 
   void place(Rng& rng) override {
     // Redraw while puck and goal are closer than 0.15 in the plane.
@@ -24,25 +19,18 @@ class PushTask final : public Task {
       puck = {rng.uniform(-0.1, 0.1), rng.uniform(0.6, 0.7), 0.02};
       goal = {rng.uniform(-0.1, 0.1), rng.uniform(0.8, 0.9), rng.uniform(0.01, 0.02)};
     } while (xy_dist(puck, goal) < 0.15);
-    mjtNum* q = data()->qpos + puck_qpos_;
-    q[0] = puck[0];
-    q[1] = puck[1];
-    q[2] = 0.02;
-    q[3] = 1, q[4] = q[5] = q[6] = 0;
-    for (int i = 0; i < 6; ++i) data()->qvel[puck_dof_ + i] = 0;
+    place_free_body(puck_.qpos, puck_.dof, {puck[0], puck[1], 0.02});
     goal_ = {goal[0], goal[1], 0.02};  // the goal takes the puck's height
   }
 
   void object_slots(double s[14]) const override {
-    const Vec3 p = body_pos(puck_body_);
-    s[0] = p[0], s[1] = p[1], s[2] = p[2];
-    mat_to_quat_xyzw(data()->geom_xmat + 9 * puck_geom_, s + 3);
-    for (int i = 7; i < 14; ++i) s[i] = 0;
+    one_object_slots(body_pos(puck_.body), s);
+    mat_to_quat_xyzw(data()->geom_xmat + 9 * puck_.geom, s + 3);
   }
 
-  bool evaluate_success() const override { return dist3(body_pos(puck_body_), goal_) <= 0.05; }
+  bool evaluate_success() const override { return dist3(body_pos(puck_.body), goal_) <= 0.05; }
 
-  int puck_body_ = -1, puck_geom_ = -1, puck_qpos_ = -1, puck_dof_ = -1;
+  FreeBody puck_;
 };
 
 }  // namespace

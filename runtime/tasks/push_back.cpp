@@ -10,12 +10,7 @@ class PushBackTask final : public Task {
   using Task::Task;
 
  private:
-  Status bind() override {
-    Status s = find(mjOBJ_BODY, "obj", &block_body_);
-    if (s) s = find(mjOBJ_GEOM, "objGeom", &block_geom_);
-    if (s) s = find_joint("objjoint", &block_qpos_, &block_dof_);
-    return s;
-  }
+  Status bind() override { return find_free_body("obj", "objGeom", "objjoint", &block_); }
 
   void place(Rng& rng) override {
     // Redraw while block and goal are closer than 0.15 in the plane.
@@ -25,26 +20,19 @@ class PushBackTask final : public Task {
       goal = {rng.uniform(-0.1, 0.1), rng.uniform(0.6, 0.7), rng.uniform(0.0199, 0.0201)};
     } while (xy_dist(block, goal) < 0.15);
     // The block keeps the height it settled to during the hand reset (its geom z, about 0.02).
-    const double z = geom_pos(block_geom_)[2];
-    mjtNum* q = data()->qpos + block_qpos_;
-    q[0] = block[0];
-    q[1] = block[1];
-    q[2] = z;
-    q[3] = 1, q[4] = q[5] = q[6] = 0;
-    for (int i = 0; i < 6; ++i) data()->qvel[block_dof_ + i] = 0;
+    const double z = geom_pos(block_.geom)[2];
+    place_free_body(block_.qpos, block_.dof, {block[0], block[1], z});
     goal_ = {goal[0], goal[1], z};  // the sampled goal z is replaced by the block's height
   }
 
   void object_slots(double s[14]) const override {
-    const Vec3 p = geom_pos(block_geom_);
-    s[0] = p[0], s[1] = p[1], s[2] = p[2];
-    mat_to_quat_xyzw(data()->geom_xmat + 9 * block_geom_, s + 3);
-    for (int i = 7; i < 14; ++i) s[i] = 0;
+    one_object_slots(geom_pos(block_.geom), s);
+    mat_to_quat_xyzw(data()->geom_xmat + 9 * block_.geom, s + 3);
   }
 
-  bool evaluate_success() const override { return dist3(geom_pos(block_geom_), goal_) <= 0.07; }
+  bool evaluate_success() const override { return dist3(geom_pos(block_.geom), goal_) <= 0.07; }
 
-  int block_body_ = -1, block_geom_ = -1, block_qpos_ = -1, block_dof_ = -1;
+  FreeBody block_;
 };
 
 }  // namespace

@@ -13,8 +13,7 @@ class ShelfPlaceTask final : public Task {
 
  private:
   Status bind() override {
-    Status s = find(mjOBJ_BODY, "obj", &block_body_);
-    if (s) s = find_joint("objjoint", &block_qpos_, &block_dof_);
+    Status s = find_free_body("obj", nullptr, "objjoint", &block_);
     if (s) s = find(mjOBJ_BODY, "shelf", &shelf_body_);
     if (s && model()->body_dofnum[shelf_body_] != 0) {
       s = Status::error(StatusCode::invalid_model, "%s: body 'shelf' must be static", info().scene_file);
@@ -30,25 +29,19 @@ class ShelfPlaceTask final : public Task {
       goal = {rng.uniform(-0.1, 0.1), rng.uniform(0.8, 0.9), rng.uniform(0.299, 0.301)};
     } while (xy_dist(block, goal) < 0.1);
     move_fixture(shelf_body_, goal - Vec3{0, 0, kGoalAboveShelf});
-    goal_ = goal;  // = shelf origin + (0, 0, 0.3)
-    mjtNum* q = data()->qpos + block_qpos_;
-    q[0] = block[0];
-    q[1] = block[1];
-    q[2] = 0.02;  // resting on the table (the sampled z is not used)
-    q[3] = 1, q[4] = q[5] = q[6] = 0;
-    for (int i = 0; i < 6; ++i) data()->qvel[block_dof_ + i] = 0;
+    goal_ = goal;                                                          // = shelf origin + (0, 0, 0.3)
+    place_free_body(block_.qpos, block_.dof, {block[0], block[1], 0.02});  // on the table (not the sampled z)
   }
 
   void object_slots(double s[14]) const override {
-    const Vec3 p = body_pos(block_body_);
-    s[0] = p[0], s[1] = p[1], s[2] = p[2];
-    mat_to_quat_xyzw(data()->xmat + 9 * block_body_, s + 3);
-    for (int i = 7; i < 14; ++i) s[i] = 0;
+    one_object_slots(body_pos(block_.body), s);
+    mat_to_quat_xyzw(data()->xmat + 9 * block_.body, s + 3);
   }
 
-  bool evaluate_success() const override { return dist3(body_pos(block_body_), goal_) <= 0.07; }
+  bool evaluate_success() const override { return dist3(body_pos(block_.body), goal_) <= 0.07; }
 
-  int block_body_ = -1, block_qpos_ = -1, block_dof_ = -1, shelf_body_ = -1;
+  FreeBody block_;
+  int shelf_body_ = -1;
 };
 
 }  // namespace

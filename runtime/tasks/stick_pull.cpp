@@ -28,13 +28,8 @@ class StickPullTask final : public Task {
       stick = {rng.uniform(-0.1, 0.0), rng.uniform(0.55, 0.65), rng.uniform(0.0, 0.001)};
       goal = {rng.uniform(0.35, 0.45), rng.uniform(0.45, 0.55), rng.uniform(0.0199, 0.0201)};
     } while (xy_dist(stick, goal) < 0.1);
+    place_free_body(stick_qpos_, stick_dof_, {stick[0], stick[1], 0.02});  // on the table, long axis along x
     mjData* d = data();
-    mjtNum* q = d->qpos + stick_qpos_;
-    q[0] = stick[0];
-    q[1] = stick[1];
-    q[2] = 0.02;  // lying on the table, long axis along x
-    q[3] = 1, q[4] = q[5] = q[6] = 0;
-    for (int i = 0; i < 6; ++i) d->qvel[stick_dof_ + i] = 0;
     // thermos body at (0.2, 0.69, 0): the insertion site at (0.2, 0.6, 0.132)
     d->qpos[slide_x_qpos_] = 0.0;
     d->qpos[slide_y_qpos_] = 0.09;

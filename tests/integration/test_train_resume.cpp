@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "trainer/checkpoint.hpp"
 #include "trainer/collect.hpp"
 #include "trainer/json.hpp"
 #include "trainer/run.hpp"
@@ -91,4 +92,36 @@ TEST_CASE("config: a config.json from before the U-net layout's rename reads wit
   v.at("replay").set("unet", "default");  // what such a run wrote
   CHECK(config_from_json(v).unet == "quarter");
   CHECK(json::dump(to_json(config_from_json(v))) == json::dump(to_json(c)));
+}
+
+TEST_CASE("train: oewc stops after 3 stages, resumes with its anchor, and matches the uninterrupted run") {
+  const std::string dir = tmp_dir("oewc");
+  CollectOptions co;
+  co.per_task = 2;
+  save_dataset(dir + "/demos.tdgrd", collect_demonstrations(co, nullptr));
+  RunConfig cfg = tiny_config(dir + "/demos.tdgrd");
+  cfg.method = "oewc";
+  cfg.ewc_lambda = 1e4;  // strong enough to move the weights of this tiny run
+  const json::Value a = to_json(run_training(cfg, RunOptions{dir + "/whole", false, true, 0}));
+  run_training(cfg, RunOptions{dir + "/part", false, true, 3});
+  const json::Value b = to_json(run_training(RunConfig{}, RunOptions{dir + "/part", true, true, 0}));
+  CHECK(json::dump(comparable(a)) == json::dump(comparable(b)));
+  CHECK(fs::exists(dir + "/whole/export/policy.tdgrp"));
+  // the checkpoints carry the anchor, and it changes what is learnt: without it the weights end elsewhere
+  auto learner_weights = [](const std::string& run) {
+    const CheckpointData ck = load_checkpoint(run + "/checkpoints/stage-010.tdgrc");
+    std::vector<float> w;
+    bool anchor = false;
+    for (const ModelState& m : ck.models) {
+      anchor = anchor || m.name == "ewc/anchor";
+      if (m.name == "learner")
+        for (const TensorData& t : m.params) w.insert(w.end(), t.data.begin(), t.data.end());
+    }
+    CHECK(anchor);
+    return w;
+  };
+  cfg.ewc_lambda = 0;
+  run_training(cfg, RunOptions{dir + "/no-anchor", false, true, 0});
+  CHECK(learner_weights(dir + "/whole") == learner_weights(dir + "/part"));
+  CHECK(learner_weights(dir + "/whole") != learner_weights(dir + "/no-anchor"));
 }

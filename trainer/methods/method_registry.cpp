@@ -6,7 +6,7 @@ namespace tdgr {
 
 // Every method, by the id its file gives TDGR_DEFINE_METHOD. Adding a method is its own file and one
 // name here.
-#define TDGR_METHODS(X) X(finetune) X(multitask) X(single) X(tdgr) X(dgr) X(cril)
+#define TDGR_METHODS(X) X(finetune) X(multitask) X(single) X(tdgr) X(dgr) X(cril) X(oewc)
 
 #define TDGR_DECLARE_METHOD(id) extern const MethodInfo id##_method;
 TDGR_METHODS(TDGR_DECLARE_METHOD)
