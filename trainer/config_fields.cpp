@@ -58,6 +58,8 @@ const std::vector<ConfigField> kFields = {
       "oewc: penalty multiplier (the paper's 100; the reference ran 400)"},
     F{"ewc", "gamma", &R::ewc_gamma, "--ewc-gamma",
       "oewc: decay of the running Fisher per stage, in [0, 1] (the reference: 0)"},
+    F{"", "keep_checkpoints", &R::keep_checkpoints, "--keep-checkpoints",
+      "keep only the N newest stage checkpoints (0: all)", "0"},
     F{"eval", "episodes", &R::eval_episodes, "--eval-episodes", "evaluation episodes per task"},
     F{"eval", "max_steps", &R::eval_max_steps},
     F{"replay", "ratio", &R::replay_ratio, "--replay-ratio",

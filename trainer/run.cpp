@@ -37,6 +37,9 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 Dataset obtain_data(RunConfig& cfg, const RunFolder& folder, ProgressLog& log) {
   std::string path = cfg.data_path;
+  // A run folder that moved with the demonstrations it collected: they are where the folder is now.
+  if (!path.empty() && !fs::exists(path) && !cfg.data_checksum.empty() && fs::exists(folder.demos_path()))
+    path = folder.demos_path();
   if (path.empty()) {
     path = folder.demos_path();
     if (!fs::exists(path)) {
@@ -50,8 +53,8 @@ Dataset obtain_data(RunConfig& cfg, const RunFolder& folder, ProgressLog& log) {
       f.set("file", path);
       log.record(0, "collect", f);
     }
-    cfg.data_path = path;
   }
+  cfg.data_path = fs::absolute(path).lexically_normal().string();  // resumable from any working directory
   const std::string bytes = read_file(path);
   const std::string checksum = fnv1a64_hex(bytes);
   if (!cfg.data_checksum.empty() && cfg.data_checksum != checksum)
@@ -116,6 +119,8 @@ RunStart open_run_folder(RunConfig cfg, const RunOptions& opt, const RunFolder& 
         config_from_json(json::parse(start.checkpoint.config_json, start.checkpoint_path + ": config_json"));
   } else {
     validate(cfg);
+    // Absolute, so that `tdgr train --resume` finds it from any working directory.
+    if (!cfg.data_path.empty()) cfg.data_path = fs::absolute(cfg.data_path).lexically_normal().string();
     if (!cfg.data_path.empty()) load_dataset(cfg.data_path);  // a bad file fails before anything is written
     if (!cfg.reference_run.empty()) load_reference_success(cfg.reference_run);
     if (folder.checkpoint_dir_in_use())
@@ -332,6 +337,7 @@ class TrainingRun {
     ck.models.push_back(capture_model("learner", learner_.params(), &learner_.optimizer()));
     for (ModelState& model : method_->save_state()) ck.models.push_back(std::move(model));
     save_checkpoint(folder_.checkpoint_path(s + 1), ck);
+    folder_.prune_checkpoints(cfg_.keep_checkpoints);
   }
 
   // The fidelity probes' real side, collected on first need.

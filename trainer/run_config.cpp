@@ -97,6 +97,9 @@ void validate(const RunConfig& c) {
   positive("--demos-per-task", c.demos_per_task);
   positive("--threads", c.threads);
   positive("eval max_steps", c.eval_max_steps);
+  if (c.keep_checkpoints < 0)
+    throw std::runtime_error("--keep-checkpoints: expected a number >= 0, found " +
+                             std::to_string(c.keep_checkpoints));
   if (!(c.ewc_lambda >= 0) || !std::isfinite(c.ewc_lambda))
     throw std::runtime_error("--ewc-lambda: expected a finite number >= 0, found " +
                              std::to_string(c.ewc_lambda));

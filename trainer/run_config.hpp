@@ -42,6 +42,10 @@ struct RunConfig {
   double ewc_lambda = 100;
   double ewc_gamma = 1;
 
+  // checkpoints kept in RUN_DIR/checkpoints: the newest N (2 keeps the fallback for a torn newest
+  // one; `tdgr export --stage K` needs K's); 0 keeps every stage's
+  int keep_checkpoints = 0;
+
   // evaluation
   int eval_episodes = 100;
   int eval_max_steps = 200;

@@ -24,6 +24,16 @@ std::vector<std::string> RunFolder::checkpoint_files() const {
   return files;
 }
 
+void RunFolder::prune_checkpoints(int keep) const {
+  if (keep <= 0) return;
+  const std::vector<std::string> files = checkpoint_files();
+  for (size_t i = 0; i + static_cast<size_t>(keep) < files.size(); ++i) {
+    std::error_code ec;
+    fs::remove(files[i], ec);
+    if (ec) throw std::runtime_error(files[i] + ": cannot remove an old checkpoint: " + ec.message());
+  }
+}
+
 bool RunFolder::checkpoint_dir_in_use() const {
   return fs::exists(checkpoint_dir()) && !fs::is_empty(checkpoint_dir());
 }

@@ -36,6 +36,8 @@ class RunFolder {
   bool checkpoint_dir_in_use() const;
   // The newest checkpoint that loads; false if none does (each one skipped is named on stderr).
   bool newest_checkpoint(CheckpointData* out, std::string* path) const;
+  // Removes all but the `keep` newest checkpoints (keep <= 0: removes none).
+  void prune_checkpoints(int keep) const;
 
  private:
   std::string dir_;

@@ -10,6 +10,7 @@
 #include "trainer/collect.hpp"
 #include "trainer/json.hpp"
 #include "trainer/run.hpp"
+#include "trainer/run_folder.hpp"
 
 using namespace tdgr;
 namespace fs = std::filesystem;
@@ -124,4 +125,27 @@ TEST_CASE("train: oewc stops after 3 stages, resumes with its anchor, and matche
   run_training(cfg, RunOptions{dir + "/no-anchor", false, true, 0});
   CHECK(learner_weights(dir + "/whole") == learner_weights(dir + "/part"));
   CHECK(learner_weights(dir + "/whole") != learner_weights(dir + "/no-anchor"));
+}
+
+TEST_CASE("train: a run resumes from another working directory and after its folder moved") {
+  const std::string dir = fs::absolute(tmp_dir("moved")).string();
+  RunConfig cfg = tiny_config("");
+  cfg.demos_per_task = 1;  // collected into the run folder
+  cfg.epochs_per_stage = 1;
+  cfg.keep_checkpoints = 2;
+  const fs::path cwd = fs::current_path();
+  fs::current_path(dir);
+  run_training(cfg, RunOptions{"run", false, true, 3});
+  fs::current_path(cwd);
+  // only the two newest checkpoints are kept
+  CHECK(!fs::exists(dir + "/run/checkpoints/stage-001.tdgrc"));
+  CHECK(fs::exists(dir + "/run/checkpoints/stage-002.tdgrc"));
+  CHECK(fs::exists(dir + "/run/checkpoints/stage-003.tdgrc"));
+  CHECK(fs::path(json::parse_file(dir + "/run/config.json").at("data").at("path").as_string()).is_absolute());
+  fs::rename(dir + "/run", dir + "/moved");
+  const RunMetrics m = run_training(RunConfig{}, RunOptions{dir + "/moved", true, true, 0});
+  CHECK(m.complete);
+  CHECK(json::parse_file(dir + "/moved/config.json").at("data").at("path").as_string() ==
+        dir + "/moved/demos.tdgrd");
+  CHECK(RunFolder(dir + "/moved").checkpoint_files().size() == 2);
 }

@@ -80,6 +80,7 @@ void flatten(const json::Value& v, const std::string& prefix, Settings& out) {
 
 // What decides a run's result, from its config.json: everything but the seed (the seeds of one
 // configuration are a row's samples), the thread count (results are bit-identical across it), the
+// checkpoints kept,
 // data's path (its checksum stays), the preset's name (its values stay), the reference run and the
 // version. Values that mean the same are written the same: --first-stage-epochs 0 is --epochs, and a
 // method without a generator has no replay settings (nor one but oEWC ewc settings).
@@ -90,9 +91,9 @@ Settings settings_of(RunConfig c) {
   flatten(v, "", all);
   for (auto& [key, value] : all) {
     const bool replay = key.rfind("replay.", 0) == 0, ewc = key.rfind("ewc.", 0) == 0;
-    if (key == "seed" || key == "threads" || key == "data.path" || key == "preset" ||
-        key == "reference_run" || key.rfind("version.", 0) == 0 || (replay && !uses_generator(c.method)) ||
-        (ewc && c.method != "oewc"))
+    if (key == "seed" || key == "threads" || key == "keep_checkpoints" || key == "data.path" ||
+        key == "preset" || key == "reference_run" || key.rfind("version.", 0) == 0 ||
+        (replay && !uses_generator(c.method)) || (ewc && c.method != "oewc"))
       continue;
     kept.emplace_back(key, value);
   }
