@@ -28,11 +28,22 @@ if want oracle; then  # the protocol's ceiling: stored real trajectories through
     scripts/experiment.sh runs/oraclecos-s$s --method tdgr --replay oracle --seed "$s" $D
   done
 fi
+if want first-stage; then  # hammer, the first task, with more learner epochs at its stage (free in wall time)
+  for s in ${SEEDS:-3}; do
+    scripts/experiment.sh runs/tdgrcos-fse100-s$s --method tdgr --first-stage-epochs 100 --seed "$s" $D
+  done
+fi
+if want oewc; then  # issue 16's regularisation baseline, and finetune beside it
+  for s in ${SEEDS:-1 2 3}; do scripts/experiment.sh runs/oewc-s$s --method oewc --seed "$s" $D; done
+  for s in ${SEEDS:-1}; do scripts/experiment.sh runs/finetune-s$s --method finetune --seed "$s" $D; done
+fi
 if want multitask; then
   for s in ${SEEDS:-1 2 3}; do scripts/experiment.sh runs/mtcos-s$s --method multitask --seed "$s" $D; done
 fi
 if want report; then
-  "$tdgr" report runs/tdgrcos-s* runs/mtcos-s*
+  "$tdgr" report runs/tdgrcos-s[0-9]* runs/mtcos-s*
+  "$tdgr" report runs/tdgrcos-s3 runs/tdgrcos-fse100-s3
+  "$tdgr" report runs/oewc-s* runs/finetune-s*
   "$tdgr" report runs/tdgr-s* runs/oracle-s* runs/multitask-s*
   "$tdgr" fidelity --run runs/tdgrcos-s1
 fi
