@@ -35,7 +35,7 @@ if want first-stage; then  # hammer, the first task, with more learner epochs at
 fi
 if want oewc; then  # issue 16's regularisation baseline, and finetune beside it
   for s in ${SEEDS:-1 2 3}; do scripts/experiment.sh runs/oewc-s$s --method oewc --seed "$s" $D; done
-  for s in ${SEEDS:-1}; do scripts/experiment.sh runs/finetune-s$s --method finetune --seed "$s" $D; done
+  for s in ${SEEDS:-1 2}; do scripts/experiment.sh runs/finetune-s$s --method finetune --seed "$s" $D; done
 fi
 if want multitask; then
   for s in ${SEEDS:-1 2 3}; do scripts/experiment.sh runs/mtcos-s$s --method multitask --seed "$s" $D; done
