@@ -29,7 +29,7 @@ if want oracle; then  # the protocol's ceiling: stored real trajectories through
   done
 fi
 if want first-stage; then  # hammer, the first task, with more learner epochs at its stage (free in wall time)
-  for s in ${SEEDS:-3}; do
+  for s in ${SEEDS:-3 4}; do
     scripts/experiment.sh runs/tdgrcos-fse100-s$s --method tdgr --first-stage-epochs 100 --seed "$s" $D
   done
 fi
