@@ -162,12 +162,11 @@ class TrainingRun {
         evaluator_(cfg_.threads) {
     json::write_file(folder_.config_path(), to_json(cfg_));
     stages_ = method_->stream(cfg_, data_);
-    if (info_.generator) metrics_.generator_loss_matrix.emplace();
-    if (method_->measures_fidelity()) metrics_.replay_fidelity.emplace();
+    describe_run();
     if (!start_.checkpoint_path.empty()) restore();
-    binary_ = binary_info();
+    metrics_.binary = binary_info();  // the binary that writes metrics.json (a resumed run: the resuming one)
     json::Value f;
-    f.set("binary", binary_);
+    f.set("binary", metrics_.binary);
     log_.record(first_stage_, start_.checkpoint_path.empty() ? "binary" : "binary (resume)", f);
   }
 
@@ -213,25 +212,28 @@ class TrainingRun {
     log_.record(first_stage_, "resume", f);
   }
 
-  // metrics.json's content now.
-  RunMetrics metrics_now(bool complete) {
+  // What metrics.json says of the run itself, and which measures it holds.
+  void describe_run() {
     RunMetrics& m = metrics_;
     m.benchmark = cfg_.benchmark;
     m.method = cfg_.method;
     m.generator = info_.generator ? info_.generator : "";
     m.preset = cfg_.preset;
     m.seed = cfg_.seed;
-    m.complete = complete;
-    m.tasks.clear();
     for (int i = 0; i < kNumTasks; ++i) m.tasks.push_back(task_entry(i).info.name);
-    m.stages.clear();
     for (const Stage& s : stages_) m.stages.push_back(s.name);
     m.episodes_per_task = cfg_.eval_episodes;
-    m.summary = compute_metrics(stages_, m.success_matrix, reference_, info_.single_task);
     m.reference_run = cfg_.reference_run;
-    m.timing.total = previous_sessions_s_ + log_.elapsed_s();
-    m.binary = binary_;  // the binary that wrote this file (a resumed run: the resuming one)
-    return m;
+    if (info_.generator) m.generator_loss_matrix.emplace();
+    if (method_->measures_fidelity()) m.replay_fidelity.emplace();
+  }
+
+  // metrics.json's content now.
+  const RunMetrics& metrics_now(bool complete) {
+    metrics_.complete = complete;
+    metrics_.summary = compute_metrics(stages_, metrics_.success_matrix, reference_, info_.single_task);
+    metrics_.timing.total = previous_sessions_s_ + log_.elapsed_s();
+    return metrics_;
   }
 
   void run_stage(int s, RunEta& eta_model) {
@@ -273,7 +275,6 @@ class TrainingRun {
                 " episodes per task | run time left ~" + eta());
     const double t1 = log_.elapsed_s();
     evaluate_stage(s, prefix);
-    metrics_.timing.eval += log_.elapsed_s() - t1;
     save_stage(s);
     eta_model.stage_done(s, ctx.replay_s, ctx.learner_s >= 0 ? ctx.learner_s : t1 - t0, ctx.generator_s,
                          log_.elapsed_s() - t1);
@@ -286,8 +287,10 @@ class TrainingRun {
     eo.max_steps = cfg_.eval_max_steps;
     eo.seed = cfg_.seed;
     std::vector<double> row(kNumTasks, kNaN);
+    const double t0 = log_.elapsed_s();
     for (const TaskEval& te : evaluator_.evaluate(learner_.view(), method_->eval_tasks(stages_, s), eo))
       row[te.task_index] = te.rate();
+    metrics_.timing.eval += log_.elapsed_s() - t0;  // the episodes alone, not the generator's measures
     metrics_.success_matrix.push_back(row);
     json::Value f;
     f.set("success", row);
@@ -301,10 +304,8 @@ class TrainingRun {
     std::string fidelity_text;
     if (metrics_.replay_fidelity) {
       const StageFidelity fid = method_->replay_fidelity(data_, held_out());
-      json::Value per = json::Value::object({});
-      for (const TaskFidelity& tf : fid) per.set(task_entry(tf.task).info.name, fidelity_to_json(tf));
       metrics_.replay_fidelity->push_back(fid);
-      f.set("replay_fidelity", per);
+      f.set("replay_fidelity", stage_fidelity_to_json(fid));
       fidelity_text = fidelity_summary(fid);
     }
     metrics_.per_stage_peak_rss_bytes.push_back(peak_rss_bytes());
@@ -363,7 +364,6 @@ class TrainingRun {
   Evaluator evaluator_;
   std::vector<Stage> stages_;
   RunMetrics metrics_;
-  json::Value binary_;
   double previous_sessions_s_ = 0;  // a resumed run's wall time before this session
   int first_stage_ = 0;
   Dataset held_out_;

@@ -61,11 +61,7 @@ json::Value to_json(const RunMetrics& m) {
   json::Value fidelity;  // null unless measured
   if (m.replay_fidelity) {
     fidelity = json::Value::array();
-    for (const StageFidelity& stage : *m.replay_fidelity) {
-      json::Value per = json::Value::object({});
-      for (const TaskFidelity& tf : stage) per.set(task_entry(tf.task).info.name, fidelity_to_json(tf));
-      fidelity.push_back(per);
-    }
+    for (const StageFidelity& stage : *m.replay_fidelity) fidelity.push_back(stage_fidelity_to_json(stage));
   }
   v.set("replay_fidelity", fidelity);
   json::Value timing;
@@ -79,6 +75,12 @@ json::Value to_json(const RunMetrics& m) {
   v.set("per_stage_peak_rss_bytes", m.per_stage_peak_rss_bytes);
   v.set("binary", m.binary);
   return v;
+}
+
+json::Value stage_fidelity_to_json(const StageFidelity& stage) {
+  json::Value per = json::Value::object({});  // {} for a stage that measured nothing, not null
+  for (const TaskFidelity& tf : stage) per.set(task_entry(tf.task).info.name, fidelity_to_json(tf));
+  return per;
 }
 
 RunMetrics run_metrics_from_json(const json::Value& v) {

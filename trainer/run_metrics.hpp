@@ -48,6 +48,8 @@ struct RunMetrics {
 };
 
 json::Value to_json(const RunMetrics& m);
+// One stage's replay_fidelity entry: an object keyed by task name (also the progress log's).
+json::Value stage_fidelity_to_json(const StageFidelity& stage);
 // Reads metrics.json's content; errors name the source and key (json::Value's labels). Keys that
 // runs before the key existed lack read as absent.
 RunMetrics run_metrics_from_json(const json::Value& v);

@@ -23,6 +23,14 @@ std::string tmp_dir(const std::string& name) {
   return d;
 }
 
+// Collects `per_task` demonstrations a task into dir/demos.tdgrd and returns its path.
+std::string tiny_dataset(const std::string& dir, int per_task) {
+  CollectOptions co;
+  co.per_task = per_task;
+  save_dataset(dir + "/demos.tdgrd", collect_demonstrations(co, nullptr));
+  return dir + "/demos.tdgrd";
+}
+
 RunConfig tiny_config(const std::string& data) {
   RunConfig c = preset_config("smoke");
   c.data_path = data;
@@ -44,10 +52,7 @@ json::Value comparable(json::Value m) {
 
 TEST_CASE("train: stop after 4 stages, resume, and match the uninterrupted run") {
   const std::string dir = tmp_dir("resume");
-  CollectOptions co;
-  co.per_task = 2;
-  save_dataset(dir + "/demos.tdgrd", collect_demonstrations(co, nullptr));
-  const RunConfig cfg = tiny_config(dir + "/demos.tdgrd");
+  const RunConfig cfg = tiny_config(tiny_dataset(dir, 2));
 
   RunOptions whole{dir + "/whole", false, true, 0};
   const json::Value a = to_json(run_training(cfg, whole));
@@ -74,10 +79,7 @@ TEST_CASE("train: stop after 4 stages, resume, and match the uninterrupted run")
 
 TEST_CASE("train: a torn newest checkpoint falls back to the one before") {
   const std::string dir = tmp_dir("torn");
-  CollectOptions co;
-  co.per_task = 1;
-  save_dataset(dir + "/demos.tdgrd", collect_demonstrations(co, nullptr));
-  RunConfig cfg = tiny_config(dir + "/demos.tdgrd");
+  RunConfig cfg = tiny_config(tiny_dataset(dir, 1));
   cfg.epochs_per_stage = 1;
   run_training(cfg, RunOptions{dir + "/run", false, true, 3});
   fs::resize_file(dir + "/run/checkpoints/stage-003.tdgrc", 100);  // as if killed mid-write
@@ -97,10 +99,7 @@ TEST_CASE("config: a config.json from before the U-net layout's rename reads wit
 
 TEST_CASE("train: oewc stops after 3 stages, resumes with its anchor, and matches the uninterrupted run") {
   const std::string dir = tmp_dir("oewc");
-  CollectOptions co;
-  co.per_task = 2;
-  save_dataset(dir + "/demos.tdgrd", collect_demonstrations(co, nullptr));
-  RunConfig cfg = tiny_config(dir + "/demos.tdgrd");
+  RunConfig cfg = tiny_config(tiny_dataset(dir, 2));
   cfg.method = "oewc";
   cfg.ewc_lambda = 1e4;  // strong enough to move the weights of this tiny run
   const json::Value a = to_json(run_training(cfg, RunOptions{dir + "/whole", false, true, 0}));

@@ -90,10 +90,14 @@ double EwcPenalty::add_gradient(Learner& learner, double lambda) const {
   check_shapes(learner);
   const nn::ParamList<float> params = learner.params();
   const float two_lambda = static_cast<float>(2 * lambda);
-  for (size_t i = 0; i < params.size(); ++i)
-    params[i]->grad.array() +=
-        two_lambda * fisher_[i].value.array() * (params[i]->value - anchor_[i].value).array();
-  return value(learner, lambda);
+  double sum = 0;  // the value, in the same pass (value()'s arithmetic)
+  for (size_t i = 0; i < params.size(); ++i) {
+    const auto d = (params[i]->value - anchor_[i].value).array();
+    const auto f = fisher_[i].value.array();
+    params[i]->grad.array() += two_lambda * f * d;
+    sum += (f.cast<double>() * d.cast<double>().square()).sum();
+  }
+  return lambda * sum;
 }
 
 std::vector<ModelState> EwcPenalty::save_state() const {
