@@ -37,6 +37,11 @@ if want oewc; then  # issue 16's regularisation baseline, and finetune beside it
   for s in ${SEEDS:-1 2 3}; do scripts/experiment.sh runs/oewc-s$s --method oewc --seed "$s" $D; done
   for s in ${SEEDS:-1 2}; do scripts/experiment.sh runs/finetune-s$s --method finetune --seed "$s" $D; done
 fi
+if want baselines; then  # table (a)'s generative-replay baselines, and finetune's third seed
+  for s in ${SEEDS:-1 2 3}; do scripts/experiment.sh runs/dgr-s$s --method dgr --seed "$s" $D; done
+  for s in ${SEEDS:-1 2 3}; do scripts/experiment.sh runs/cril-s$s --method cril --seed "$s" $D; done
+  for s in ${SEEDS:-3}; do scripts/experiment.sh runs/finetune-s$s --method finetune --seed "$s" $D; done
+fi
 if want multitask; then
   for s in ${SEEDS:-1 2 3}; do scripts/experiment.sh runs/mtcos-s$s --method multitask --seed "$s" $D; done
 fi
@@ -44,6 +49,8 @@ if want report; then
   "$tdgr" report runs/tdgrcos-s[0-9]* runs/mtcos-s*
   "$tdgr" report runs/tdgrcos-s3 runs/tdgrcos-fse100-s3
   "$tdgr" report runs/oewc-s* runs/finetune-s*
+  "$tdgr" report runs/tdgrcos-s[0-9]* runs/oraclecos-s*
+  "$tdgr" report runs/dgr-s* runs/cril-s*
   "$tdgr" report runs/tdgr-s* runs/oracle-s* runs/multitask-s*
   "$tdgr" fidelity --run runs/tdgrcos-s1
 fi
