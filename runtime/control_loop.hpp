@@ -26,20 +26,23 @@ class ExpertController final : public Controller {
 };
 
 // A policy network: learner input (observation and one-hot) -> raw action. The task clips the action.
-// Scratch is owned by the caller and sized by MlpView::scratch_floats().
+// Scratch is owned by the caller and sized by MlpView::scratch_floats(). owner_limit: the task's
+// limit in a view with PackNet's owner masks (mlp.hpp).
 class PolicyController final : public Controller {
  public:
-  PolicyController(const MlpView& view, float* scratch) : view_(view), scratch_(scratch) {}
+  PolicyController(const MlpView& view, float* scratch, int owner_limit = kEveryOwner)
+      : view_(view), scratch_(scratch), owner_limit_(owner_limit) {}
   void act(const Task& task, double action[kActionDim]) override {
     float in[kInputDim], out[kActionDim];
     task.learner_input(in);
-    mlp_forward(view_, in, out, scratch_);
+    mlp_forward(view_, in, out, scratch_, owner_limit_);
     for (int i = 0; i < kActionDim; ++i) action[i] = out[i];
   }
 
  private:
   MlpView view_;
   float* scratch_;
+  int owner_limit_;
 };
 
 struct EpisodeResult {

@@ -22,6 +22,9 @@
 //   (the core is compiled with -ffp-contract=off), four rows at a time. The same bits on x86-64 (with or
 //   without -march=native), aarch64 and 32-bit Arm, at 1.1 to 1.3 times the Eigen kernel's time; tanh
 //   goes through the C library's tanhf.
+//
+// A layer with an owner mask (PackNet) always runs the fixed order, with every weight owned above the
+// task's limit read as zero: the same code on the trainer's evaluation and the runtime's loop.
 #if !defined(TDGR_PORTABLE_MLP)
 static_assert(EIGEN_VERSION_AT_LEAST(3, 4, 0), "mlp.cpp calls Eigen 3.4's internal matrix-vector kernel");
 #endif
@@ -35,35 +38,34 @@ using RowMajor = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::Row
 using Vector = Eigen::Map<Eigen::VectorXf>;
 using ConstVector = Eigen::Map<const Eigen::VectorXf>;
 
-#if defined(TDGR_PORTABLE_MLP)
-
 constexpr int kLanes = 16;
 
-float finish_dot(float* acc, const float* w, const float* x, Index full, Index cols) {
+// The fixed order's dot product, for any weight source: w(i) is column i's weight of the row.
+template <class Weight>
+float finish_dot(float* acc, const Weight& w, const float* x, Index full, Index cols) {
   for (int half = kLanes / 2; half >= 1; half /= 2)
     for (int j = 0; j < half; ++j) acc[j] = acc[j] + acc[j + half];
   float sum = acc[0];
-  for (Index i = full; i < cols; ++i) sum = sum + w[i] * x[i];
+  for (Index i = full; i < cols; ++i) sum = sum + w(i) * x[i];
   return sum;
 }
 
-// y[0, rows) = W x, W rows x cols row-major, in the fixed order above.
-void matrix_vector(const float* w, const float* x, float* y, Index rows, Index cols) {
+// y[0, rows) = W x, W rows x cols row-major, in the fixed order above; row(r) gives row r's weight
+// source (the plain weights, or the weights under an owner mask).
+template <class RowWeights>
+void matrix_vector_fixed_order(const RowWeights& row, const float* x, float* y, Index rows, Index cols) {
   const Index full = cols / kLanes * kLanes;
   Index r = 0;
   for (; r + 4 <= rows; r += 4) {
-    const float* w0 = w + r * cols;
-    const float* w1 = w0 + cols;
-    const float* w2 = w1 + cols;
-    const float* w3 = w2 + cols;
+    const auto w0 = row(r), w1 = row(r + 1), w2 = row(r + 2), w3 = row(r + 3);
     float a0[kLanes] = {}, a1[kLanes] = {}, a2[kLanes] = {}, a3[kLanes] = {};
     for (Index i = 0; i < full; i += kLanes)
       for (int j = 0; j < kLanes; ++j) {
         const float xv = x[i + j];
-        a0[j] = a0[j] + w0[i + j] * xv;
-        a1[j] = a1[j] + w1[i + j] * xv;
-        a2[j] = a2[j] + w2[i + j] * xv;
-        a3[j] = a3[j] + w3[i + j] * xv;
+        a0[j] = a0[j] + w0(i + j) * xv;
+        a1[j] = a1[j] + w1(i + j) * xv;
+        a2[j] = a2[j] + w2(i + j) * xv;
+        a3[j] = a3[j] + w3(i + j) * xv;
       }
     y[r] = finish_dot(a0, w0, x, full, cols);
     y[r + 1] = finish_dot(a1, w1, x, full, cols);
@@ -71,12 +73,39 @@ void matrix_vector(const float* w, const float* x, float* y, Index rows, Index c
     y[r + 3] = finish_dot(a3, w3, x, full, cols);
   }
   for (; r < rows; ++r) {
-    const float* wr = w + r * cols;
+    const auto wr = row(r);
     float acc[kLanes] = {};
     for (Index i = 0; i < full; i += kLanes)
-      for (int j = 0; j < kLanes; ++j) acc[j] = acc[j] + wr[i + j] * x[i + j];
+      for (int j = 0; j < kLanes; ++j) acc[j] = acc[j] + wr(i + j) * x[i + j];
     y[r] = finish_dot(acc, wr, x, full, cols);
   }
+}
+
+struct PlainRow {
+  const float* w;
+  float operator()(Index i) const { return w[i]; }
+};
+struct MaskedRow {
+  const float* w;
+  const std::uint8_t* owner;
+  int limit;
+  float operator()(Index i) const { return owner[i] <= limit ? w[i] : 0.0f; }
+};
+
+// The product of a masked layer: weights owned above owner_limit count as zero.
+void masked_matrix_vector(const float* w, const std::uint8_t* owner, int owner_limit, const float* x,
+                          float* y, Index rows, Index cols) {
+  matrix_vector_fixed_order(
+      [&](Index r) {
+        return MaskedRow{w + r * cols, owner + r * cols, owner_limit};
+      },
+      x, y, rows, cols);
+}
+
+#if defined(TDGR_PORTABLE_MLP)
+
+void matrix_vector(const float* w, const float* x, float* y, Index rows, Index cols) {
+  matrix_vector_fixed_order([&](Index r) { return PlainRow{w + r * cols}; }, x, y, rows, cols);
 }
 
 void apply_tanh(Vector& out) {
@@ -113,14 +142,17 @@ std::size_t MlpView::scratch_floats() const {
   return 2 * static_cast<std::size_t>(widest);
 }
 
-void mlp_forward(const MlpView& view, const float* input, float* output, float* scratch) {
+void mlp_forward(const MlpView& view, const float* input, float* output, float* scratch, int owner_limit) {
   const std::size_t half = view.scratch_floats() / 2;
   const float* x = input;
   for (int i = 0; i < view.num_layers; ++i) {
     const DenseLayerView& l = view.layers[i];
     float* y = (i + 1 == view.num_layers) ? output : scratch + (i % 2) * half;
     Vector out(y, l.out);
-    matrix_vector(l.weight, x, y, l.out, l.in);
+    if (l.owner)
+      masked_matrix_vector(l.weight, l.owner, owner_limit, x, y, l.out, l.in);
+    else
+      matrix_vector(l.weight, x, y, l.out, l.in);
     out += ConstVector(l.bias, l.out);
     switch (l.activation) {
       case Activation::relu:

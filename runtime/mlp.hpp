@@ -3,19 +3,31 @@
 // wherever they live (a loaded model file, or the trainer's own tensors). This is the one forward
 // implementation of the project: the trainer evaluates its learner through it, so what is evaluated is
 // what ships. No allocation, no exceptions.
+//
+// A layer may carry an ownership mask (PackNet, trainer/regularizers/packnet_masks.hpp): the stage that
+// owns each weight. A forward for a task then uses only the weights owned by stages up to the task's
+// limit, as if the others were zero: the masks ride along with the weights (one byte a weight) instead
+// of one copy of the network per task, so that the runtime's memory does not grow with the task count.
 #include <cstddef>
+#include <cstdint>
 
 namespace tdgr {
 
 enum class Activation { none = 0, relu = 1, tanh = 2 };
 
 constexpr int kMaxMlpLayers = 16;
+// An owner mask's value for a weight no stage owns (it is zero and stays out of every forward).
+constexpr std::uint8_t kUnownedWeight = 255;
+// mlp_forward's owner limit that takes every owned weight (no task-specific masking).
+constexpr int kEveryOwner = 254;
 
 struct DenseLayerView {
   int in = 0, out = 0;
   const float* weight = nullptr;  // out x in, row-major
   const float* bias = nullptr;    // out
   Activation activation = Activation::none;
+  // out x in, as weight: the stage that owns each weight, or kUnownedWeight; nullptr: no mask.
+  const std::uint8_t* owner = nullptr;
 };
 
 struct MlpView {
@@ -29,6 +41,10 @@ struct MlpView {
 };
 
 // output = MLP(input). `scratch` holds view.scratch_floats() floats; input and output may not alias it.
-void mlp_forward(const MlpView& view, const float* input, float* output, float* scratch);
+// In a layer with an owner mask, only the weights with owner <= owner_limit take part (0 .. kEveryOwner);
+// masked layers run in the portable kernel's fixed order (mlp.cpp), so trainer and runtime agree bit for
+// bit.
+void mlp_forward(const MlpView& view, const float* input, float* output, float* scratch,
+                 int owner_limit = kEveryOwner);
 
 }  // namespace tdgr

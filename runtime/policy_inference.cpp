@@ -34,7 +34,7 @@ bool policy_step(const PolicyModel& m, int task_index, const PolicyBuffers& b, f
   input[m.onehot_offset + task_index] = 1.0f;
   if (m.input_scale)
     for (int i = 0; i < n; ++i) input[i] = input[i] * m.input_scale[i] + m.input_offset[i];
-  mlp_forward(m.mlp, input, b.output, b.scratch);
+  mlp_forward(m.mlp, input, b.output, b.scratch, m.owner_limit(task_index));
   bool finite = true;
   for (int i = 0; i < m.action_dim; ++i) {
     float y = b.output[i];

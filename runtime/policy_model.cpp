@@ -1,5 +1,6 @@
 #include "runtime/policy_model.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string_view>
@@ -58,6 +59,40 @@ bool same_name(std::string_view model_name, std::string_view name) {
          model_name == name.substr(0, name.size() - 3);
 }
 
+// The ownership masks against the tasks' limits and the weights (m's layers are filled in).
+Status check_masks(const fb::Policy* p, PolicyModel* m) {
+  const auto* limits = p->task_owner_limit();
+  const bool masked = m->mlp.layers[0].owner != nullptr;
+  if (!masked && !limits) return Status::success();
+  if (!masked) return invalid("task_owner_limit: given, but the layers carry no owner masks");
+  if (!limits) return invalid("task_owner_limit: missing (the layers carry owner masks)");
+  if (static_cast<int>(limits->size()) != m->num_tasks)
+    return invalid("task_owner_limit: expected %d entries (one per task), found %u", m->num_tasks,
+                   static_cast<unsigned>(limits->size()));
+  int highest = 0;
+  for (flatbuffers::uoffset_t k = 0; k < limits->size(); ++k) {
+    if (limits->Get(k) > kEveryOwner)
+      return invalid("task_owner_limit[%u]: expected a stage 0 .. %d, found %u", k, kEveryOwner,
+                     static_cast<unsigned>(limits->Get(k)));
+    highest = std::max(highest, static_cast<int>(limits->Get(k)));
+  }
+  for (int i = 0; i < m->mlp.num_layers; ++i) {
+    const DenseLayerView& l = m->mlp.layers[i];
+    const long n = static_cast<long>(l.in) * l.out;
+    for (long j = 0; j < n; ++j) {
+      if (l.owner[j] == kUnownedWeight) {
+        if (l.weight[j] != 0.0f)
+          return invalid("layers[%d].weight[%ld]: owned by no stage (owner 255) but not 0", i, j);
+      } else if (l.owner[j] > highest) {
+        return invalid("layers[%d].owner[%ld]: stage %u, above every task's limit (at most %d)", i, j,
+                       static_cast<unsigned>(l.owner[j]), highest);
+      }
+    }
+  }
+  m->task_owner_limit = limits->data();
+  return Status::success();
+}
+
 }  // namespace
 
 int PolicyModel::task_index(const char* name) const {
@@ -104,8 +139,9 @@ Status load_policy(const void* data, std::size_t size, PolicyModel* out) {
   if (!fb::VerifySizePrefixedPolicyBuffer(verifier))
     return invalid("corrupt policy (FlatBuffers verification failed)");
   const fb::Policy* p = fb::GetSizePrefixedPolicy(bytes);
-  if (p->schema_version() != kPolicySchemaVersion)
-    return invalid("schema_version: expected %u, found %u", kPolicySchemaVersion, p->schema_version());
+  if (p->schema_version() != kPolicySchemaVersion && p->schema_version() != kMaskedPolicySchemaVersion)
+    return invalid("schema_version: expected %u or %u, found %u", kPolicySchemaVersion,
+                   kMaskedPolicySchemaVersion, p->schema_version());
 
   PolicyModel m;
   m.root = p;
@@ -148,12 +184,24 @@ Status load_policy(const void* data, std::size_t size, PolicyModel* out) {
     std::snprintf(field, sizeof field, "layers[%u].bias", i);
     s = check_floats(l->bias(), static_cast<long>(l->out_dim()), field);
     if (!s) return s;
+    if (const auto* owner = l->owner()) {
+      if (p->schema_version() < kMaskedPolicySchemaVersion)
+        return invalid("layers[%u].owner: an ownership mask needs schema_version %u, found %u", i,
+                       kMaskedPolicySchemaVersion, p->schema_version());
+      const std::uint64_t n = static_cast<std::uint64_t>(l->in_dim()) * l->out_dim();
+      if (owner->size() != n)
+        return invalid("layers[%u].owner: expected %llu entries (one per weight), found %u", i,
+                       static_cast<unsigned long long>(n), static_cast<unsigned>(owner->size()));
+    } else if (i > 0 && layers->Get(0)->owner()) {
+      return invalid("layers[%u].owner: missing (layers[0] has one: mask every layer or none)", i);
+    }
     DenseLayerView& v = m.mlp.layers[i];
     v.in = static_cast<int>(l->in_dim());
     v.out = static_cast<int>(l->out_dim());
     v.weight = l->weight()->data();
     v.bias = l->bias()->data();
     v.activation = static_cast<Activation>(static_cast<int>(act));
+    v.owner = l->owner() ? l->owner()->data() : nullptr;
     m.num_params += static_cast<long long>(v.in) * v.out + v.out;
   }
   m.weight_bytes = static_cast<std::size_t>(m.num_params) * sizeof(float);
@@ -194,6 +242,8 @@ Status load_policy(const void* data, std::size_t size, PolicyModel* out) {
     m.action_low = p->action_low()->data();
     m.action_high = p->action_high()->data();
   }
+  s = check_masks(p, &m);
+  if (!s) return s;
   if (const fb::Provenance* pr = p->provenance()) {
     if (const auto* ts = pr->trainer_success()) {
       if (ts->size() != tasks->size())

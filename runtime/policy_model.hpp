@@ -16,7 +16,9 @@ namespace fb {
 struct Policy;
 }
 
+// schema/policy.fbs: 1 without ownership masks, 2 with them (PackNet); both load.
 constexpr std::uint32_t kPolicySchemaVersion = 1;
+constexpr std::uint32_t kMaskedPolicySchemaVersion = 2;
 constexpr int kMaxPolicyTasks = 64;
 constexpr int kMaxPolicyDim = 1 << 16;  // any layer width or input/output size
 constexpr int kMaxPolicyActionDim = 16;
@@ -32,11 +34,17 @@ struct PolicyModel {
   const float* output_offset = nullptr;
   const float* action_low = nullptr;
   const float* action_high = nullptr;
+  // PackNet: per task, the highest owner stage whose weights act for it (the layers' owner masks are in
+  // mlp); nullptr for a policy without masks.
+  const std::uint8_t* task_owner_limit = nullptr;
   std::size_t file_bytes = 0;
   std::size_t weight_bytes = 0;  // bytes of weights and biases one forward reads
   long long num_params = 0;
 
   int input_dim() const { return mlp.input_dim(); }
+  bool masked() const { return task_owner_limit != nullptr; }
+  // mlp_forward's owner limit for task i (kEveryOwner without masks).
+  int owner_limit(int i) const { return task_owner_limit ? task_owner_limit[i] : kEveryOwner; }
   // The model's one-hot index of a task name (with or without -v2); -1 if the model does not know it.
   int task_index(const char* name) const;
   const char* task_name(int i) const;
@@ -47,7 +55,9 @@ struct PolicyModel {
 
 // Verifies data[0 .. size) as a policy and fills *out. `data` must be 8-byte aligned and stay alive and
 // unchanged while the model is used. On failure *out is left empty and the status says what is wrong
-// ("not a tdgr policy", "layers[2].weight: expected 262144 numbers, found 12", ...).
+// ("not a tdgr policy", "layers[2].weight: expected 262144 numbers, found 12", ...). Masks are checked
+// against their weights: a weight no stage owns must be 0, and every owner must be some task's limit or
+// below it (a mask that would drop a trained weight from every task is refused).
 Status load_policy(const void* data, std::size_t size, PolicyModel* out);
 
 }  // namespace tdgr

@@ -122,6 +122,8 @@ tdgr_cli_error_test(tdgr-train-unknown-unet "unknown layout 'huge'" $<TARGET_FIL
                     --unet huge --out "${TDGR_CLI_TMP}/never")
 tdgr_cli_error_test(tdgr-train-ewc-gamma "--ewc-gamma: expected a number in \\[0, 1\\]" $<TARGET_FILE:tdgr> train
                     --method oewc --ewc-gamma 2 --out "${TDGR_CLI_TMP}/never")
+tdgr_cli_error_test(tdgr-train-packnet-prune "--packnet-prune: expected a share in \\[0, 1\\), found 1.5" $<TARGET_FILE:tdgr>
+                    train --method packnet --packnet-prune 1.5 --out "${TDGR_CLI_TMP}/never")
 tdgr_cli_error_test(tdgr-train-renamed-unet "the layout 'default' is now called 'quarter'" $<TARGET_FILE:tdgr> train
                     --method dgr --unet default --out "${TDGR_CLI_TMP}/never")
 tdgr_cli_error_test(tdgr-train-unknown-window-norm "--window-norm: unknown normalisation 'channel'" $<TARGET_FILE:tdgr>

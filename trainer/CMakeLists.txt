@@ -17,6 +17,7 @@ add_library(tdgr_trainer STATIC
   metrics.cpp
   run_metrics.cpp
   regularizers/ewc_penalty.cpp
+  regularizers/packnet_masks.cpp
   checkpoint.cpp
   progress.cpp
   run.cpp

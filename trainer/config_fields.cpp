@@ -24,7 +24,8 @@ json::Value version_text(const RunConfig&) { return json::Value(version()); }
 // defaults then. (generative replay came after the first runs, which were finetune and multitask.)
 // Sections that runs from before them lack (they then keep RunConfig's defaults).
 bool section_may_be_absent(const char* section) {
-  return std::strcmp(section, "replay") == 0 || std::strcmp(section, "ewc") == 0;
+  return std::strcmp(section, "replay") == 0 || std::strcmp(section, "ewc") == 0 ||
+         std::strcmp(section, "packnet") == 0;
 }
 
 using R = RunConfig;
@@ -58,6 +59,12 @@ const std::vector<ConfigField> kFields = {
       "oewc: penalty multiplier (the paper's 100; the reference ran 400)"},
     F{"ewc", "gamma", &R::ewc_gamma, "--ewc-gamma",
       "oewc: decay of the running Fisher per stage, in [0, 1] (the reference: 0)"},
+    F{"packnet", "first_prune", &R::packnet_first_prune, "--packnet-first-prune",
+      "packnet: share of the free weights pruned after the first stage (the reference: 0.5)"},
+    F{"packnet", "prune", &R::packnet_prune, "--packnet-prune",
+      "packnet: share of the free weights pruned after each later stage (the paper: 0.75)"},
+    F{"packnet", "retrain_epochs", &R::packnet_retrain_epochs, "--packnet-retrain-epochs",
+      "packnet: epochs retraining a stage's kept weights (-1: half of --epochs)"},
     F{"", "keep_checkpoints", &R::keep_checkpoints, "--keep-checkpoints",
       "keep only the N newest stage checkpoints (0: all)", "0"},
     F{"eval", "episodes", &R::eval_episodes, "--eval-episodes", "evaluation episodes per task"},

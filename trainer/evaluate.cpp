@@ -49,8 +49,10 @@ std::vector<TaskEval> Evaluator::evaluate(const MlpView& policy, const std::vect
   // An episode depends only on its task and seed: run_episode resets the worker's task from the seed.
   parallel_for(items.size(), static_cast<int>(workers_.size()), [&](size_t i, int w) {
     Worker& worker = *workers_[static_cast<size_t>(w)];
-    PolicyController controller(policy, worker.scratch.data());
     const int task_index = task_indices[i / per_task];
+    const int owner_limit =
+        opt.owner_limit.empty() ? kEveryOwner : opt.owner_limit[static_cast<size_t>(task_index)];
+    PolicyController controller(policy, worker.scratch.data(), owner_limit);
     const int episode = static_cast<int>(i % per_task);
     const EpisodeResult r = run_episode(worker.task(task_index), controller,
                                         eval_episode_seed(opt.seed, task_index, episode), eo);

@@ -16,6 +16,9 @@ struct EvalOptions {
   int max_steps = 200;
   std::uint64_t seed = 1;
   int threads = 2;
+  // PackNet (a policy with owner masks): each CW10 task's owner limit (runtime/mlp.hpp); empty: every
+  // owned weight for every task.
+  std::vector<int> owner_limit;
 };
 
 struct TaskEval {

@@ -16,6 +16,7 @@
 #include "trainer/checkpoint.hpp"
 #include "trainer/json.hpp"
 #include "trainer/learner.hpp"
+#include "trainer/methods/method.hpp"
 #include "trainer/methods/method_registry.hpp"
 #include "trainer/methods/replay_common.hpp"
 #include "trainer/replay/window_generator.hpp"
@@ -143,7 +144,8 @@ void check_generator(const std::string& bytes, const std::string& path) {
 
 }  // namespace
 
-std::string policy_file_bytes(const MlpView& mlp, const PolicyProvenance& p) {
+std::string policy_file_bytes(const MlpView& mlp, const PolicyProvenance& p,
+                              const std::vector<int>& task_owner_limit) {
   flatbuffers::FlatBufferBuilder b(1 << 20);
   std::vector<flatbuffers::Offset<fb::DenseLayer>> layers;
   for (int i = 0; i < mlp.num_layers; ++i) {
@@ -153,9 +155,14 @@ std::string policy_file_bytes(const MlpView& mlp, const PolicyProvenance& p) {
     b.ForceVectorAlignment(static_cast<std::size_t>(l.in) * l.out, sizeof(float), 64);
     auto w = b.CreateVector(l.weight, static_cast<std::size_t>(l.in) * l.out);
     auto bias = b.CreateVector(l.bias, static_cast<std::size_t>(l.out));
+    flatbuffers::Offset<flatbuffers::Vector<std::uint8_t>> owner = 0;
+    if (l.owner) {
+      b.ForceVectorAlignment(static_cast<std::size_t>(l.in) * l.out, 1, 64);
+      owner = b.CreateVector(l.owner, static_cast<std::size_t>(l.in) * l.out);
+    }
     layers.push_back(
         fb::CreateDenseLayer(b, static_cast<std::uint32_t>(l.in), static_cast<std::uint32_t>(l.out),
-                             static_cast<fb::Activation>(static_cast<int>(l.activation)), w, bias));
+                             static_cast<fb::Activation>(static_cast<int>(l.activation)), w, bias, owner));
   }
   auto layer_vec = b.CreateVector(layers);
   std::vector<flatbuffers::Offset<flatbuffers::String>> tasks;
@@ -174,8 +181,16 @@ std::string policy_file_bytes(const MlpView& mlp, const PolicyProvenance& p) {
       b, b.CreateString(p.run_dir), b.CreateString(p.benchmark), b.CreateString(p.method),
       b.CreateString(p.preset), p.run_seed, static_cast<std::uint32_t>(p.stage), b.CreateString(p.stage_name),
       static_cast<std::uint32_t>(p.eval_episodes), static_cast<std::uint32_t>(p.eval_max_steps), success);
-  auto root = fb::CreatePolicy(b, kPolicySchemaVersion, b.CreateString(producer()), kObsDim, kActionDim,
-                               task_vec, kObsDim, layer_vec, 0, 0, low_vec, high_vec, prov);
+  flatbuffers::Offset<flatbuffers::Vector<std::uint8_t>> limits = 0;
+  if (!task_owner_limit.empty()) {
+    std::vector<std::uint8_t> v;
+    for (int x : task_owner_limit) v.push_back(static_cast<std::uint8_t>(x));
+    limits = b.CreateVector(v);
+  }
+  // The lowest version that holds the file: a runtime from before the masks loads every file without them.
+  const std::uint32_t version = task_owner_limit.empty() ? kPolicySchemaVersion : kMaskedPolicySchemaVersion;
+  auto root = fb::CreatePolicy(b, version, b.CreateString(producer()), kObsDim, kActionDim, task_vec, kObsDim,
+                               layer_vec, 0, 0, low_vec, high_vec, prov, limits);
   fb::FinishSizePrefixedPolicyBuffer(b, root);
   return std::string(reinterpret_cast<const char*>(b.GetBufferPointer()), b.GetSize());
 }
@@ -219,8 +234,17 @@ ExportResult export_run(const ExportOptions& opt) {
   fs::create_directories(out, ec);
   if (ec || !fs::is_directory(out)) throw std::runtime_error(out + ": cannot create directory");
 
+  // PackNet's owner masks, from the method's state in the checkpoint.
+  std::unique_ptr<Method> method;
+  PolicyMasks masks;
+  if (method_info(cfg.method).masked_policy) {
+    method = make_method(cfg);
+    method->load_state(ck.models, r.checkpoint);
+    masks = method->policy_masks();
+  }
+
   r.policy_path = out + "/policy.tdgrp";
-  const std::string policy = policy_file_bytes(learner.view(), p);
+  const std::string policy = policy_file_bytes(with_masks(learner.view(), masks), p, masks.task_owner_limit);
   check_policy(policy, r.policy_path);
 
   std::string generator;

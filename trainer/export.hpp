@@ -21,8 +21,10 @@ struct PolicyProvenance {
 };
 
 // A policy file for an MLP over the CW10 input (39 observations, then the ten tasks' one-hot) with
-// actions clipped to [-1, 1]. The weights are copied from the view as they are.
-std::string policy_file_bytes(const MlpView& mlp, const PolicyProvenance& provenance);
+// actions clipped to [-1, 1]. The weights are copied from the view as they are, with the layers' owner
+// masks where the view has them; task_owner_limit (per CW10 task, PackNet's) is given with masks only.
+std::string policy_file_bytes(const MlpView& mlp, const PolicyProvenance& provenance,
+                              const std::vector<int>& task_owner_limit = {});
 
 struct ExportOptions {
   std::string run_dir;

@@ -288,7 +288,10 @@ class TrainingRun {
     eo.seed = cfg_.seed;
     std::vector<double> row(kNumTasks, kNaN);
     const double t0 = log_.elapsed_s();
-    for (const TaskEval& te : evaluator_.evaluate(learner_.view(), method_->eval_tasks(stages_, s), eo))
+    const PolicyMasks masks = method_->policy_masks();
+    eo.owner_limit = masks.task_owner_limit;
+    for (const TaskEval& te :
+         evaluator_.evaluate(with_masks(learner_.view(), masks), method_->eval_tasks(stages_, s), eo))
       row[te.task_index] = te.rate();
     metrics_.timing.eval += log_.elapsed_s() - t0;  // the episodes alone, not the generator's measures
     metrics_.success_matrix.push_back(row);

@@ -47,6 +47,10 @@ std::vector<std::string> preset_names() {
   return n;
 }
 
+int packnet_retrain_epochs(const RunConfig& c) {
+  return c.packnet_retrain_epochs >= 0 ? c.packnet_retrain_epochs : (c.epochs_per_stage + 1) / 2;
+}
+
 bool uses_generator(const std::string& method) {
   const MethodInfo* m = find_method_info(method);
   return m && m->generator;
@@ -106,6 +110,15 @@ void validate(const RunConfig& c) {
   if (!(c.ewc_gamma >= 0 && c.ewc_gamma <= 1))
     throw std::runtime_error("--ewc-gamma: expected a number in [0, 1], found " +
                              std::to_string(c.ewc_gamma));
+  if (!(c.packnet_first_prune >= 0 && c.packnet_first_prune < 1))
+    throw std::runtime_error("--packnet-first-prune: expected a share in [0, 1), found " +
+                             std::to_string(c.packnet_first_prune));
+  if (!(c.packnet_prune >= 0 && c.packnet_prune < 1))
+    throw std::runtime_error("--packnet-prune: expected a share in [0, 1), found " +
+                             std::to_string(c.packnet_prune));
+  if (c.packnet_retrain_epochs < -1)
+    throw std::runtime_error("--packnet-retrain-epochs: expected -1 (half of --epochs) or more, found " +
+                             std::to_string(c.packnet_retrain_epochs));
   if (!(c.replay_ratio > 0 && c.replay_ratio < 1))
     throw std::runtime_error("--replay-ratio: expected a number in (0, 1), found " +
                              std::to_string(c.replay_ratio));

@@ -42,6 +42,13 @@ struct RunConfig {
   double ewc_lambda = 100;
   double ewc_gamma = 1;
 
+  // PackNet (trainer/regularizers/packnet_masks.hpp): the share of each layer's free weights pruned
+  // after the first stage and after every later one (the reference's 0.5 and 0.75), and the epochs of
+  // retraining after the pruning (-1: half of --epochs, the paper's 125 after 250)
+  double packnet_first_prune = 0.5;
+  double packnet_prune = 0.75;
+  int packnet_retrain_epochs = -1;
+
   // checkpoints kept in RUN_DIR/checkpoints: the newest N (2 keeps the fallback for a torn newest
   // one; `tdgr export --stage K` needs K's); 0 keeps every stage's
   int keep_checkpoints = 0;
@@ -81,6 +88,8 @@ RunConfig preset_config(const std::string& preset);
 // Whether the method trains a generator (tdgr, dgr, cril): its registry row says
 // (methods/method_registry.hpp); false for a name that is no method.
 bool uses_generator(const std::string& method);
+// PackNet's retraining epochs of a stage: packnet_retrain_epochs, or half of --epochs (rounded up) for -1.
+int packnet_retrain_epochs(const RunConfig& c);
 
 // Throws std::runtime_error naming the field for any value out of range.
 void validate(const RunConfig& cfg);

@@ -23,7 +23,7 @@ double scheduled_lr(LrSchedule schedule, double base, long step, long total) {
 
 double train_epochs(Learner& learner, const SampleSet& data, int epochs, int batch_size, std::uint64_t seed,
                     const std::function<void(const EpochReport&)>& on_epoch, LrSchedule schedule,
-                    const LossTerm& extra_term) {
+                    const LossTerm& extra_term, const AfterStep& after_step) {
   if (batch_size <= 0) throw std::runtime_error("batch_size: expected a positive number");
   const Eigen::Index n = data.size();
   if (n == 0) throw std::runtime_error("training data is empty");
@@ -65,6 +65,7 @@ double train_epochs(Learner& learner, const SampleSet& data, int epochs, int bat
       } else {
         loss_sum += learner.train_step(xb, yb);  // Adam fused into the backward
       }
+      if (after_step) after_step(learner);
       ++batches;
     }
     report.epoch = e + 1;

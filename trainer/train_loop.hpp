@@ -34,10 +34,14 @@ double scheduled_lr(LrSchedule schedule, double base, long step, long total);
 // params()' grad and returns its value. With one, a step is compute_gradients, the term, then Adam.
 using LossTerm = std::function<double(Learner&)>;
 
+// Called after every optimizer step (PackNet puts its frozen weights back there).
+using AfterStep = std::function<void(Learner&)>;
+
 // Returns the mean loss of the last epoch (with the extra term's value). on_epoch is called after every
 // epoch.
 double train_epochs(Learner& learner, const SampleSet& data, int epochs, int batch_size, std::uint64_t seed,
                     const std::function<void(const EpochReport&)>& on_epoch = {},
-                    LrSchedule schedule = LrSchedule::Constant, const LossTerm& extra_term = {});
+                    LrSchedule schedule = LrSchedule::Constant, const LossTerm& extra_term = {},
+                    const AfterStep& after_step = {});
 
 }  // namespace tdgr

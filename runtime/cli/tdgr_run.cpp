@@ -255,6 +255,33 @@ int run_model(const Options& opt, const std::vector<const tdgr::TaskEntry*>& ent
   return 0;
 }
 
+// PackNet's ownership masks: the share of the weights each stage owns, and the share each task acts with.
+void print_masks(const tdgr::PolicyModel& m) {
+  std::vector<long long> owned(256, 0);
+  long long all = 0;
+  for (int i = 0; i < m.mlp.num_layers; ++i) {
+    const tdgr::DenseLayerView& l = m.mlp.layers[i];
+    const long long n = static_cast<long long>(l.in) * l.out;
+    for (long long j = 0; j < n; ++j) ++owned[l.owner[j]];
+    all += n;
+  }
+  auto pct = [all](long long n) {
+    return all ? 100.0 * static_cast<double>(n) / static_cast<double>(all) : 0.0;
+  };
+  std::printf("  ownership masks (PackNet; biases belong to every task): %.1f %% of the weights free\n",
+              pct(owned[tdgr::kUnownedWeight]));
+  std::printf("  %-18s %8s %10s %10s\n", "task", "stages", "owns %", "acts with %");
+  for (int k = 0; k < m.num_tasks; ++k) {
+    const int limit = m.owner_limit(k);
+    long long acts = 0;
+    for (int st = 0; st <= limit; ++st) acts += owned[static_cast<size_t>(st)];
+    char stages[16];
+    std::snprintf(stages, sizeof stages, "0-%d", limit);
+    std::printf("  %-18s %8s %10.1f %10.1f\n", m.task_name(k), stages, pct(owned[static_cast<size_t>(limit)]),
+                pct(acts));
+  }
+}
+
 int inspect(const std::string& path) {
   Block file;
   std::size_t size = 0;
@@ -302,6 +329,7 @@ int inspect(const std::string& path) {
     const tdgr::DenseLayerView& l = m.mlp.layers[i];
     std::printf("  layer %d: %d -> %d, %s\n", i, l.in, l.out, names[static_cast<int>(l.activation)]);
   }
+  if (m.masked()) print_masks(m);
   // Inference alone (runtime/policy_inference.hpp): what a target without MuJoCo reserves. Its bytes do
   // not depend on the target (float32 activations at 64-byte offsets), so this host's numbers hold there.
   tdgr::InferencePlan ip;

@@ -3,12 +3,14 @@
 // EMA weights of the layout it names, and `tdgr export` picks stages and reports bad input clearly.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <map>
 #include <stdexcept>
 #include <string>
 
 #include "runtime/generator_file.hpp"
+#include "runtime/policy_inference.hpp"
 #include "runtime/policy_loop.hpp"
 #include "runtime/policy_model.hpp"
 #include "runtime/task_registry.hpp"
@@ -19,6 +21,8 @@
 #include "trainer/diffusion/temporal_unet.hpp"
 #include "trainer/export.hpp"
 #include "trainer/json.hpp"
+#include "trainer/learner.hpp"
+#include "trainer/regularizers/packnet_masks.hpp"
 #include "trainer/replay/window_generator.hpp"
 #include "trainer/run.hpp"
 
@@ -198,4 +202,61 @@ TEST_CASE("export: a t-DGR run exports its generator's EMA weights with its layo
   File policy(dir + "/export/policy.tdgrp");
   CHECK(std::string(load_generator(policy.words.data(), policy.size, &bad).what())
             .find("not a tdgr generator") != std::string::npos);
+}
+
+TEST_CASE(
+    "export: a PackNet run's policy carries its masks, and the runtime acts for each task as the trainer "
+    "evaluated it") {
+  const std::string dir = std::string(TDGR_TEST_TMP) + "/export/packnet";
+  const RunConfig cfg = smoke("packnet");
+  fs::remove_all(dir);
+  const json::Value metrics = to_json(run_training(cfg, RunOptions{dir, false, true, 0}));
+  File file(dir + "/export/policy.tdgrp");
+  PolicyModel model;
+  const Status s = load_policy(file.words.data(), file.size, &model);
+  REQUIRE_MESSAGE(s.ok(), s.what());
+  REQUIRE(model.masked());
+  CHECK(model.root->schema_version() == kMaskedPolicySchemaVersion);
+  for (int t = 0; t < task_count(); ++t) CHECK(model.owner_limit(t) == t);  // CW10: task t learnt at stage t
+
+  // The trainer's forward on the final checkpoint's learner and masks, as its evaluation runs it.
+  const CheckpointData ck = load_checkpoint(dir + "/checkpoints/stage-010.tdgrc");
+  LearnerConfig lc;
+  lc.hidden = cfg.hidden;
+  Learner learner(lc, 0);
+  PackNetMasks masks;
+  for (const ModelState& m : ck.models)
+    if (m.name == "learner") restore_model(m, learner.params(), nullptr, "ck");
+  masks.load_state(ck.models, "ck");
+  const PolicyMasks pm = masks.policy_masks();
+  const MlpView trainer_view = with_masks(learner.view(), pm);
+  std::vector<float> scratch(trainer_view.scratch_floats()), ours(4), theirs(4);
+  std::vector<std::uint64_t> arena_words(1 << 12);
+  for (int t = 0; t < task_count(); ++t) {
+    Status st;
+    auto task = create_task(task_entry(t).info.name, &st);
+    REQUIRE(task);
+    InferencePlan ip;
+    REQUIRE(plan_policy_inference(model, &ip).ok());
+    REQUIRE(ip.arena_bytes <= arena_words.size() * 8 - 64);
+    auto* base = reinterpret_cast<unsigned char*>(arena_words.data());
+    base += (64 - reinterpret_cast<std::uintptr_t>(base) % 64) % 64;
+    PolicyInference inference;
+    REQUIRE(inference.init(model, base, ip.arena_bytes).ok());
+    for (std::uint64_t seed : {1u, 2u, 3u}) {
+      task->reset(seed);
+      float in[kInputDim];
+      task->learner_input(in);
+      mlp_forward(trainer_view, in, ours.data(), scratch.data(), pm.task_owner_limit[static_cast<size_t>(t)]);
+      REQUIRE(inference.act(t, in, theirs.data()));
+      for (int k = 0; k < 4; ++k)
+        CHECK(theirs[static_cast<size_t>(k)] == std::clamp(ours[static_cast<size_t>(k)], -1.0f, 1.0f));
+    }
+  }
+  // the masks change what an earlier task computes: hammer (stage 0) without the nine later stages
+  std::vector<float> x(49, 0.2f), a(4), b(4);
+  mlp_forward(trainer_view, x.data(), a.data(), scratch.data(), 0);
+  mlp_forward(learner.view(), x.data(), b.data(), scratch.data());
+  CHECK(a != b);
+  CHECK(metrics.at("complete").as_bool());
 }

@@ -148,3 +148,45 @@ TEST_CASE("train: a run resumes from another working directory and after its fol
         dir + "/moved/demos.tdgrd");
   CHECK(RunFolder(dir + "/moved").checkpoint_files().size() == 2);
 }
+
+TEST_CASE("train: packnet resumes with its masks, and no later stage moves an earlier stage's weight") {
+  const std::string dir = tmp_dir("packnet");
+  RunConfig cfg = tiny_config(tiny_dataset(dir, 2));
+  cfg.method = "packnet";
+  const json::Value a = to_json(run_training(cfg, RunOptions{dir + "/whole", false, true, 0}));
+  run_training(cfg, RunOptions{dir + "/part", false, true, 3});
+  const json::Value b = to_json(run_training(RunConfig{}, RunOptions{dir + "/part", true, true, 0}));
+  CHECK(json::dump(comparable(a)) == json::dump(comparable(b)));
+  auto stage_state = [&](int stage, const char* model) {
+    const CheckpointData ck = load_checkpoint(RunFolder(dir + "/whole").checkpoint_path(stage));
+    for (const ModelState& m : ck.models)
+      if (m.name == model) return m;
+    FAIL("no model " << model);
+    return ModelState{};
+  };
+  const ModelState last = stage_state(10, "learner");
+  // Through the real run's checkpoints: each stage's owned weights, and the biases after stage 1, are the
+  // same bits at the end of every later stage.
+  const ModelState owners = stage_state(10, "packnet/owner");
+  for (int s = 1; s <= 9; ++s) {
+    const ModelState then = stage_state(s, "learner");
+    int layer = 0;
+    for (size_t i = 0; i < then.params.size(); ++i) {
+      const TensorData& t = then.params[i];
+      const TensorData& now = last.params[i];
+      if (t.name.find(".bias") != std::string::npos) {
+        CHECK_MESSAGE(t.data == now.data, t.name, " after stage ", s);
+        continue;
+      }
+      const std::vector<float>& own = owners.params[static_cast<size_t>(layer++)].data;
+      long kept = 0;
+      for (size_t j = 0; j < own.size(); ++j)
+        if (own[j] <= static_cast<float>(s - 1)) {
+          REQUIRE(t.data[j] == now.data[j]);
+          ++kept;
+        }
+      CHECK(kept > 0);
+    }
+  }
+  CHECK(fs::exists(dir + "/whole/export/policy.tdgrp"));
+}

@@ -83,17 +83,21 @@ void flatten(const json::Value& v, const std::string& prefix, Settings& out) {
 // checkpoints kept,
 // data's path (its checksum stays), the preset's name (its values stay), the reference run and the
 // version. Values that mean the same are written the same: --first-stage-epochs 0 is --epochs, and a
-// method without a generator has no replay settings (nor one but oEWC ewc settings).
+// method without a generator has no replay settings, and a method has no other method's own section
+// (MethodInfo::settings_section: oEWC's "ewc", PackNet's "packnet").
 Settings settings_of(RunConfig c) {
   c.first_stage_epochs = uses_generator(c.method) ? stage_learner_epochs(c, 0) : c.epochs_per_stage;
   const json::Value v = to_json(c);
   Settings all, kept;
   flatten(v, "", all);
   for (auto& [key, value] : all) {
-    const bool replay = key.rfind("replay.", 0) == 0, ewc = key.rfind("ewc.", 0) == 0;
+    const bool replay = key.rfind("replay.", 0) == 0;
+    const std::string section = key.substr(0, key.find('.'));
+    const char* own = method_info(c.method).settings_section;
+    const bool others = is_method_section(section) && !(own && section == own);
     if (key == "seed" || key == "threads" || key == "keep_checkpoints" || key == "data.path" ||
         key == "preset" || key == "reference_run" || key.rfind("version.", 0) == 0 ||
-        (replay && !uses_generator(c.method)) || (ewc && c.method != "oewc"))
+        (replay && !uses_generator(c.method)) || others)
       continue;
     kept.emplace_back(key, value);
   }

@@ -9,6 +9,7 @@
 #include "trainer/checkpoint.hpp"
 #include "trainer/dataset.hpp"
 #include "trainer/learner.hpp"
+#include "trainer/regularizers/packnet_masks.hpp"
 #include "trainer/replay/replay_fidelity.hpp"
 #include "trainer/run_config.hpp"
 #include "trainer/stream.hpp"
@@ -51,6 +52,9 @@ class Method {
   virtual std::vector<TaskFidelity> replay_fidelity(const Dataset& /*data*/, const Dataset& /*held_out*/) {
     return {};
   }
+  // What the learner's forward needs to act for each task (PackNet's owner masks; valid until the next
+  // learn_stage or load_state); empty: the whole network for every task.
+  virtual PolicyMasks policy_masks() const { return {}; }
   // Method state beyond the learner, for checkpoints.
   virtual std::vector<ModelState> save_state() { return {}; }
   virtual void load_state(const std::vector<ModelState>& /*models*/, const std::string& /*source*/) {}

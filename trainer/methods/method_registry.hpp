@@ -26,7 +26,15 @@ struct MethodInfo {
   // Judges each stage's own task with a fresh learner: the single-task reference of forward transfer.
   bool single_task;
   std::unique_ptr<Method> (*make)(const RunConfig& cfg);
+  // The config.json section of settings only this method reads ("ewc"), or nullptr: `tdgr report`
+  // leaves such a section out of every other method's settings.
+  const char* settings_section = nullptr;
+  // Its policy acts for each task with owner masks (Method::policy_masks, PackNet): exported with them.
+  bool masked_policy = false;
 };
+
+// Whether some method owns config.json section `section` (MethodInfo::settings_section).
+bool is_method_section(const std::string& section);
 
 // In the order of `tdgr train --help`.
 const std::vector<const MethodInfo*>& method_registry();

@@ -39,6 +39,6 @@ std::unique_ptr<Method> make_oewc(const RunConfig&) { return std::make_unique<Oe
 
 }  // namespace
 
-TDGR_DEFINE_METHOD(oewc){"oewc", "oEWC", nullptr, false, false, false, &make_oewc};
+TDGR_DEFINE_METHOD(oewc){"oewc", "oEWC", nullptr, false, false, false, &make_oewc, "ewc"};
 
 }  // namespace tdgr

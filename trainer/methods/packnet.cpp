@@ -1,0 +1,68 @@
+// PackNet, the paper's parameter-isolation baseline: finetune whose every stage trains only the weights
+// no earlier stage keeps, prunes them, and retrains what it keeps (trainer/regularizers/packnet_masks.hpp).
+// Each task is evaluated, and exported, with the weights of the stages up to the one that learnt it.
+// On BB10 the stages are the stream's buckets (the paper's "at regular training intervals"), and every
+// task acts with all the weights learnt so far, as the paper's "last fixed set of parameters"; on CW20
+// every stage is its own, so the second pass has the 25 % of weights the first left free, and less.
+#include "runtime/task.hpp"
+#include "trainer/methods/method.hpp"
+#include "trainer/methods/method_registry.hpp"
+#include "trainer/regularizers/packnet_masks.hpp"
+#include "trainer/train_loop.hpp"
+
+namespace tdgr {
+
+namespace {
+
+class PackNet final : public Method {
+ public:
+  int learner_epochs(const RunConfig& cfg, int) const override {
+    return cfg.epochs_per_stage + packnet_retrain_epochs(cfg);
+  }
+
+  void learn_stage(StageContext& ctx) override {
+    const RunConfig& cfg = ctx.config;
+    const int s = ctx.stage;
+    const SampleSet samples = make_samples(ctx.data, ctx.stages[s].trajectories);
+    const LrSchedule schedule = lr_schedule_from_name(cfg.lr_schedule);
+    const int retrain = packnet_retrain_epochs(cfg);
+    const AfterStep keep_frozen = [this](Learner& learner) { masks_.keep_frozen(learner); };
+    // Epochs are reported as one count over both phases.
+    auto report = [&](int offset) {
+      return [&ctx, offset, total = learner_epochs(cfg, s)](const EpochReport& r) {
+        EpochReport all = r;
+        all.epoch = offset + r.epoch;
+        all.epochs = total;
+        ctx.on_epoch("learner", all);
+      };
+    };
+
+    masks_.begin(ctx.learner, s, PackNetMasks::Phase::train);
+    train_epochs(ctx.learner, samples, cfg.epochs_per_stage, cfg.batch_size, stage_seed(cfg, s, "learner"),
+                 report(0), schedule, {}, keep_frozen);
+    masks_.prune(ctx.learner, s, s == 0 ? cfg.packnet_first_prune : cfg.packnet_prune);
+    masks_.begin(ctx.learner, s, PackNetMasks::Phase::retrain);
+    if (retrain > 0)
+      train_epochs(ctx.learner, samples, retrain, cfg.batch_size, stage_seed(cfg, s, "learner/retrain"),
+                   report(cfg.epochs_per_stage), schedule, {}, keep_frozen);
+    masks_.finish_stage(s, ctx.stages[s].own_task, kNumTasks);
+  }
+
+  PolicyMasks policy_masks() const override { return masks_.policy_masks(); }
+  std::vector<ModelState> save_state() override { return masks_.save_state(); }
+  void load_state(const std::vector<ModelState>& models, const std::string& source) override {
+    masks_.load_state(models, source);
+  }
+
+ private:
+  PackNetMasks masks_;
+};
+
+std::unique_ptr<Method> make_packnet(const RunConfig&) { return std::make_unique<PackNet>(); }
+
+}  // namespace
+
+TDGR_DEFINE_METHOD(packnet){"packnet", "PackNet",     nullptr,   false, false,
+                            false,     &make_packnet, "packnet", true};
+
+}  // namespace tdgr
