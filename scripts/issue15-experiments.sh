@@ -42,6 +42,16 @@ if want baselines; then  # table (a)'s generative-replay baselines, and finetune
   for s in ${SEEDS:-1 2 3}; do scripts/experiment.sh runs/cril-s$s --method cril --seed "$s" $D; done
   for s in ${SEEDS:-3}; do scripts/experiment.sh runs/finetune-s$s --method finetune --seed "$s" $D; done
 fi
+if want packnet; then  # issue 16's parameter-isolation baseline; CW20 and BB10 beside oEWC's (1 seed each)
+  for s in ${SEEDS:-1 2 3}; do scripts/experiment.sh runs/packnet-s$s --method packnet --seed "$s" $D; done
+  B="--data runs/cw10.tdgrd --preset default"
+  for bench in cw20 bb10; do
+    scripts/experiment.sh runs/packnet-$bench-s1 --method packnet --seed 1 $B --benchmark $bench
+  done
+  for bench in cw20 bb10; do
+    scripts/experiment.sh runs/oewc-$bench-s1 --method oewc --seed 1 $B --benchmark $bench
+  done
+fi
 if want multitask; then
   for s in ${SEEDS:-1 2 3}; do scripts/experiment.sh runs/mtcos-s$s --method multitask --seed "$s" $D; done
 fi
@@ -51,6 +61,8 @@ if want report; then
   "$tdgr" report runs/oewc-s* runs/finetune-s*
   "$tdgr" report runs/tdgrcos-s[0-9]* runs/oraclecos-s*
   "$tdgr" report runs/dgr-s* runs/cril-s*
+  "$tdgr" report runs/packnet-s* runs/oewc-s[0-9]*
+  "$tdgr" report runs/packnet-cw20-s1 runs/oewc-cw20-s1 runs/packnet-bb10-s1 runs/oewc-bb10-s1
   "$tdgr" report runs/tdgr-s* runs/oracle-s* runs/multitask-s*
   "$tdgr" fidelity --run runs/tdgrcos-s1
 fi
