@@ -119,6 +119,27 @@ int main(int argc, char** argv) {
       inputs[static_cast<std::size_t>(i) * 49 + c] =
           c < 39 ? static_cast<float>(rng.uniform(-1, 1)) : (c - 39 == i % 10);
 
+  // PackNet's case: the same network under ownership masks (ten stages, a task acting with five of them).
+  std::vector<std::vector<std::uint8_t>> owners;
+  tdgr::MlpView masked = model.mlp;
+  for (int l = 0; l < masked.num_layers; ++l) {
+    const tdgr::DenseLayerView& d = masked.layers[l];
+    owners.emplace_back(static_cast<std::size_t>(d.in) * d.out);
+    for (std::size_t j = 0; j < owners.back().size(); ++j)
+      owners.back()[j] = static_cast<std::uint8_t>(j % 10);
+    masked.layers[l].owner = owners.back().data();
+  }
+  auto run_masked = [&](long n) {
+    std::vector<double> us;
+    for (long i = 0; i < n; ++i) {
+      const auto t0 = Clock::now();
+      tdgr::mlp_forward(masked, &inputs[static_cast<std::size_t>(i % kInputs) * 49], out.data(),
+                        scratch.data(), 4);
+      us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
+    }
+    return us;
+  };
+
   auto run = [&](long n, bool cold) {
     std::vector<double> us;
     us.reserve(static_cast<std::size_t>(n));
@@ -139,6 +160,8 @@ int main(int argc, char** argv) {
   run(2000, false);  // warm-up
   const Stats hot = stats(run(calls, false));
   const Stats cold = stats(run(std::max(200l, calls / 50), true));
+  run_masked(200);
+  const Stats hot_masked = stats(run_masked(std::max(200l, calls / 4)));
 
   const double weight_bytes = static_cast<double>(model.weight_bytes);
   const double bw_cache = read_bandwidth(model.weight_bytes, 200);
@@ -155,10 +178,15 @@ int main(int argc, char** argv) {
               "floor us", "p50/floor");
   std::printf("%-22s %9.1f %9.1f %9.1f %9.1f %11.1f %8.2fx\n", "hot (back to back)", hot.p50, hot.p99,
               hot.p999, hot.max, floor_cache_us, hot.p50 / floor_cache_us);
+  std::printf("%-22s %9.1f %9.1f %9.1f %9.1f %11.1f %8.2fx\n", "hot, PackNet masks", hot_masked.p50,
+              hot_masked.p99, hot_masked.p999, hot_masked.max, floor_cache_us * 1.25,
+              hot_masked.p50 / (floor_cache_us * 1.25));
   std::printf("%-22s %9.1f %9.1f %9.1f %9.1f %11.1f %8.2fx\n", "cold (weights flushed)", cold.p50, cold.p99,
               cold.p999, cold.max, floor_dram_us, cold.p50 / floor_dram_us);
-  std::printf("(%ld hot calls, %ld cold; floor = weight bytes / read bandwidth; hot p50 = %.1f GFLOP/s)\n",
-              calls, std::max(200l, calls / 50), flops / (hot.p50 * 1e3));
+  std::printf(
+      "(%ld hot calls, %ld cold; floor = weight bytes (and with masks one byte more a weight) / read "
+      "bandwidth; hot p50 = %.1f GFLOP/s)\n",
+      calls, std::max(200l, calls / 50), flops / (hot.p50 * 1e3));
   if (torch) {
     const double t = torch_batch1_us(peer);
     if (t > 0)

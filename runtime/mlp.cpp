@@ -92,14 +92,58 @@ struct MaskedRow {
   float operator()(Index i) const { return owner[i] <= limit ? w[i] : 0.0f; }
 };
 
-// The product of a masked layer: weights owned above owner_limit count as zero.
+// The product of a masked layer: weights owned above owner_limit count as zero. The same additions as
+// matrix_vector_fixed_order over MaskedRow, but each row's masked weights are first written to a small
+// buffer a chunk at a time, so that both loops vectorise (the select inside the product does not: 8 to 11
+// times slower). A 49 -> 512 x 4 -> 4 forward on this machine: 123 us masked against 48 plain with
+// -march=native, 156 against 59 without (tdgr_bench_policy prints both).
 void masked_matrix_vector(const float* w, const std::uint8_t* owner, int owner_limit, const float* x,
                           float* y, Index rows, Index cols) {
-  matrix_vector_fixed_order(
-      [&](Index r) {
-        return MaskedRow{w + r * cols, owner + r * cols, owner_limit};
-      },
-      x, y, rows, cols);
+  constexpr Index kChunk = 256;  // a multiple of kLanes
+  const Index full = cols / kLanes * kLanes;
+  alignas(64) float wm[4][kChunk];
+  const int limit = owner_limit;
+  auto mask_chunk = [&](Index row, Index from, Index len, float* out) {
+    const float* wr = w + row * cols + from;
+    const std::uint8_t* o = owner + row * cols + from;
+    // As integers (a weight's bits and-ed with an all-ones or all-zeros word): this form vectorises
+    // without AVX too. A kept weight is unchanged; a dropped one becomes +0.0f.
+    // (may_alias: GCC's and Clang's sanctioned way to read a float's bits through another type.)
+    using Bits = std::uint32_t __attribute__((may_alias));
+    Bits* bits = reinterpret_cast<Bits*>(out);
+    const Bits* wb = reinterpret_cast<const Bits*>(wr);
+    for (Index i = 0; i < len; ++i) bits[i] = wb[i] & (0u - static_cast<std::uint32_t>(o[i] <= limit));
+  };
+  Index r = 0;
+  for (; r + 4 <= rows; r += 4) {
+    float a0[kLanes] = {}, a1[kLanes] = {}, a2[kLanes] = {}, a3[kLanes] = {};
+    for (Index c0 = 0; c0 < full; c0 += kChunk) {
+      const Index len = std::min(kChunk, full - c0);
+      for (int k = 0; k < 4; ++k) mask_chunk(r + k, c0, len, wm[k]);
+      for (Index i = 0; i < len; i += kLanes)
+        for (int j = 0; j < kLanes; ++j) {
+          const float xv = x[c0 + i + j];
+          a0[j] = a0[j] + wm[0][i + j] * xv;
+          a1[j] = a1[j] + wm[1][i + j] * xv;
+          a2[j] = a2[j] + wm[2][i + j] * xv;
+          a3[j] = a3[j] + wm[3][i + j] * xv;
+        }
+    }
+    y[r] = finish_dot(a0, MaskedRow{w + r * cols, owner + r * cols, limit}, x, full, cols);
+    y[r + 1] = finish_dot(a1, MaskedRow{w + (r + 1) * cols, owner + (r + 1) * cols, limit}, x, full, cols);
+    y[r + 2] = finish_dot(a2, MaskedRow{w + (r + 2) * cols, owner + (r + 2) * cols, limit}, x, full, cols);
+    y[r + 3] = finish_dot(a3, MaskedRow{w + (r + 3) * cols, owner + (r + 3) * cols, limit}, x, full, cols);
+  }
+  for (; r < rows; ++r) {
+    float acc[kLanes] = {};
+    for (Index c0 = 0; c0 < full; c0 += kChunk) {
+      const Index len = std::min(kChunk, full - c0);
+      mask_chunk(r, c0, len, wm[0]);
+      for (Index i = 0; i < len; i += kLanes)
+        for (int j = 0; j < kLanes; ++j) acc[j] = acc[j] + wm[0][i + j] * x[c0 + i + j];
+    }
+    y[r] = finish_dot(acc, MaskedRow{w + r * cols, owner + r * cols, limit}, x, full, cols);
+  }
 }
 
 #if defined(TDGR_PORTABLE_MLP)
