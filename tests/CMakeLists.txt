@@ -124,6 +124,12 @@ tdgr_cli_error_test(tdgr-train-ewc-gamma "--ewc-gamma: expected a number in \\[0
                     --method oewc --ewc-gamma 2 --out "${TDGR_CLI_TMP}/never")
 tdgr_cli_error_test(tdgr-train-packnet-prune "--packnet-prune: expected a share in \\[0, 1\\), found 1.5" $<TARGET_FILE:tdgr>
                     train --method packnet --packnet-prune 1.5 --out "${TDGR_CLI_TMP}/never")
+tdgr_cli_error_test(tdgr-train-gan-finetune "--generator gan: only for a method with a generator \\(tdgr, dgr, cril\\); finetune has none"
+                    $<TARGET_FILE:tdgr> train --generator gan --method finetune --out "${TDGR_CLI_TMP}/never")
+tdgr_cli_error_test(tdgr-train-gan-oracle "--replay oracle: with --generator diffusion only" $<TARGET_FILE:tdgr> train
+                    --method tdgr --generator gan --replay oracle --out "${TDGR_CLI_TMP}/never")
+tdgr_cli_error_test(tdgr-train-unknown-generator "--generator: unknown generator 'vae'; valid: diffusion, gan"
+                    $<TARGET_FILE:tdgr> train --method dgr --generator vae --out "${TDGR_CLI_TMP}/never")
 tdgr_cli_error_test(tdgr-train-renamed-unet "the layout 'default' is now called 'quarter'" $<TARGET_FILE:tdgr> train
                     --method dgr --unet default --out "${TDGR_CLI_TMP}/never")
 tdgr_cli_error_test(tdgr-train-unknown-window-norm "--window-norm: unknown normalisation 'channel'" $<TARGET_FILE:tdgr>

@@ -13,9 +13,9 @@ namespace tdgr {
 
 namespace {
 
-json::Value generator_family(const RunConfig& c) {
-  const MethodInfo* m = find_method_info(c.method);
-  return m && m->generator ? json::Value(m->generator) : json::Value();
+json::Value generator_text(const RunConfig& c) {
+  const std::string g = generator_family(c);
+  return g.empty() ? json::Value() : json::Value(g);
 }
 json::Value version_report_text(const RunConfig&) { return json::Value(version_report("tdgr")); }
 json::Value version_text(const RunConfig&) { return json::Value(version()); }
@@ -36,7 +36,7 @@ const std::vector<ConfigField> kFields = {
     F{"", "benchmark", &R::benchmark, "--benchmark", "cw10 | cw20 | bb10"},
     F{"", "method", &R::method, "--method", "continual-learning method", nullptr, C::none, false,
       &method_name_list},
-    F{"", "generator", &generator_family},
+    F{"", "generator", &generator_text},
     F{"", "preset", &R::preset},  // tdgr train's --preset picks the base, before any of these flags
     F{"", "seed", &R::seed, "--seed", "run seed (learner init, shuffling, evaluation)", nullptr,
       C::unsigned_integer},
@@ -90,6 +90,8 @@ const std::vector<ConfigField> kFields = {
       "generator windows: task (standardised per task and channel) | none", "\"none\""},
     F{"replay", "source", &R::replay_source, "--replay",
       "tdgr, dgr: generator | oracle (stored real trajectories; a diagnostic)", "\"generator\""},
+    F{"replay", "generator", &R::generator, "--generator",
+      "tdgr, dgr, cril: diffusion | gan (WGAN-GP over single states)", "\"diffusion\""},
     F{"", "reference_run", &R::reference_run, "--reference",
       "a --method single run directory: the s_ref of forward transfer", nullptr, C::none, true},
     F{"version", "report", &version_report_text},

@@ -248,8 +248,9 @@ ExportResult export_run(const ExportOptions& opt) {
   check_policy(policy, r.policy_path);
 
   std::string generator;
-  if (const ModelState* g = find_model(ck, "generator");
-      g && method_info(cfg.method).window_replay && cfg.replay_source == "generator") {
+  if (const ModelState* g = find_model(ck, "generator"); g && method_info(cfg.method).window_replay &&
+                                                         cfg.replay_source == "generator" &&
+                                                         cfg.generator == "diffusion") {
     r.generator_path = out + "/generator.tdgrg";
     generator = generator_file_bytes(cfg, prediction_of(config), *g, r.stage, opt.run_dir, r.checkpoint,
                                      &r.generator_params);

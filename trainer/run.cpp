@@ -199,7 +199,7 @@ class TrainingRun {
     const RunMetrics saved =
         run_metrics_from_json(json::parse(ck.metrics_json, start_.checkpoint_path + ": metrics_json"));
     metrics_.success_matrix = saved.success_matrix;
-    if (info_.generator)
+    if (metrics_.generator_loss_matrix)
       metrics_.generator_loss_matrix = saved.generator_loss_matrix.value_or(SuccessMatrix{});
     if (method_->measures_fidelity() && saved.replay_fidelity)
       metrics_.replay_fidelity = saved.replay_fidelity;
@@ -217,14 +217,14 @@ class TrainingRun {
     RunMetrics& m = metrics_;
     m.benchmark = cfg_.benchmark;
     m.method = cfg_.method;
-    m.generator = info_.generator ? info_.generator : "";
+    m.generator = generator_family(cfg_);
     m.preset = cfg_.preset;
     m.seed = cfg_.seed;
     for (int i = 0; i < kNumTasks; ++i) m.tasks.push_back(task_entry(i).info.name);
     for (const Stage& s : stages_) m.stages.push_back(s.name);
     m.episodes_per_task = cfg_.eval_episodes;
     m.reference_run = cfg_.reference_run;
-    if (info_.generator) m.generator_loss_matrix.emplace();
+    if (generator_family(cfg_) == "diffusion") m.generator_loss_matrix.emplace();  // figure 4's losses
     if (method_->measures_fidelity()) m.replay_fidelity.emplace();
   }
 

@@ -56,6 +56,8 @@ bool uses_generator(const std::string& method) {
   return m && m->generator;
 }
 
+std::string generator_family(const RunConfig& c) { return uses_generator(c.method) ? c.generator : ""; }
+
 RunConfig preset_config(const std::string& preset) {
   for (const auto& p : kPresets) {
     if (preset != p.name) continue;
@@ -133,6 +135,14 @@ void validate(const RunConfig& c) {
   if (c.replay_source != "generator" && c.replay_source != "oracle")
     throw std::runtime_error("--replay: unknown replay source '" + c.replay_source +
                              "'; valid: generator, oracle");
+  if (c.generator != "diffusion" && c.generator != "gan")
+    throw std::runtime_error("--generator: unknown generator '" + c.generator + "'; valid: diffusion, gan");
+  if (c.generator == "gan" && !method.generator)
+    throw std::runtime_error("--generator gan: only for a method with a generator (tdgr, dgr, cril); " +
+                             c.method + " has none");
+  if (c.generator == "gan" && c.replay_source == "oracle")
+    throw std::runtime_error(
+        "--replay oracle: with --generator diffusion only (it stands in for the windows)");
   if (c.replay_source == "oracle" && !method.window_replay)
     throw std::runtime_error(
         "--replay oracle: only for --method tdgr or dgr (it replays through their budget)");

@@ -74,6 +74,9 @@ struct RunConfig {
   // generator: replay what the generator generates (the methods); oracle: replay stored real
   // trajectories of the earlier tasks through the same budget and labelling, a diagnostic ceiling
   std::string replay_source = "generator";
+  // the generator family of tdgr, dgr and cril: diffusion (the paper's) | gan (the WGAN-GP of its GAN
+  // rows, trainer/gan/wgan_gp.hpp, trained for gen_steps critic steps per stage)
+  std::string generator = "diffusion";
   std::string sampler = "ddim";  // ddpm | ddim
   int ddim_steps = 50;
 
@@ -88,6 +91,8 @@ RunConfig preset_config(const std::string& preset);
 // Whether the method trains a generator (tdgr, dgr, cril): its registry row says
 // (methods/method_registry.hpp); false for a name that is no method.
 bool uses_generator(const std::string& method);
+// The run's generator family: "diffusion" or "gan" for a method with a generator, "" otherwise.
+std::string generator_family(const RunConfig& c);
 // PackNet's retraining epochs of a stage: packnet_retrain_epochs, or half of --epochs (rounded up) for -1.
 int packnet_retrain_epochs(const RunConfig& c);
 

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "runtime/task.hpp"
+#include "trainer/checkpoint.hpp"
 #include "trainer/collect.hpp"
 #include "trainer/json.hpp"
 #include "trainer/run.hpp"
@@ -257,4 +258,43 @@ TEST_CASE("tdgr: stop after 3 stages, resume, and match the uninterrupted run") 
   const json::Value b = to_json(run_training(RunConfig{}, RunOptions{part, true, true, 0}));
   for (const char* k : {"success_matrix", "generator_loss_matrix", "average_success"})
     CHECK_MESSAGE(json::dump(a.at(k)) == json::dump(b.at(k)), k);
+}
+
+TEST_CASE(
+    "gan: tdgr, dgr and cril with --generator gan replay GAN states, stop, resume, and match to the bit") {
+  begin_case("gan");
+  for (const char* method : {"tdgr", "dgr", "cril"}) {
+    CAPTURE(std::string(method));
+    RunConfig cfg = smoke(method);
+    cfg.generator = "gan";
+    const std::string whole = out_dir(std::string(method) + "-whole"),
+                      part = out_dir(std::string(method) + "-part");
+    const json::Value a = to_json(run_training(cfg, RunOptions{whole, false, true, 0}));
+    CHECK(a.at("generator").as_string() == "gan");
+    CHECK(a.at("generator_loss_matrix").is_null());  // figure 4 is the diffusion loss
+    const std::vector<json::Value> replay = records(whole, "replay");
+    REQUIRE(replay.size() == 9);
+    CHECK(replay.back().at("tasks").size() == 9);
+    CHECK(replay.back().at("generated_states").as_int() > 0);
+    run_training(cfg, RunOptions{part, false, true, 3});
+    const json::Value b = to_json(run_training(RunConfig{}, RunOptions{part, true, true, 0}));
+    CHECK(json::dump(a.at("success_matrix")) == json::dump(b.at("success_matrix")));
+    // every model of the last checkpoint, the GAN's critic and BatchNorm statistics included
+    const CheckpointData ca = load_checkpoint(whole + "/checkpoints/stage-010.tdgrc");
+    const CheckpointData cb = load_checkpoint(part + "/checkpoints/stage-010.tdgrc");
+    REQUIRE(ca.models.size() == cb.models.size());
+    for (size_t m = 0; m < ca.models.size(); ++m) {
+      CAPTURE(ca.models[m].name);
+      REQUIRE(ca.models[m].params.size() == cb.models[m].params.size());
+      for (size_t t = 0; t < ca.models[m].params.size(); ++t)
+        CHECK(ca.models[m].params[t].data == cb.models[m].params[t].data);
+      REQUIRE(ca.models[m].buffers.size() == cb.models[m].buffers.size());
+      for (size_t t = 0; t < ca.models[m].buffers.size(); ++t)
+        CHECK(ca.models[m].buffers[t].data == cb.models[m].buffers[t].data);
+    }
+    bool has_critic = false;
+    for (const ModelState& m : ca.models)
+      has_critic = has_critic || m.name.find("critic") != std::string::npos;
+    CHECK(has_critic);
+  }
 }

@@ -109,7 +109,8 @@ void Critic<T>::forward(const nn::Matrix<T>& x, const std::vector<int>& task, co
 template <class T>
 void Critic<T>::backward(const nn::Matrix<T>& dd, nn::Matrix<T>* dx) {
   const size_t hidden = layers_.size() - 1;
-  nn::Matrix<T> dh, da;
+  nn::Matrix<T>& dh = dh_;
+  nn::Matrix<T>& da = da_;
   layers_.back().backward(h_[hidden - 1], dd, &dh);
   for (size_t l = hidden; l-- > 0;) {
     nn::LeakyReLU(cfg_.slope).backward(a_[l], h_[l], dh, da);
@@ -216,7 +217,11 @@ void Generator<T>::forward(const nn::Matrix<T>& z, const std::vector<int>& task,
 template <class T>
 void Generator<T>::backward(const nn::Matrix<T>& dx) {
   const size_t hidden = layers_.size() - 1;
-  nn::Matrix<T> x, dout, dh, dpre, da;
+  nn::Matrix<T>& x = bx_;
+  nn::Matrix<T>& dout = bdout_;
+  nn::Matrix<T>& dh = bdh_;
+  nn::Matrix<T>& dpre = bdpre_;
+  nn::Matrix<T>& da = bda_;
   nn::Tanh().forward(out_, x);
   nn::Tanh().backward(out_, x, dx, dout);
   layers_.back().backward(h_[hidden - 1], dout, &dh);
@@ -322,6 +327,7 @@ double StateGan::train(const WindowSet& data, long steps, std::uint64_t seed,
   std::vector<int> task(static_cast<size_t>(bs));
   std::vector<double> t(static_cast<size_t>(bs));
   const nn::ParamList<float> cp = critic_.params(), gp = gen_.params();
+  nn::Matrix<float> dx;
   gen_.train(true);
   double loss_sum = 0, last = 0;
   long in_report = 0;
@@ -363,7 +369,6 @@ double StateGan::train(const WindowSet& data, long steps, std::uint64_t seed,
       nn::zero_grads(gp);
       gen_.forward(z, task, t, fake);
       critic_.forward(fake, task, t, d);
-      nn::Matrix<float> dx;
       critic_.backward(nn::Matrix<float>::Constant(bs, 1, -inv_b),
                        &dx);  // the critic's gradients are dropped
       gen_.backward(dx);

@@ -98,7 +98,7 @@ class Critic {
   TimeEmbedding<T> time_;
   nn::Matrix<T> e_, in_;
   std::vector<nn::Matrix<T>> a_, h_;  // per hidden layer: pre-activation, activation
-  nn::Matrix<T> dd_tmp_;
+  nn::Matrix<T> dd_tmp_, dh_, da_;
 };
 
 template <class T>
@@ -123,7 +123,8 @@ class Generator {
   nn::LeakyReLU act_;
   TimeEmbedding<T> time_;
   nn::Matrix<T> e_, in_, out_;
-  std::vector<nn::Matrix<T>> a_, n_, h_;  // per hidden layer: linear output, normalised, activation
+  std::vector<nn::Matrix<T>> a_, n_, h_;          // per hidden layer: linear output, normalised, activation
+  nn::Matrix<T> bx_, bdout_, bdh_, bdpre_, bda_;  // backward's, kept so that a step allocates nothing new
 };
 
 // The trained pair over single states (windows of H = 1), with both optimisers, the longest real

@@ -1,7 +1,7 @@
 // CRIL (tdgr-reference.md §5): replay by autoregressive rollouts. A diffusion start-state generator (an
-// MLP denoiser over single states, conditioned on the task one-hot) and a dynamics model (an MLP from
-// state, one-hot and action to the absolute next state, trained with MSE) imagine trajectories of
-// earlier tasks; the previous learner acts in them and labels every state with its action.
+// MLP denoiser over single states, conditioned on the task one-hot; with --generator gan the WGAN-GP) and a
+// dynamics model (an MLP from state, one-hot and action to the absolute next state, trained with MSE) imagine
+// trajectories of earlier tasks; the previous learner acts in them and labels every state with its action.
 //
 // Per replayed task (the tasks the start-state generator has seen), as many rollouts as fill the task's
 // equal share of the n = ceil(r |D| / (1 - r)) generated states, each as long as the task's longest real
@@ -19,6 +19,8 @@
 #include <stdexcept>
 
 #include "trainer/diffusion/mlp_denoiser.hpp"
+#include "trainer/gan/wgan_gp.hpp"
+#include "trainer/methods/gan_replay.hpp"
 #include "trainer/methods/method.hpp"
 #include "trainer/methods/method_registry.hpp"
 #include "trainer/methods/replay_common.hpp"
@@ -86,11 +88,61 @@ WindowSet real_start_states(const Dataset& ds, const std::vector<int>& trajector
   return s;
 }
 
+// The start-state generator: the reference's diffusion model over single states or, with --generator
+// gan, the WGAN-GP of the paper's GAN rows (trainer/gan/wgan_gp.hpp; start states are at t = 0, so
+// without time conditioning).
+class StartStates {
+ public:
+  explicit StartStates(const RunConfig& cfg) {
+    if (cfg.generator == "gan")
+      gan_ =
+          std::make_unique<gan::StateGan>(gan_config(cfg, false), derive_seed(cfg.seed, "cril/start/init"));
+    else
+      diffusion_ = std::make_unique<WindowGenerator>(make_start_generator(cfg));
+  }
+  std::vector<int> seen_tasks() const { return gan_ ? gan_->seen_tasks() : diffusion_->seen_tasks(); }
+  int max_length(int task) const { return gan_ ? gan_->max_length(task) : diffusion_->max_length(task); }
+  void record_real(const Dataset& ds, const std::vector<int>& trajectories) {
+    if (gan_)
+      gan_->record_real(ds, trajectories);
+    else
+      diffusion_->record_real(ds, trajectories);
+  }
+  void train(const WindowSet& starts, long steps, std::uint64_t seed,
+             const std::function<void(long, long, double)>& on_progress) {
+    if (gan_)
+      gan_->train(starts, steps, seed, on_progress);
+    else
+      diffusion_->train(starts, steps, seed, on_progress);
+  }
+  WindowSet sample(const std::vector<int>& tasks, const RunConfig& cfg, int stage) {
+    if (gan_) return gan_->sample(tasks, {}, stage_seed(cfg, stage, "replay/gan"));
+    return diffusion_->sample(tasks, {}, replay_sample_options(cfg, stage));
+  }
+  // The diffusion model's loss (figure 4); a GAN has none to speak of.
+  bool has_loss() const { return diffusion_ != nullptr; }
+  double average_loss(const WindowSet& w, std::uint64_t seed) { return diffusion_->average_loss(w, seed, 2); }
+
+  std::vector<ModelState> save_state() {
+    if (gan_) return gan_->save_state("cril/start_gan");
+    return {diffusion_->save_state("cril/start_generator")};
+  }
+  void load_state(const std::vector<ModelState>& models, const std::string& source) {
+    if (gan_) return gan_->load_state(models, "cril/start_gan", source);
+    for (const ModelState& m : models)
+      if (m.name == "cril/start_generator") return diffusion_->load_state(m, source);
+    throw std::runtime_error(source + ": models: expected 'cril/start_generator'");
+  }
+
+ private:
+  std::unique_ptr<WindowGenerator> diffusion_;
+  std::unique_ptr<gan::StateGan> gan_;
+};
+
 class Cril final : public Method {
  public:
   explicit Cril(const RunConfig& cfg)
-      : start_(make_start_generator(cfg)),
-        dynamics_(dynamics_config(cfg), derive_seed(cfg.seed, "cril/dynamics")) {}
+      : start_(cfg), dynamics_(dynamics_config(cfg), derive_seed(cfg.seed, "cril/dynamics")) {}
 
   int learner_epochs(const RunConfig& cfg, int stage) const override {
     return stage_learner_epochs(cfg, stage);
@@ -154,26 +206,25 @@ class Cril final : public Method {
       probe_ = real_start_states(data, every_trajectory(data));
     }
     std::vector<double> loss(kNumTasks, std::numeric_limits<double>::quiet_NaN());
+    if (!start_.has_loss()) return {};
     for (int k : start_.seen_tasks()) {
       const WindowSet w = select_task_windows(probe_, k, kProbeWindows);
-      if (w.size() > 0) loss[k] = start_.average_loss(w, derive_seed(kProbeSeed, k), 2);
+      if (w.size() > 0) loss[k] = start_.average_loss(w, derive_seed(kProbeSeed, k));
     }
     return loss;
   }
 
   std::vector<ModelState> save_state() override {
-    return {start_.save_state("cril/start_generator"),
-            capture_model("cril/dynamics", dynamics_.params(), &dynamics_.optimizer())};
+    std::vector<ModelState> s = start_.save_state();
+    s.push_back(capture_model("cril/dynamics", dynamics_.params(), &dynamics_.optimizer()));
+    return s;
   }
   void load_state(const std::vector<ModelState>& models, const std::string& source) override {
-    int found = 0;
-    for (const ModelState& m : models) {
-      if (m.name == "cril/start_generator") start_.load_state(m, source), ++found;
+    start_.load_state(models, source);
+    for (const ModelState& m : models)
       if (m.name == "cril/dynamics")
-        restore_model(m, dynamics_.params(), &dynamics_.optimizer(), source), ++found;
-    }
-    if (found != 2)
-      throw std::runtime_error(source + ": models: expected 'cril/start_generator' and 'cril/dynamics'");
+        return restore_model(m, dynamics_.params(), &dynamics_.optimizer(), source);
+    throw std::runtime_error(source + ": models: expected 'cril/dynamics'");
   }
 
  private:
@@ -187,7 +238,7 @@ class Cril final : public Method {
       const int L = start_.max_length(k);
       for (long long m = 0; m < (share + L - 1) / L; ++m) tasks.push_back(k);
     }
-    gen_starts = start_.sample(tasks, {}, replay_sample_options(cfg, ctx.stage));
+    gen_starts = start_.sample(tasks, cfg, ctx.stage);
     Eigen::Index total = 0;
     for (int k : tasks) total += start_.max_length(k);
     pairs.inputs.resize(total, kInputDim);
@@ -227,7 +278,7 @@ class Cril final : public Method {
     }
   }
 
-  WindowGenerator start_;
+  StartStates start_;
   Learner dynamics_;
   WindowSet probe_;
 };

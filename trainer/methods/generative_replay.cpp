@@ -23,6 +23,7 @@
 #include <memory>
 #include <stdexcept>
 
+#include "trainer/methods/gan_replay.hpp"
 #include "trainer/methods/method.hpp"
 #include "trainer/methods/method_registry.hpp"
 #include "trainer/methods/replay_common.hpp"
@@ -141,8 +142,15 @@ class WindowReplay final : public Method {
   std::array<std::unique_ptr<FidelityProbe>, kNumTasks> fidelity_probe_;
 };
 
-std::unique_ptr<Method> make_tdgr(const RunConfig& cfg) { return std::make_unique<WindowReplay>(cfg, true); }
-std::unique_ptr<Method> make_dgr(const RunConfig& cfg) { return std::make_unique<WindowReplay>(cfg, false); }
+// --generator gan: the same methods over single states (gan_replay.cpp).
+std::unique_ptr<Method> make_tdgr(const RunConfig& cfg) {
+  if (cfg.generator == "gan") return make_gan_replay(cfg, true);
+  return std::make_unique<WindowReplay>(cfg, true);
+}
+std::unique_ptr<Method> make_dgr(const RunConfig& cfg) {
+  if (cfg.generator == "gan") return make_gan_replay(cfg, false);
+  return std::make_unique<WindowReplay>(cfg, false);
+}
 
 }  // namespace
 

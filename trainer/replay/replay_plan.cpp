@@ -11,11 +11,16 @@ long long ReplayPlan::states() const {
 }
 
 ReplayPlan plan_replay(const WindowGenerator& gen, const std::vector<int>& replayed, long long share) {
-  const int H = gen.horizon();
+  return plan_replay(
+      gen.horizon(), gen.time_conditioned(), [&gen](int k) { return gen.max_length(k); }, replayed, share);
+}
+
+ReplayPlan plan_replay(int H, bool time_conditioned, const std::function<int(int)>& max_length,
+                       const std::vector<int>& replayed, long long share) {
   ReplayPlan plan;
   for (int k : replayed) {
-    if (gen.time_conditioned()) {
-      const int L = gen.max_length(k);
+    if (time_conditioned) {
+      const int L = max_length(k);
       const std::vector<WindowSlot> traj = trajectory_windows(L, H);
       for (long long m = 0; m < (share + L - 1) / L; ++m)
         for (const WindowSlot& w : traj) {
