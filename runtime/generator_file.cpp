@@ -2,10 +2,124 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
+#include <cstring>
 
 #include "schema/generator_generated.h"
 
 namespace tdgr {
+
+namespace {
+
+bool is(const flatbuffers::String* s, const char* text) { return s && std::strcmp(s->c_str(), text) == 0; }
+
+// The WGAN-GP generator's layout (schema/generator.fbs GanConfig) against its tensors, in order.
+Status check_gan(const fb::Generator* g) {
+  const auto bad = StatusCode::invalid_model;
+  const fb::GanConfig* c = g->gan();
+  if (c->noise_dim() < 1 || c->state_channels() < 1 || c->hidden()->size() < 1)
+    return Status::error(bad, "gan: noise_dim, state_channels and hidden must be positive");
+  if (c->cond_channels() != g->tasks()->size())
+    return Status::error(bad, "gan.cond_channels: expected %u (one per task), found %u", g->tasks()->size(),
+                         c->cond_channels());
+  if (c->time_conditioned() && (c->time_dim() < 4 || c->time_dim() % 2 != 0 || c->time_hidden() < 1))
+    return Status::error(bad, "gan: time_dim must be even and at least 4, time_hidden positive");
+  if (!(c->bn_eps() > 0) || !(c->leaky_slope() >= 0))
+    return Status::error(bad, "gan: bn_eps must be positive and leaky_slope non-negative");
+  const auto* ws = g->weights();
+  flatbuffers::uoffset_t next = 0;
+  char name[96];
+  // The next tensor must be `name`, rows x cols.
+  auto expect = [&](std::uint32_t rows, std::uint32_t cols) -> Status {
+    if (next >= ws->size())
+      return Status::error(bad, "weights: '%s' missing (only %u tensors)", name, ws->size());
+    const fb::GeneratorTensor* t = ws->Get(next);
+    if (!is(t->name(), name))
+      return Status::error(bad, "weights[%u]: expected '%s', found '%s'", next, name, t->name()->c_str());
+    if (t->rows() != rows || t->cols() != cols)
+      return Status::error(bad, "weights[%u] '%s': expected %u x %u, found %u x %u", next, name, rows, cols,
+                           t->rows(), t->cols());
+    ++next;
+    return Status::success();
+  };
+  const std::uint32_t n = c->hidden()->size();
+  std::uint32_t in = c->noise_dim() + c->cond_channels() + (c->time_conditioned() ? c->time_dim() : 0);
+  for (std::uint32_t i = 0; i <= n; ++i) {
+    const std::uint32_t out = i < n ? c->hidden()->Get(i) : c->state_channels();
+    if (out < 1) return Status::error(bad, "gan.hidden[%u]: expected a positive width", i);
+    const char* layer = i < n ? "linear" : "";
+    if (i < n)
+      std::snprintf(name, sizeof name, "generator.%u.%s.weight", i, layer);
+    else
+      std::snprintf(name, sizeof name, "generator.out.weight");
+    Status s = expect(out, in);
+    if (!s) return s;
+    if (i < n)
+      std::snprintf(name, sizeof name, "generator.%u.%s.bias", i, layer);
+    else
+      std::snprintf(name, sizeof name, "generator.out.bias");
+    if (!(s = expect(1, out))) return s;
+    if (i > 0 && i < n) {
+      std::snprintf(name, sizeof name, "generator.%u.norm.weight", i);
+      if (!(s = expect(1, out))) return s;
+      std::snprintf(name, sizeof name, "generator.%u.norm.bias", i);
+      if (!(s = expect(1, out))) return s;
+    }
+    in = out;
+  }
+  if (c->time_conditioned()) {
+    const std::uint32_t dims[2][2] = {{c->time_hidden(), c->time_dim()}, {c->time_dim(), c->time_hidden()}};
+    for (int l = 0; l < 2; ++l) {
+      std::snprintf(name, sizeof name, "generator.time.%d.weight", 2 * l);
+      Status s = expect(dims[l][0], dims[l][1]);
+      if (!s) return s;
+      std::snprintf(name, sizeof name, "generator.time.%d.bias", 2 * l);
+      if (!(s = expect(1, dims[l][0]))) return s;
+    }
+  }
+  for (std::uint32_t i = 1; i < n; ++i) {
+    for (const char* stat : {"running_mean", "running_var"}) {
+      std::snprintf(name, sizeof name, "generator.%u.norm.%s", i, stat);
+      Status s = expect(1, c->hidden()->Get(i));
+      if (!s) return s;
+    }
+    const fb::GeneratorTensor* var = ws->Get(next - 1);
+    for (flatbuffers::uoffset_t k = 0; k < var->data()->size(); ++k)
+      if (!(var->data()->Get(k) >= 0))
+        return Status::error(bad, "weights '%s'[%u]: a variance must be non-negative", name, k);
+  }
+  if (next != ws->size())
+    return Status::error(bad, "weights: %u tensors past the layout's %u", ws->size() - next, next);
+  return Status::success();
+}
+
+// Every tensor's count and finiteness, and the totals.
+Status finish(const fb::Generator* g, GeneratorInfo* out) {
+  const auto bad = StatusCode::invalid_model;
+  GeneratorInfo info;
+  info.root = g;
+  info.num_tasks = static_cast<int>(g->tasks()->size());
+  const auto* ws = g->weights();
+  if (ws->size() == 0) return Status::error(bad, "weights: empty");
+  for (flatbuffers::uoffset_t i = 0; i < ws->size(); ++i) {
+    const fb::GeneratorTensor* t = ws->Get(i);
+    const std::uint64_t n = static_cast<std::uint64_t>(t->rows()) * t->cols();
+    if (n != t->data()->size())
+      return Status::error(bad, "weights[%u] '%s': expected %ux%u numbers, found %u", i, t->name()->c_str(),
+                           t->rows(), t->cols(), t->data()->size());
+    const float* p = t->data()->data();
+    for (flatbuffers::uoffset_t k = 0; k < t->data()->size(); ++k)
+      if (!std::isfinite(p[k]))
+        return Status::error(bad, "weights[%u] '%s'[%u]: not a finite number", i, t->name()->c_str(), k);
+    info.num_params += static_cast<long long>(n);
+  }
+  info.num_tensors = static_cast<int>(ws->size());
+  info.weight_bytes = static_cast<std::size_t>(info.num_params) * sizeof(float);
+  *out = info;
+  return Status::success();
+}
+
+}  // namespace
 
 Status load_generator(const void* data, std::size_t size, GeneratorInfo* out) {
   *out = GeneratorInfo{};
@@ -27,18 +141,36 @@ Status load_generator(const void* data, std::size_t size, GeneratorInfo* out) {
   if (!fb::VerifySizePrefixedGeneratorBuffer(verifier))
     return Status::error(bad, "corrupt generator (FlatBuffers verification failed)");
   const fb::Generator* g = fb::GetSizePrefixedGenerator(bytes);
-  if (g->schema_version() != kGeneratorSchemaVersion)
-    return Status::error(bad, "schema_version: expected %u, found %u", kGeneratorSchemaVersion,
-                         g->schema_version());
+  const std::uint32_t version = g->schema_version();
+  if (version != kGeneratorSchemaVersion && version != kGanGeneratorSchemaVersion)
+    return Status::error(bad, "schema_version: expected %u or %u, found %u", kGeneratorSchemaVersion,
+                         kGanGeneratorSchemaVersion, version);
+  if (g->max_trajectory_length()->size() != g->tasks()->size())
+    return Status::error(bad, "max_trajectory_length: expected %u numbers (one per task), found %u",
+                         g->tasks()->size(), g->max_trajectory_length()->size());
+  if (version == kGanGeneratorSchemaVersion) {
+    if (!is(g->architecture(), "wgan_gp"))
+      return Status::error(bad, "architecture: expected 'wgan_gp' in schema_version %u, found '%s'", version,
+                           g->architecture()->c_str());
+    if (!g->gan()) return Status::error(bad, "gan: missing (architecture wgan_gp)");
+    if (g->unet() || g->schedule() || g->standardization() || g->normalization())
+      return Status::error(bad, "wgan_gp: unet, schedule, normalization and standardization must be absent");
+    Status st = check_gan(g);
+    if (!st) return st;
+    return finish(g, out);
+  }
+  if (!is(g->architecture(), "temporal_unet"))
+    return Status::error(bad, "architecture: expected 'temporal_unet' in schema_version 1, found '%s'",
+                         g->architecture()->c_str());
+  if (!g->unet() || !g->schedule())
+    return Status::error(bad, "unet and schedule: required for temporal_unet");
+  if (g->gan()) return Status::error(bad, "gan: only in schema_version %u", kGanGeneratorSchemaVersion);
   const fb::UnetConfig* u = g->unet();
   if (u->horizon() < 1 || u->state_channels() < 1 || u->dim() < 1 || u->dim_mults()->size() < 1)
     return Status::error(bad, "unet: horizon, state_channels, dim and dim_mults must be positive");
   if (u->cond_channels() != g->tasks()->size())
     return Status::error(bad, "unet.cond_channels: expected %u (one per task), found %u", g->tasks()->size(),
                          u->cond_channels());
-  if (g->max_trajectory_length()->size() != g->tasks()->size())
-    return Status::error(bad, "max_trajectory_length: expected %u numbers (one per task), found %u",
-                         g->tasks()->size(), g->max_trajectory_length()->size());
   const fb::Schedule* s = g->schedule();
   if (s->timesteps() < 1) return Status::error(bad, "schedule.timesteps: expected a positive number");
   if (g->normalization() && g->normalization()->enabled()) {
@@ -66,27 +198,7 @@ Status load_generator(const void* data, std::size_t size, GeneratorInfo* out) {
     }
   }
   if (!(s->clip_range() > 0)) return Status::error(bad, "schedule.clip_range: expected a positive number");
-  GeneratorInfo info;
-  info.root = g;
-  info.num_tasks = static_cast<int>(g->tasks()->size());
-  const auto* ws = g->weights();
-  if (ws->size() == 0) return Status::error(bad, "weights: empty");
-  for (flatbuffers::uoffset_t i = 0; i < ws->size(); ++i) {
-    const fb::GeneratorTensor* t = ws->Get(i);
-    const std::uint64_t n = static_cast<std::uint64_t>(t->rows()) * t->cols();
-    if (n != t->data()->size())
-      return Status::error(bad, "weights[%u] '%s': expected %ux%u numbers, found %u", i, t->name()->c_str(),
-                           t->rows(), t->cols(), t->data()->size());
-    const float* p = t->data()->data();
-    for (flatbuffers::uoffset_t k = 0; k < t->data()->size(); ++k)
-      if (!std::isfinite(p[k]))
-        return Status::error(bad, "weights[%u] '%s'[%u]: not a finite number", i, t->name()->c_str(), k);
-    info.num_params += static_cast<long long>(n);
-  }
-  info.num_tensors = static_cast<int>(ws->size());
-  info.weight_bytes = static_cast<std::size_t>(info.num_params) * sizeof(float);
-  *out = info;
-  return Status::success();
+  return finish(g, out);
 }
 
 }  // namespace tdgr

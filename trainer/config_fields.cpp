@@ -92,6 +92,7 @@ const std::vector<ConfigField> kFields = {
       "tdgr, dgr: generator | oracle (stored real trajectories; a diagnostic)", "\"generator\""},
     F{"replay", "generator", &R::generator, "--generator",
       "tdgr, dgr, cril: diffusion | gan (WGAN-GP over single states)", "\"diffusion\""},
+    F{"replay", "gan_hidden", &R::gan_hidden, nullptr, nullptr, "[256, 512, 1024, 2048]"},
     F{"", "reference_run", &R::reference_run, "--reference",
       "a --method single run directory: the s_ref of forward transfer", nullptr, C::none, true},
     F{"version", "report", &version_report_text},

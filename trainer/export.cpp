@@ -14,8 +14,10 @@
 #include "schema/policy_generated.h"
 #include "trainer/atomic_file.hpp"
 #include "trainer/checkpoint.hpp"
+#include "trainer/gan/wgan_gp.hpp"
 #include "trainer/json.hpp"
 #include "trainer/learner.hpp"
+#include "trainer/methods/gan_replay.hpp"
 #include "trainer/methods/method.hpp"
 #include "trainer/methods/method_registry.hpp"
 #include "trainer/methods/replay_common.hpp"
@@ -121,6 +123,44 @@ std::string generator_file_bytes(const RunConfig& cfg, const std::string& predic
       norm, b.CreateVector(tasks), b.CreateVector(lengths), state.optimizer_steps, training.ema.decay,
       b.CreateVector(weights), b.CreateString(run_dir), b.CreateString(cfg.method),
       static_cast<std::uint32_t>(stage), standardization);
+  fb::FinishSizePrefixedGeneratorBuffer(b, root);
+  return std::string(reinterpret_cast<const char*>(b.GetBufferPointer()), b.GetSize());
+}
+
+// The WGAN-GP generator of a --generator gan run (schema_version 2): its weights and BatchNorm running
+// statistics as the checkpoint holds them, after rebuilding the pair from the checkpoint (which checks
+// every name and shape against the layout).
+std::string gan_generator_file_bytes(const RunConfig& cfg, const CheckpointData& ck, const std::string& model,
+                                     bool time_conditioned, int stage, const std::string& run_dir,
+                                     const std::string& source, long long* params) {
+  const gan::GanConfig gc = gan_config(cfg, time_conditioned);
+  gan::StateGan pair(gc, 0);
+  pair.load_state(ck.models, model, source);
+  const ModelState* state = find_model(ck, model);
+  flatbuffers::FlatBufferBuilder b(1 << 20);
+  std::vector<flatbuffers::Offset<fb::GeneratorTensor>> weights;
+  *params = 0;
+  auto add = [&](const TensorData& t) {
+    weights.push_back(fb::CreateGeneratorTensor(b, b.CreateString(t.name), static_cast<std::uint32_t>(t.rows),
+                                                static_cast<std::uint32_t>(t.cols), b.CreateVector(t.data)));
+    *params += static_cast<long long>(t.data.size());
+  };
+  for (const TensorData& t : state->params) add(t);
+  for (const TensorData& t : state->buffers)
+    if (t.name != "max_length") add(t);  // the lengths have their own field
+  std::vector<std::uint32_t> hidden(gc.generator_hidden.begin(), gc.generator_hidden.end());
+  auto layout = fb::CreateGanConfig(
+      b, static_cast<std::uint32_t>(gc.noise_dim), static_cast<std::uint32_t>(gc.state_dim),
+      static_cast<std::uint32_t>(gc.num_tasks), gc.time_conditioned, static_cast<std::uint32_t>(gc.time_dim),
+      static_cast<std::uint32_t>(gc.time_hidden), b.CreateVector(hidden), gc.bn_eps, gc.slope);
+  std::vector<flatbuffers::Offset<flatbuffers::String>> tasks;
+  for (const std::string& n : cw10_names()) tasks.push_back(b.CreateString(n));
+  std::vector<std::uint32_t> lengths;
+  for (int k = 0; k < kNumTasks; ++k) lengths.push_back(static_cast<std::uint32_t>(pair.max_length(k)));
+  auto root = fb::CreateGenerator(
+      b, kGanGeneratorSchemaVersion, b.CreateString(producer()), b.CreateString("wgan_gp"), 0, 0, 0,
+      b.CreateVector(tasks), b.CreateVector(lengths), pair.critic_steps(), 0.0, b.CreateVector(weights),
+      b.CreateString(run_dir), b.CreateString(cfg.method), static_cast<std::uint32_t>(stage), 0, layout);
   fb::FinishSizePrefixedGeneratorBuffer(b, root);
   return std::string(reinterpret_cast<const char*>(b.GetBufferPointer()), b.GetSize());
 }
@@ -256,6 +296,14 @@ ExportResult export_run(const ExportOptions& opt) {
                                      &r.generator_params);
     check_generator(generator, r.generator_path);
   }
+  // A GAN run's generator: t-DGR's and DGR's "gan", CRIL's start-state "cril/start_gan".
+  for (const char* model : {"gan", "cril/start_gan"})
+    if (generator.empty() && cfg.generator == "gan" && find_model(ck, model)) {
+      r.generator_path = out + "/generator.tdgrg";
+      generator = gan_generator_file_bytes(cfg, ck, model, method_info(cfg.method).time_conditioned, r.stage,
+                                           opt.run_dir, r.checkpoint, &r.generator_params);
+      check_generator(generator, r.generator_path);
+    }
   write_file_atomic(r.policy_path, policy);
   if (!generator.empty()) write_file_atomic(r.generator_path, generator);
   if (!opt.quiet) {
@@ -263,7 +311,8 @@ ExportResult export_run(const ExportOptions& opt) {
     std::printf("  %s: policy, %lld parameters, %zu bytes\n", r.policy_path.c_str(), r.policy_params,
                 policy.size());
     if (!generator.empty())
-      std::printf("  %s: generator (EMA weights), %lld parameters, %zu bytes\n", r.generator_path.c_str(),
+      std::printf("  %s: generator (%s), %lld parameters, %zu bytes\n", r.generator_path.c_str(),
+                  cfg.generator == "gan" ? "WGAN-GP generator with its BatchNorm statistics" : "EMA weights",
                   r.generator_params, generator.size());
   }
   return r;

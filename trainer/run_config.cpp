@@ -22,6 +22,7 @@ struct PresetRow {
   int ddim_steps;
   const char* prediction;
   const char* window_norm;
+  int gan_width_divisor;  // --generator gan: the reference's widths 256 .. 2048 divided by this
 };
 // The one preset table. smoke: seconds, for CI. quick: minutes. default: the laptop CW10 run (multitask
 // reaches ~95% after 10 epochs here; 30 leaves margin). paper: the appendix's values (finetune 250 epochs
@@ -34,10 +35,11 @@ struct PresetRow {
 // 3e-4 a CW10 run forgot push-wall entirely at the next stage), and DDIM with 50 steps for replay; paper the
 // reference's U-net, steps, effective batch (32 x 2 accumulated) and lr, and full DDPM.
 constexpr PresetRow kPresets[] = {
-    {"smoke", 4, 1, 1, 2, "cosine", "tiny", 20, 20, 8, 1e-3, "ddim", 4, "x0", "task"},
-    {"quick", 100, 5, 5, 20, "cosine", "small", 1000, 2000, 32, 3e-4, "ddim", 20, "x0", "task"},
-    {"default", 100, 30, 30, 100, "cosine", "small", 8000, 12000, 32, 6e-4, "ddim", 50, "x0", "task"},
-    {"paper", 100, 250, 500, 100, "constant", "paper", 10000, 50000, 64, 1e-4, "ddpm", 50, "epsilon", "none"},
+    {"smoke", 4, 1, 1, 2, "cosine", "tiny", 20, 20, 8, 1e-3, "ddim", 4, "x0", "task", 16},
+    {"quick", 100, 5, 5, 20, "cosine", "small", 1000, 2000, 32, 3e-4, "ddim", 20, "x0", "task", 1},
+    {"default", 100, 30, 30, 100, "cosine", "small", 8000, 12000, 32, 6e-4, "ddim", 50, "x0", "task", 1},
+    {"paper", 100, 250, 500, 100, "constant", "paper", 10000, 50000, 64, 1e-4, "ddpm", 50, "epsilon", "none",
+     1},
 };
 }  // namespace
 
@@ -77,6 +79,7 @@ RunConfig preset_config(const std::string& preset) {
     c.ddim_steps = p.ddim_steps;
     c.prediction = p.prediction;
     c.window_norm = p.window_norm;
+    for (int& w : c.gan_hidden) w /= p.gan_width_divisor;
     return c;
   }
   std::string names;
@@ -161,6 +164,8 @@ void validate(const RunConfig& c) {
     throw std::runtime_error("--lr-schedule: unknown schedule '" + c.lr_schedule +
                              "'; valid: constant, cosine");
   if (c.hidden.empty()) throw std::runtime_error("learner.hidden: expected at least one layer");
+  if (c.gan_hidden.empty() || *std::min_element(c.gan_hidden.begin(), c.gan_hidden.end()) < 1)
+    throw std::runtime_error("replay.gan_hidden: expected at least one positive width");
   for (int h : c.hidden) positive("learner.hidden", h);
 }
 

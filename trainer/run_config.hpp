@@ -77,7 +77,8 @@ struct RunConfig {
   // the generator family of tdgr, dgr and cril: diffusion (the paper's) | gan (the WGAN-GP of its GAN
   // rows, trainer/gan/wgan_gp.hpp, trained for gen_steps critic steps per stage)
   std::string generator = "diffusion";
-  std::string sampler = "ddim";  // ddpm | ddim
+  std::vector<int> gan_hidden{256, 512, 1024, 2048};  // the GAN generator's widths (the reference's)
+  std::string sampler = "ddim";                       // ddpm | ddim
   int ddim_steps = 50;
 
   // forward transfer's single-task reference: a `--method single` run directory (optional)

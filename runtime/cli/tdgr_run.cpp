@@ -255,6 +255,13 @@ int run_model(const Options& opt, const std::vector<const tdgr::TaskEntry*>& ent
   return 0;
 }
 
+void print_lengths(const tdgr::fb::Generator* r) {
+  std::printf("  longest trajectory per task:");
+  for (flatbuffers::uoffset_t i = 0; i < r->tasks()->size(); ++i)
+    std::printf(" %s %u", r->tasks()->Get(i)->c_str(), r->max_trajectory_length()->Get(i));
+  std::printf("\n");
+}
+
 // PackNet's ownership masks: the share of the weights each stage owns, and the share each task acts with.
 void print_masks(const tdgr::PolicyModel& m) {
   std::vector<long long> owned(256, 0);
@@ -296,6 +303,15 @@ int inspect(const std::string& path) {
     std::printf("generator %s: %s, %s, %lld parameters in %d tensors, %zu weight bytes, file %zu bytes\n",
                 path.c_str(), r->producer() ? r->producer()->c_str() : "", r->architecture()->c_str(),
                 g.num_params, g.num_tensors, g.weight_bytes, size);
+    if (const tdgr::fb::GanConfig* c = r->gan()) {  // WGAN-GP (schema_version 2): no U-net, no schedule
+      std::printf("  WGAN-GP generator: z %u, one-hot %u, hidden", c->noise_dim(), c->cond_channels());
+      for (auto h : *c->hidden()) std::printf(" %u", h);
+      std::printf(" -> %u (tanh), BatchNorm eps %g, LeakyReLU %g, trajectory time %s; %lld critic steps\n",
+                  c->state_channels(), c->bn_eps(), c->leaky_slope(), c->time_conditioned() ? "yes" : "no",
+                  static_cast<long long>(r->training_steps()));
+      print_lengths(r);
+      return 0;
+    }
     const tdgr::fb::UnetConfig* u = r->unet();
     std::printf("  U-net %s: H %u, dim %u, mults", u->layout() ? u->layout()->c_str() : "", u->horizon(),
                 u->dim());
@@ -311,10 +327,7 @@ int inspect(const std::string& path) {
       std::printf(" (%u steps)", sc->ddim_steps());
     std::printf("; %lld training steps, EMA %.3f\n", static_cast<long long>(r->training_steps()),
                 r->ema_decay());
-    std::printf("  longest trajectory per task:");
-    for (flatbuffers::uoffset_t i = 0; i < r->tasks()->size(); ++i)
-      std::printf(" %s %u", r->tasks()->Get(i)->c_str(), r->max_trajectory_length()->Get(i));
-    std::printf("\n");
+    print_lengths(r);
     return 0;
   }
   tdgr::PolicyModel m;

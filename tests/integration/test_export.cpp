@@ -260,3 +260,49 @@ TEST_CASE(
   CHECK(a != b);
   CHECK(metrics.at("complete").as_bool());
 }
+
+TEST_CASE(
+    "export: a GAN run exports its WGAN-GP generator (schema_version 2), checked tensor by tensor on load") {
+  const std::string dir = std::string(TDGR_TEST_TMP) + "/export/tdgr-gan";
+  fs::remove_all(dir);
+  RunConfig cfg = smoke("tdgr");
+  cfg.generator = "gan";
+  run_training(cfg, RunOptions{dir, false, true, 2});
+  ExportOptions eo;
+  eo.run_dir = dir;
+  eo.quiet = true;
+  const ExportResult er = export_run(eo);
+  File file(dir + "/export/generator.tdgrg");
+  GeneratorInfo g;
+  const Status s = load_generator(file.words.data(), file.size, &g);
+  REQUIRE_MESSAGE(s.ok(), s.what());
+  CHECK(g.root->schema_version() == kGanGeneratorSchemaVersion);
+  CHECK(g.root->architecture()->str() == "wgan_gp");
+  REQUIRE(g.root->gan());
+  CHECK(g.root->gan()->time_conditioned());
+  CHECK(g.root->gan()->bn_eps() == doctest::Approx(0.8));
+  CHECK(g.root->unet() == nullptr);
+  CHECK(g.num_params == er.generator_params);
+  for (unsigned k = 0; k < 10; ++k) CHECK((g.root->max_trajectory_length()->Get(k) > 0) == (k < 2));
+  CHECK(g.root->training_steps() == cfg.gen_warmup_steps + 2 * cfg.gen_steps);  // critic steps
+
+  // Well-formed but wrong: a renamed tensor, a negative running variance, a foreign architecture.
+  auto offset_of = [&](const void* p) {
+    return reinterpret_cast<const char*>(p) - reinterpret_cast<const char*>(file.words.data());
+  };
+  auto refused = [&](std::ptrdiff_t at, const void* bytes, std::size_t n, const char* message) {
+    File broken = file;
+    std::memcpy(reinterpret_cast<char*>(broken.words.data()) + at, bytes, n);
+    GeneratorInfo gb;
+    const std::string what = load_generator(broken.words.data(), broken.size, &gb).what();
+    CHECK_MESSAGE(what.find(message) != std::string::npos, what);
+  };
+  const auto* ws = g.root->weights();
+  refused(offset_of(ws->Get(2)->name()->c_str() + 10), "X", 1,
+          "weights[2]: expected 'generator.1.linear.weight'");
+  const fb::GeneratorTensor* var = ws->Get(ws->size() - 1);
+  REQUIRE(var->name()->str() == "generator.3.norm.running_var");
+  const float negative = -1.0f;
+  refused(offset_of(var->data()->data() + 5), &negative, sizeof negative, "a variance must be non-negative");
+  refused(offset_of(g.root->architecture()->c_str() + 6), "q", 1, "architecture: expected 'wgan_gp'");
+}

@@ -21,6 +21,7 @@ gan::GanConfig gan_config(const RunConfig& cfg, bool time_conditioned) {
   gan::GanConfig g;
   g.time_conditioned = time_conditioned;
   g.batch_size = cfg.gen_batch_size;
+  g.generator_hidden = cfg.gan_hidden;
   return g;
 }
 
