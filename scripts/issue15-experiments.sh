@@ -52,6 +52,11 @@ if want packnet; then  # issue 16's parameter-isolation baseline; CW20 and BB10 
     scripts/experiment.sh runs/oewc-$bench-s1 --method oewc --seed 1 $B --benchmark $bench
   done
 fi
+if want packnet-whole; then  # PackNet evaluated as the reference does (every task on the whole network)
+  for s in ${SEEDS:-1}; do
+    scripts/experiment.sh runs/packnet-whole-s$s --method packnet --packnet-eval whole --seed "$s" $D
+  done
+fi
 if want multitask; then
   for s in ${SEEDS:-1 2 3}; do scripts/experiment.sh runs/mtcos-s$s --method multitask --seed "$s" $D; done
 fi
@@ -61,7 +66,7 @@ if want report; then
   "$tdgr" report runs/oewc-s* runs/finetune-s*
   "$tdgr" report runs/tdgrcos-s[0-9]* runs/oraclecos-s*
   "$tdgr" report runs/dgr-s* runs/cril-s*
-  "$tdgr" report runs/packnet-s* runs/oewc-s[0-9]*
+  "$tdgr" report runs/packnet-s* runs/packnet-whole-s* runs/oewc-s[0-9]*
   "$tdgr" report runs/packnet-cw20-s1 runs/oewc-cw20-s1 runs/packnet-bb10-s1 runs/oewc-bb10-s1
   "$tdgr" report runs/tdgr-s* runs/oracle-s* runs/multitask-s*
   "$tdgr" fidelity --run runs/tdgrcos-s1

@@ -121,6 +121,8 @@ void validate(const RunConfig& c) {
   if (!(c.packnet_prune >= 0 && c.packnet_prune < 1))
     throw std::runtime_error("--packnet-prune: expected a share in [0, 1), found " +
                              std::to_string(c.packnet_prune));
+  if (c.packnet_eval != "task" && c.packnet_eval != "whole")
+    throw std::runtime_error("--packnet-eval: unknown choice '" + c.packnet_eval + "'; valid: task, whole");
   if (c.packnet_retrain_epochs < -1)
     throw std::runtime_error("--packnet-retrain-epochs: expected -1 (half of --epochs) or more, found " +
                              std::to_string(c.packnet_retrain_epochs));

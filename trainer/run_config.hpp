@@ -48,6 +48,9 @@ struct RunConfig {
   double packnet_first_prune = 0.5;
   double packnet_prune = 0.75;
   int packnet_retrain_epochs = -1;
+  // which weights act for a task: task (those of the stages up to the one that learnt it; PackNet as
+  // published) | whole (all weights learnt so far for every task: the reference's eval(9) quirk)
+  std::string packnet_eval = "task";
 
   // checkpoints kept in RUN_DIR/checkpoints: the newest N (2 keeps the fallback for a torn newest
   // one; `tdgr export --stage K` needs K's); 0 keeps every stage's

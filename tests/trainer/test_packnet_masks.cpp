@@ -183,6 +183,9 @@ TEST_CASE("packnet: masks survive a checkpoint, and malformed mask files are ref
   back.load_state(masks.save_state(), "test");
   for (int k = 0; k < masks.num_layers(); ++k) CHECK(back.owner(k) == masks.owner(k));
   CHECK(back.policy_masks().task_owner_limit == masks.policy_masks().task_owner_limit);
+  // a stage of no task of its own (BB10's buckets, --packnet-eval whole): every task acts with it all
+  back.finish_stage(2, -1, 10);
+  CHECK(back.policy_masks().task_owner_limit == std::vector<int>(10, 2));
   std::vector<ModelState> bad = masks.save_state();
   bad[0].params[1].data[3] = 2.5f;
   CHECK_THROWS_WITH(back.load_state(bad, "ck"), doctest::Contains("ck: packnet/owner"));

@@ -4,6 +4,8 @@
 // On BB10 the stages are the stream's buckets (the paper's "at regular training intervals"), and every
 // task acts with all the weights learnt so far, as the paper's "last fixed set of parameters"; on CW20
 // every stage is its own, so the second pass has the 25 % of weights the first left free, and less.
+// --packnet-eval whole is the reference's evaluation (its eval(9) masks nothing on CW10): every task acts
+// with all the weights learnt so far, later stages' included.
 #include "runtime/task.hpp"
 #include "trainer/methods/method.hpp"
 #include "trainer/methods/method_registry.hpp"
@@ -45,7 +47,8 @@ class PackNet final : public Method {
     if (retrain > 0)
       train_epochs(ctx.learner, samples, retrain, cfg.batch_size, stage_seed(cfg, s, "learner/retrain"),
                    report(cfg.epochs_per_stage), schedule, {}, keep_frozen);
-    masks_.finish_stage(s, ctx.stages[s].own_task, kNumTasks);
+    // --packnet-eval whole: every task acts with everything learnt so far, as a stage of no task of its own
+    masks_.finish_stage(s, cfg.packnet_eval == "whole" ? -1 : ctx.stages[s].own_task, kNumTasks);
   }
 
   PolicyMasks policy_masks() const override { return masks_.policy_masks(); }
