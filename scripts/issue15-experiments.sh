@@ -57,6 +57,13 @@ if want packnet-whole; then  # PackNet evaluated as the reference does (every ta
     scripts/experiment.sh runs/packnet-whole-s$s --method packnet --packnet-eval whole --seed "$s" $D
   done
 fi
+if want gan; then  # issue 16's GAN rows: t-DGR, DGR and CRIL with the WGAN-GP generator
+  for m in ${METHODS:-dgr tdgr cril}; do
+    for s in ${SEEDS:-1 2 3}; do
+      scripts/experiment.sh runs/$m-gan-s$s --method $m --generator gan --seed "$s" $D
+    done
+  done
+fi
 if want multitask; then
   for s in ${SEEDS:-1 2 3}; do scripts/experiment.sh runs/mtcos-s$s --method multitask --seed "$s" $D; done
 fi
@@ -67,6 +74,7 @@ if want report; then
   "$tdgr" report runs/tdgrcos-s[0-9]* runs/oraclecos-s*
   "$tdgr" report runs/dgr-s* runs/cril-s*
   "$tdgr" report runs/packnet-s* runs/packnet-whole-s* runs/oewc-s[0-9]*
+  "$tdgr" report runs/dgr-s* runs/dgr-gan-s* runs/tdgrcos-s[0-9]* runs/tdgr-gan-s* runs/cril-s* runs/cril-gan-s*
   "$tdgr" report runs/packnet-cw20-s1 runs/oewc-cw20-s1 runs/packnet-bb10-s1 runs/oewc-bb10-s1
   "$tdgr" report runs/tdgr-s* runs/oracle-s* runs/multitask-s*
   "$tdgr" fidelity --run runs/tdgrcos-s1
