@@ -18,6 +18,8 @@ add_library(tdgr_trainer STATIC
   run_metrics.cpp
   regularizers/ewc_penalty.cpp
   regularizers/packnet_masks.cpp
+  statistics.cpp
+  paper_results.cpp
   gan/wgan_gp.cpp
   checkpoint.cpp
   progress.cpp

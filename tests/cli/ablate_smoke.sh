@@ -39,6 +39,16 @@ for n in 1 2; do
   grep -qE "^\| cw10 tdgr \(r 0\.90, DDIM 4\) \[first_stage_epochs $n\] \| 1 \| " "$dir/report.out" \
     || fail "report: no row for r = 0.90 with $n first-stage epochs: $(cat "$dir/report.out")"
 done
+# the same rows as CSV (one line each, the paper's t-DGR numbers beside ours) and as LaTeX
+"$tdgr" report "$dir/ratio/tdgr-r0.50" "$dir/ratio/tdgr-r0.90" --format csv > "$dir/report.csv"
+head -1 "$dir/report.csv" | grep -q "^row,seeds,success,success_half,paper_success," || fail "csv header: $(head -1 "$dir/report.csv")"
+grep -qE '^"cw10 tdgr \(r 0\.50, DDIM 4\)",1,[0-9.]+,,81\.900000,3\.300000,' "$dir/report.csv" \
+  || fail "csv row: $(cat "$dir/report.csv")"
+[ "$(wc -l < "$dir/report.csv")" -eq 3 ] || fail "csv: expected a header and two rows: $(cat "$dir/report.csv")"
+"$tdgr" report "$dir/ratio/tdgr-r0.50" --format latex > "$dir/report.tex"
+grep -q '^cw10 tdgr (r 0.50, DDIM 4) & 1 & [0-9.]* & 81.9 $\\pm$ 3.3 &' "$dir/report.tex" || fail "latex: $(cat "$dir/report.tex")"
+if "$tdgr" report "$dir/ratio/tdgr-r0.50" --format html > /dev/null 2> "$dir/format.err"; then fail "--format html accepted"; fi
+grep -q "unknown format 'html'" "$dir/format.err" || fail "format error: $(cat "$dir/format.err")"
 if "$tdgr" report "$dir/ratio/tdgr-r0.90" "$dir/ratio/tdgr-r0.90/" > /dev/null 2> "$dir/report.err"; then
   fail "report counted one run twice"
 fi

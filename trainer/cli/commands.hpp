@@ -41,7 +41,9 @@ RunConfig resolve_run_config(const TrainArgs& a);
 int run_collect(CollectArgs args);
 int run_ablate(const AblateArgs& args);
 int run_train(const TrainArgs& args);
-int run_report(const std::vector<std::string>& runs, const std::string& reference_run);
+// format: markdown (default) | csv | latex.
+int run_report(const std::vector<std::string>& runs, const std::string& reference_run,
+               const std::string& format = "markdown");
 int run_data_info(const std::string& path);
 // tdgr fidelity: the replay-fidelity table of a run's checkpoints (all, or the one after `stage` stages).
 int run_fidelity(const std::string& run_dir, int stage);

@@ -14,9 +14,11 @@
 #include "trainer/methods/method_registry.hpp"
 #include "trainer/methods/replay_common.hpp"
 #include "trainer/metrics.hpp"
+#include "trainer/paper_results.hpp"
 #include "trainer/run_config.hpp"
 #include "trainer/run_folder.hpp"
 #include "trainer/run_metrics.hpp"
+#include "trainer/statistics.hpp"
 
 namespace fs = std::filesystem;
 
@@ -24,34 +26,34 @@ namespace tdgr {
 
 namespace {
 
-// Two-sided 90% Student's t quantiles (0.95) for 1..10 degrees of freedom; 1.645 beyond.
-double t90(int dof) {
-  static const double q[] = {6.314, 2.920, 2.353, 2.132, 2.015, 1.943, 1.895, 1.860, 1.833, 1.812};
-  return dof >= 1 && dof <= 10 ? q[dof - 1] : 1.645;
-}
-
+// One number of a row over its seeds, in percent: the mean and the half-width of its two-sided 90 %
+// Student-t interval (exact for every number of seeds: trainer/statistics.hpp).
 struct Cell {
-  std::vector<double> values;
-  std::string text() const {
-    std::vector<double> v;
+  std::vector<double> values;  // fractions
+  MeanInterval interval() const {
+    std::vector<double> pct;
     for (double x : values)
-      if (std::isfinite(x)) v.push_back(100 * x);
-    if (v.empty()) return "-";
-    double mean = 0;
-    for (double x : v) mean += x;
-    mean /= v.size();
+      if (std::isfinite(x)) pct.push_back(100 * x);
+    return mean_interval(pct, 0.90);
+  }
+  std::string text() const {
+    const MeanInterval m = interval();
+    if (m.n == 0) return "-";
     char buf[48];
-    if (v.size() == 1) {
-      std::snprintf(buf, sizeof buf, "%.1f", mean);
-      return buf;
-    }
-    double var = 0;
-    for (double x : v) var += (x - mean) * (x - mean);
-    const double half = t90(static_cast<int>(v.size()) - 1) * std::sqrt(var / (v.size() - 1) / v.size());
-    std::snprintf(buf, sizeof buf, "%.1f ± %.1f", mean, half);
+    if (m.n == 1)
+      std::snprintf(buf, sizeof buf, "%.1f", m.mean);
+    else
+      std::snprintf(buf, sizeof buf, "%.1f ± %.1f", m.mean, m.half_width);
     return buf;
   }
 };
+
+std::string paper_text(const PaperValue& v, const char* plus_minus = "±") {
+  if (!std::isfinite(v.mean)) return "-";
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%.1f %s %.1f", v.mean, plus_minus, v.half);
+  return buf;
+}
 
 std::vector<Stage> stages_of(const RunMetrics& m) {
   std::vector<Stage> stages;
@@ -112,11 +114,15 @@ const std::string* find_setting(const Settings& s, const std::string& key) {
 
 }  // namespace
 
-int run_report(const std::vector<std::string>& runs, const std::string& reference_run) {
+int run_report(const std::vector<std::string>& runs, const std::string& reference_run,
+               const std::string& format) {
+  if (format != "markdown" && format != "csv" && format != "latex")
+    throw std::runtime_error("--format: unknown format '" + format + "'; valid: markdown, csv, latex");
   const std::vector<double> reference =
       reference_run.empty() ? std::vector<double>{} : load_reference_success(reference_run);
   struct Row {
-    std::string base;  // benchmark, method and (replay runs) ratio and sampler
+    std::string base;                       // benchmark, method and (replay runs) ratio and sampler
+    std::string benchmark, method, family;  // family: the generator family ("" for none)
     Settings settings;
     Cell sr, ft, f;
     std::vector<double> wall, rss, replay, learner, generator, eval;
@@ -151,6 +157,9 @@ int run_report(const std::vector<std::string>& runs, const std::string& referenc
     if (!rows.count(key)) order.push_back(key);
     Row& r = rows[key];
     r.base = base;
+    r.benchmark = m.benchmark;
+    r.method = m.method;
+    r.family = m.generator;
     r.settings = settings;
     if (cfg) {
       const auto [it, fresh] = r.run_of_seed.emplace(cfg->seed, dir);
@@ -182,10 +191,6 @@ int run_report(const std::vector<std::string>& runs, const std::string& referenc
     }
     ++r.seeds;
   }
-  std::printf(
-      "| benchmark method | seeds | success %% | forward transfer %% | forgetting %% | wall time | replay / "
-      "learner / generator / eval | peak RSS | replay spread | coverage / floor |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
   auto mean = [](const std::vector<double>& v) {
     double a = 0;
     for (double x : v) a += x / v.size();
@@ -206,24 +211,105 @@ int run_report(const std::vector<std::string>& runs, const std::string& referenc
     }
     return extra.empty() ? row.base : row.base + " [" + extra + "]";
   };
+  const PaperValue none{std::nan(""), std::nan("")};
+  auto paper = [&](const Row& r) { return paper_result(r.benchmark, r.method, r.family); };
+
+  if (format == "csv") {
+    std::printf(
+        "row,seeds,success,success_half,paper_success,paper_success_half,forward_transfer,"
+        "forward_transfer_half,paper_forward_transfer,paper_forward_transfer_half,forgetting,forgetting_half,"
+        "paper_forgetting,paper_forgetting_half,wall_s,replay_s,learner_s,generator_s,eval_s,peak_rss_mib,"
+        "replay_spread,coverage_over_floor\n");
+    auto num = [](double x) { return std::isfinite(x) ? std::to_string(x) : std::string(); };
+    for (const std::string& key : order) {
+      const Row& r = rows[key];
+      const PaperResult* pr = paper(r);
+      std::string quoted = label(r);  // CSV: a quote inside a quoted field is doubled
+      for (size_t at = 0; (at = quoted.find('"', at)) != std::string::npos; at += 2)
+        quoted.insert(at, 1, '"');
+      std::string line = "\"" + quoted + "\"," + std::to_string(r.seeds);
+      const Cell* cells[] = {&r.sr, &r.ft, &r.f};
+      const PaperValue pv[] = {pr ? pr->success : none, pr ? pr->forward_transfer : none,
+                               pr ? pr->forgetting : none};
+      for (int c = 0; c < 3; ++c) {
+        const MeanInterval m = cells[c]->interval();
+        line += "," + (m.n ? num(m.mean) : "") + "," + (m.n > 1 ? num(m.half_width) : "") + "," +
+                num(pv[c].mean) + "," + num(pv[c].half);
+      }
+      double rss = 0;
+      for (double x : r.rss) rss = std::max(rss, x);
+      for (double x :
+           {mean(r.wall), mean(r.replay), mean(r.learner), mean(r.generator), mean(r.eval), rss / (1 << 20)})
+        line += "," + num(x);
+      line += "," + (r.spread.empty() ? "" : num(mean(r.spread))) + "," +
+              (r.coverage_ratio.empty() ? "" : num(mean(r.coverage_ratio)));
+      std::printf("%s\n", line.c_str());
+    }
+    return 0;
+  }
+  if (format == "latex") {
+    // The paper's table layout, ours beside its numbers (booktabs).
+    std::printf("\\begin{tabular}{l c c c c c c c}\n\\toprule\n");
+    std::printf("Method & seeds & Success & (paper) & FT & (paper) & Forgetting & (paper) \\\\\n\\midrule\n");
+    auto tex = [](std::string t) {
+      const std::string pm = "±";
+      for (size_t at; (at = t.find(pm)) != std::string::npos;) t.replace(at, pm.size(), "$\\pm$");
+      for (size_t at = 0; (at = t.find('_', at)) != std::string::npos; at += 2) t.replace(at, 1, "\\_");
+      return t;
+    };
+    for (const std::string& key : order) {
+      const Row& r = rows[key];
+      const PaperResult* pr = paper(r);
+      std::printf("%s & %d & %s & %s & %s & %s & %s & %s \\\\\n", tex(label(r)).c_str(), r.seeds,
+                  tex(r.sr.text()).c_str(), tex(paper_text(pr ? pr->success : none)).c_str(),
+                  tex(r.ft.text()).c_str(), tex(paper_text(pr ? pr->forward_transfer : none)).c_str(),
+                  tex(r.f.text()).c_str(), tex(paper_text(pr ? pr->forgetting : none)).c_str());
+    }
+    std::printf("\\bottomrule\n\\end{tabular}\n");
+    return 0;
+  }
+
+  std::printf(
+      "| benchmark method | seeds | success %% | paper | forward transfer %% | paper | forgetting %% | paper "
+      "| "
+      "wall time | replay / learner / generator / eval | peak RSS | replay spread | coverage / floor |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const std::string& key : order) {
     const Row& r = rows[key];
+    const PaperResult* pr = paper(r);
     double wall = 0, rss = 0;
     for (double w : r.wall) wall += w / r.wall.size();
     for (double x : r.rss) rss = std::max(rss, x);
     char fidelity[64] = "- | -";
     if (!r.spread.empty())
       std::snprintf(fidelity, sizeof fidelity, "%.2f | %.2f", mean(r.spread), mean(r.coverage_ratio));
-    std::printf("| %s | %d | %s | %s | %s | %.0f s | %.0f / %.0f / %.0f / %.0f s | %.0f MiB | %s |\n",
-                label(r).c_str(), r.seeds, r.sr.text().c_str(), r.ft.text().c_str(), r.f.text().c_str(), wall,
-                mean(r.replay), mean(r.learner), mean(r.generator), mean(r.eval), rss / (1 << 20), fidelity);
+    std::printf(
+        "| %s | %d | %s | %s | %s | %s | %s | %s | %.0f s | %.0f / %.0f / %.0f / %.0f s | %.0f MiB | %s |\n",
+        label(r).c_str(), r.seeds, r.sr.text().c_str(), paper_text(pr ? pr->success : none).c_str(),
+        r.ft.text().c_str(), paper_text(pr ? pr->forward_transfer : none).c_str(), r.f.text().c_str(),
+        paper_text(pr ? pr->forgetting : none).c_str(), wall, mean(r.replay), mean(r.learner),
+        mean(r.generator), mean(r.eval), rss / (1 << 20), fidelity);
   }
   std::printf(
-      "(learner and generator train at the same time, so the four parts can sum to more than the "
-      "wall time; replay spread and coverage / floor: the last stage's replay fidelity, mean over tasks, "
-      "1 is real data's)\n");
+      "(mean ± half-width of the 90%% Student-t interval over seeds; paper: its table 1, 5 seeds; learner "
+      "and generator train at the same time, so the four parts can sum to more than the wall time; replay "
+      "spread and coverage / floor: the last stage's replay fidelity, mean over tasks, 1 is real data's)\n");
   if (reference.empty())
     std::printf("(forward transfer needs --reference RUN_DIR of a `--method single` run)\n");
+  // Welch's t-test on average success between the rows of one benchmark with 2+ seeds each.
+  bool header = false;
+  for (size_t i = 0; i < order.size(); ++i)
+    for (size_t j = i + 1; j < order.size(); ++j) {
+      const Row& a = rows[order[i]];
+      const Row& b = rows[order[j]];
+      if (a.benchmark != b.benchmark) continue;
+      const WelchTest w = welch_t_test(a.sr.values, b.sr.values);
+      if (!w.valid) continue;
+      if (!header) std::printf("\nWelch's t-test on average success (two-sided):\n");
+      header = true;
+      std::printf("- %s vs %s: t %.2f, dof %.1f, p %.3g\n", label(a).c_str(), label(b).c_str(), w.t, w.dof,
+                  w.p);
+    }
   return 0;
 }
 

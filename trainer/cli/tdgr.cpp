@@ -99,6 +99,8 @@ int main(int argc, char** argv) {
       app.add_subcommand("report", "print the paper's table (SR, FT, F with 90% CIs) for finished runs");
   rep->add_option("RUN", report_runs, "run directories (seeds of a method are grouped)");
   rep->add_option("--reference", report_reference, "a --method single run: the s_ref of forward transfer");
+  std::string report_format = "markdown";
+  rep->add_option("--format", report_format, "markdown (with Welch's t-tests between rows) | csv | latex");
 
   std::string info_path;
   CLI::App* info = app.add_subcommand("data-info", "verify a dataset file and print what it holds");
@@ -167,7 +169,7 @@ int main(int argc, char** argv) {
     if (*tr) return tdgr::run_train(train);
     if (*ty) return tdgr::run_toy(toy);
     if (*ab) return tdgr::run_ablate(ablate);
-    if (*rep) return tdgr::run_report(report_runs, report_reference);
+    if (*rep) return tdgr::run_report(report_runs, report_reference, report_format);
     if (*ex) return tdgr::run_export(exp);
     if (*fid) return tdgr::run_fidelity(fidelity_run, fidelity_stage);
   } catch (const std::exception& e) {
