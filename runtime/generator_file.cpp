@@ -174,11 +174,13 @@ Status load_generator(const void* data, std::size_t size, GeneratorInfo* out) {
   const fb::Schedule* s = g->schedule();
   if (s->timesteps() < 1) return Status::error(bad, "schedule.timesteps: expected a positive number");
   if (g->normalization() && g->normalization()->enabled()) {
-    const std::size_t n = static_cast<std::size_t>(u->state_channels()) * u->horizon();
+    // 64-bit: the product of two file numbers must not wrap in a 32-bit size_t
+    const std::uint64_t n = static_cast<std::uint64_t>(u->state_channels()) * u->horizon();
     const auto* sc = g->normalization()->scale();
     const auto* of = g->normalization()->offset();
     if (!sc || !of || sc->size() != n || of->size() != n)
-      return Status::error(bad, "normalization: expected %zu scales and offsets", n);
+      return Status::error(bad, "normalization: expected %llu scales and offsets",
+                           static_cast<unsigned long long>(n));
   }
   if (const fb::TaskStandardization* st = g->standardization()) {
     const std::uint64_t n = static_cast<std::uint64_t>(g->tasks()->size()) * u->state_channels();

@@ -32,11 +32,13 @@ Status invalid(const char* fmt, ...) {
   return s;
 }
 
-// A vector of exactly n finite numbers.
-Status check_floats(const FloatVec* v, long n, const char* field) {
+// A vector of exactly n finite numbers. n is 64-bit unsigned: a count that a file's dimensions multiply
+// to must not wrap where long is 32 bits (a 65536 x 65536 layer "expected" 0 numbers on armhf).
+Status check_floats(const FloatVec* v, std::uint64_t n, const char* field) {
   if (!v) return invalid("%s: missing", field);
-  if (static_cast<long>(v->size()) != n)
-    return invalid("%s: expected %ld numbers, found %u", field, n, static_cast<unsigned>(v->size()));
+  if (static_cast<std::uint64_t>(v->size()) != n)
+    return invalid("%s: expected %llu numbers, found %u", field, static_cast<unsigned long long>(n),
+                   static_cast<unsigned>(v->size()));
   const long bad = first_non_finite(v);
   if (bad >= 0) return invalid("%s[%ld]: not a finite number", field, bad);
   return Status::success();
@@ -78,14 +80,15 @@ Status check_masks(const fb::Policy* p, PolicyModel* m) {
   }
   for (int i = 0; i < m->mlp.num_layers; ++i) {
     const DenseLayerView& l = m->mlp.layers[i];
-    const long n = static_cast<long>(l.in) * l.out;
-    for (long j = 0; j < n; ++j) {
+    const std::uint64_t n = static_cast<std::uint64_t>(l.in) * static_cast<std::uint64_t>(l.out);
+    for (std::uint64_t j = 0; j < n; ++j) {
       if (l.owner[j] == kUnownedWeight) {
         if (l.weight[j] != 0.0f)
-          return invalid("layers[%d].weight[%ld]: owned by no stage (owner 255) but not 0", i, j);
+          return invalid("layers[%d].weight[%llu]: owned by no stage (owner 255) but not 0", i,
+                         static_cast<unsigned long long>(j));
       } else if (l.owner[j] > highest) {
-        return invalid("layers[%d].owner[%ld]: stage %u, above every task's limit (at most %d)", i, j,
-                       static_cast<unsigned>(l.owner[j]), highest);
+        return invalid("layers[%d].owner[%llu]: stage %u, above every task's limit (at most %d)", i,
+                       static_cast<unsigned long long>(j), static_cast<unsigned>(l.owner[j]), highest);
       }
     }
   }
@@ -179,10 +182,10 @@ Status load_policy(const void* data, std::size_t size, PolicyModel* out) {
     if (act != fb::Activation::none && act != fb::Activation::relu && act != fb::Activation::tanh)
       return invalid("layers[%u].activation: unknown value %d", i, static_cast<int>(act));
     std::snprintf(field, sizeof field, "layers[%u].weight", i);
-    Status s = check_floats(l->weight(), static_cast<long>(l->in_dim()) * l->out_dim(), field);
+    Status s = check_floats(l->weight(), static_cast<std::uint64_t>(l->in_dim()) * l->out_dim(), field);
     if (!s) return s;
     std::snprintf(field, sizeof field, "layers[%u].bias", i);
-    s = check_floats(l->bias(), static_cast<long>(l->out_dim()), field);
+    s = check_floats(l->bias(), l->out_dim(), field);
     if (!s) return s;
     if (const auto* owner = l->owner()) {
       if (p->schema_version() < kMaskedPolicySchemaVersion)

@@ -1,15 +1,16 @@
 #!/usr/bin/env bash
 # Installs the Debian packages tdgr needs, if any are missing (as root, or through sudo).
 #   scripts/setup.sh           the host build
-#   scripts/setup.sh --cross   also the aarch64 cross compiler and qemu (toolchains/; scripts/test.sh)
-#   scripts/setup.sh --armhf   also the 32-bit Arm cross compiler and qemu
+#   scripts/setup.sh --cross   also the aarch64 and 32-bit Arm cross compilers and qemu (toolchains/;
+#                              scripts/test.sh)
+#   scripts/setup.sh --armhf   the 32-bit Arm cross compiler and qemu alone
 set -euo pipefail
 
 packages=(build-essential cmake pkg-config libmujoco-dev libeigen3-dev libflatbuffers-dev flatbuffers-compiler
           libcli11-dev doctest-dev libqhull-dev libgl-dev libopengl-dev)
 for arg in "$@"; do
   case "$arg" in
-    --cross) packages+=(g++-aarch64-linux-gnu qemu-user) ;;
+    --cross) packages+=(g++-aarch64-linux-gnu g++-arm-linux-gnueabihf qemu-user) ;;
     --armhf) packages+=(g++-arm-linux-gnueabihf qemu-user) ;;
     *) echo "setup: error: unknown option '$arg' (expected --cross or --armhf)" >&2; exit 2 ;;
   esac

@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
 # Sets up, builds and runs the test suite: the release build with warnings as errors, the
-# AddressSanitizer + UndefinedBehaviorSanitizer build, and the runtime core cross-built for aarch64 with
-# its tests under qemu (about a minute). Every label but `slow` runs.
+# AddressSanitizer + UndefinedBehaviorSanitizer build, and the runtime core cross-built for aarch64 and
+# for 32-bit Arm (armhf, where long and size_t are 32 bits) with its tests under qemu (about a minute
+# each). Every label but `slow` runs.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh --cross
-for preset in ci asan aarch64; do
+for preset in ci asan aarch64 armhf; do
   echo "== $preset: build"
   bash scripts/build.sh "$preset"
   echo "== $preset: test"

@@ -14,6 +14,7 @@
 #include "runtime/model_file.hpp"
 #include "runtime/policy_inference.hpp"
 #include "runtime/policy_model.hpp"
+#include "schema/policy_generated.h"
 
 using namespace tdgr;
 using tdgr::test::Arena64;
@@ -174,4 +175,29 @@ TEST_CASE("core: the activations take the planned bytes after any part (as in th
   InferencePlan plan;
   REQUIRE(plan_policy_inference(m, &plan).ok());
   CHECK(a.high_water() == 128 + plan.arena_bytes);
+}
+
+// Issue 22's first case: where long is 32 bits (armhf), 65536 x 65536 "expected" 0 weights, an empty
+// weight vector verified, and the forward read far out of bounds. Run on every target, qemu-arm included.
+TEST_CASE("core: a layer whose weight count needs more than 32 bits is refused on every target") {
+  flatbuffers::FlatBufferBuilder b;
+  std::vector<float> w0(static_cast<std::size_t>(49) * 65536, 0.0f), b0(65536, 0.0f), b1(65536, 0.0f);
+  std::vector<flatbuffers::Offset<fb::DenseLayer>> layers;
+  layers.push_back(
+      fb::CreateDenseLayer(b, 49, 65536, fb::Activation::relu, b.CreateVector(w0), b.CreateVector(b0)));
+  layers.push_back(fb::CreateDenseLayer(b, 65536, 65536, fb::Activation::relu,
+                                        b.CreateVector(std::vector<float>{}), b.CreateVector(b1)));
+  auto lv = b.CreateVector(layers);
+  std::vector<flatbuffers::Offset<flatbuffers::String>> names;
+  for (int i = 0; i < 10; ++i) names.push_back(b.CreateString("task" + std::to_string(i)));
+  auto root =
+      fb::CreatePolicy(b, kPolicySchemaVersion, b.CreateString("test"), 39, 4, b.CreateVector(names), 39, lv);
+  b.FinishSizePrefixed(root, fb::PolicyIdentifier());
+  std::vector<std::uint64_t> words(b.GetSize() / 8 + 1);
+  std::memcpy(words.data(), b.GetBufferPointer(), b.GetSize());
+  PolicyModel m;
+  const Status s = load_policy(words.data(), b.GetSize(), &m);
+  REQUIRE_FALSE(s.ok());
+  CHECK(std::string(s.what()).find("layers[1].weight: expected 4294967296 numbers, found 0") !=
+        std::string::npos);
 }
