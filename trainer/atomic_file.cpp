@@ -5,6 +5,7 @@
 #include <cstring>
 #include <stdexcept>
 
+#include <fcntl.h>
 #include <unistd.h>
 
 namespace tdgr {
@@ -25,6 +26,23 @@ void write_file_atomic(const std::string& path, std::string_view bytes) {
     std::remove(tmp.c_str());
     throw std::runtime_error(path + ": cannot rename the temporary file into place: " + std::strerror(err));
   }
+  // The rename itself is durable only once the directory is synced (a power cut could otherwise
+  // leave the old name, or none).
+  const std::string::size_type slash = path.rfind('/');
+  const std::string dir = slash == std::string::npos ? "." : (slash == 0 ? "/" : path.substr(0, slash));
+  const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY);
+  if (dfd >= 0) {
+    ::fsync(dfd);  // best effort: some file systems refuse fsync on a directory
+    ::close(dfd);
+  }
+}
+
+bool is_temporary_file_name(const std::string& name) {
+  const std::string::size_type at = name.rfind(".tmp.");
+  if (at == std::string::npos || at + 5 >= name.size()) return false;
+  for (std::string::size_type i = at + 5; i < name.size(); ++i)
+    if (name[i] < '0' || name[i] > '9') return false;
+  return true;
 }
 
 std::string read_file(const std::string& path) {

@@ -1,5 +1,6 @@
 #include "trainer/checkpoint.hpp"
 
+#include <cmath>
 #include <stdexcept>
 
 #include "schema/checkpoint_generated.h"
@@ -57,6 +58,11 @@ void copy_into(const TensorData& t, nn::Matrix<float>& m, const std::string& sou
     throw std::runtime_error(source + ": tensor '" + t.name + "': expected " + std::to_string(m.rows()) +
                              "x" + std::to_string(m.cols()) + ", found " + std::to_string(t.rows) + "x" +
                              std::to_string(t.cols));
+  // A weight, moment or statistic that is not a number would only come back as a NaN loss later.
+  for (size_t i = 0; i < t.data.size(); ++i)
+    if (!std::isfinite(t.data[i]))
+      throw std::runtime_error(source + ": tensor '" + t.name + "'[" + std::to_string(i) +
+                               "]: not a finite number");
   std::copy(t.data.begin(), t.data.end(), m.data());
 }
 

@@ -1,6 +1,7 @@
 #include "trainer/dataset.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 #include "runtime/task.hpp"
@@ -53,6 +54,11 @@ void save_dataset(const std::string& path, const Dataset& ds) {
 }
 
 namespace {
+// Far beyond any CW10 observation (metres within the table, unit quaternions) or expert action (its
+// raw, unclipped proportional commands), far below what breaks the arithmetic.
+constexpr float kObservationLimit = 100.0f;
+constexpr float kUnclippedActionLimit = 1000.0f;
+
 [[noreturn]] void fail(const std::string& path, const std::string& what) {
   throw std::runtime_error(path + ": " + what);
 }
@@ -62,9 +68,19 @@ void require_size(const std::string& path, const std::string& field, size_t got,
     fail(path, field + ": expected " + std::to_string(want) + " numbers, found " + std::to_string(got));
 }
 
-void require_finite(const std::string& path, const std::string& field, const flatbuffers::Vector<float>* v) {
-  for (float x : *v)
-    if (!std::isfinite(x)) fail(path, field + ": expected finite numbers, found " + std::to_string(x));
+// Finite, and within +-limit: a well-formed file can still be wrong, and one observation of 3e38 or one
+// "clipped" action of 1e30 made every loss NaN from the first epoch (issue 22, case 3).
+void require_in_range(const std::string& path, const std::string& field, const flatbuffers::Vector<float>* v,
+                      float limit, const char* meaning) {
+  for (flatbuffers::uoffset_t i = 0; i < v->size(); ++i) {
+    const float x = v->Get(i);
+    if (!std::isfinite(x) || std::fabs(x) > limit) {
+      char value[32];
+      std::snprintf(value, sizeof value, "%g", static_cast<double>(x));
+      fail(path, field + "[" + std::to_string(i) + "]: expected a finite number within +-" +
+                     std::to_string(static_cast<int>(limit)) + " (" + meaning + "), found " + value);
+    }
+  }
 }
 }  // namespace
 
@@ -107,9 +123,13 @@ Dataset parse_dataset(const std::string& bytes, const std::string& path) {
     require_size(path, where + ".observations", t->observations()->size(), size_t(out.length) * kObsDim);
     require_size(path, where + ".actions", t->actions()->size(), size_t(out.length) * kActionDim);
     require_size(path, where + ".final_observation", t->final_observation()->size(), kObsDim);
-    require_finite(path, where + ".observations", t->observations());
-    require_finite(path, where + ".actions", t->actions());
-    require_finite(path, where + ".final_observation", t->final_observation());
+    require_in_range(path, where + ".observations", t->observations(), kObservationLimit,
+                     "positions in metres, quaternions, the gripper");
+    require_in_range(path, where + ".actions", t->actions(),
+                     ds.actions_clipped ? 1.0f : kUnclippedActionLimit,
+                     ds.actions_clipped ? "actions marked clipped to [-1, 1]" : "raw expert actions");
+    require_in_range(path, where + ".final_observation", t->final_observation(), kObservationLimit,
+                     "positions in metres, quaternions, the gripper");
     out.observations.assign(t->observations()->begin(), t->observations()->end());
     out.actions.assign(t->actions()->begin(), t->actions()->end());
     out.final_observation.assign(t->final_observation()->begin(), t->final_observation()->end());

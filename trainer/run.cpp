@@ -25,6 +25,7 @@
 #include "trainer/replay/replay_fidelity.hpp"
 #include "trainer/run_eta.hpp"
 #include "trainer/run_folder.hpp"
+#include "trainer/run_lock.hpp"
 #include "trainer/run_metrics.hpp"
 
 namespace fs = std::filesystem;
@@ -103,6 +104,7 @@ namespace {
 
 // The folder a run writes to, checked, and (when resuming) the checkpoint it continues from.
 struct RunStart {
+  RunLock lock;  // held for the life of the run: one writer per folder
   RunConfig cfg;
   CheckpointData checkpoint;    // resuming: the newest one that loads
   std::string checkpoint_path;  // "" for a fresh run
@@ -111,6 +113,14 @@ struct RunStart {
 RunStart open_run_folder(RunConfig cfg, const RunOptions& opt, const RunFolder& folder) {
   if (opt.out_dir.empty()) throw std::runtime_error("--out: a run directory is required");
   RunStart start;
+  if (opt.resume && !fs::is_directory(opt.out_dir))
+    throw std::runtime_error(opt.out_dir + ": no checkpoint to resume from");
+  start.lock = RunLock(opt.out_dir);  // before any check: two writers must not both find the folder free
+  // With the lock held, any temporary file is a killed writer's (a first checkpoint cut short used to
+  // wedge the folder: "already holds a run" for train, "no checkpoint" for --resume).
+  if (const int n = remove_stale_temporaries(opt.out_dir))
+    std::fprintf(stderr, "tdgr: removed %d temporary file%s left by a writer that was stopped mid-write\n", n,
+                 n == 1 ? "" : "s");
   if (opt.resume) {
     if (!folder.newest_checkpoint(&start.checkpoint, &start.checkpoint_path))
       throw std::runtime_error(opt.out_dir + ": no checkpoint to resume from");
@@ -328,12 +338,11 @@ class TrainingRun {
   }
 
   // metrics.json, the figure and the stage's checkpoint.
+  // The checkpoint first, then metrics.json: a kill between the two leaves metrics.json a stage behind
+  // the newest checkpoint (rewritten on resume), never a stage ahead of it.
   void save_stage(int s) {
     const RunMetrics& m = metrics_now(s + 1 == static_cast<int>(stages_.size()));
     const json::Value metrics = to_json(m);
-    json::write_file(folder_.metrics_path(), metrics);
-    const std::string figure = generator_loss_svg(m);
-    if (!figure.empty()) write_file_atomic(folder_.generator_loss_figure_path(), figure);
     CheckpointData ck;
     ck.config_json = json::dump(to_json(cfg_), 0);
     ck.metrics_json = json::dump(metrics, 0);
@@ -341,6 +350,9 @@ class TrainingRun {
     ck.models.push_back(capture_model("learner", learner_.params(), &learner_.optimizer()));
     for (ModelState& model : method_->save_state()) ck.models.push_back(std::move(model));
     save_checkpoint(folder_.checkpoint_path(s + 1), ck);
+    json::write_file(folder_.metrics_path(), metrics);
+    const std::string figure = generator_loss_svg(m);
+    if (!figure.empty()) write_file_atomic(folder_.generator_loss_figure_path(), figure);
     folder_.prune_checkpoints(cfg_.keep_checkpoints);
   }
 

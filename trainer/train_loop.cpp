@@ -66,6 +66,13 @@ double train_epochs(Learner& learner, const SampleSet& data, int epochs, int bat
         loss_sum += learner.train_step(xb, yb);  // Adam fused into the backward
       }
       if (after_step) after_step(learner);
+      // A loss that is no longer a number stops the run here, with one line, instead of training on for
+      // every stage and ending "complete" (issue 22, case 3).
+      if (!std::isfinite(loss_sum))
+        throw std::runtime_error("learner: the training loss is not finite at epoch " +
+                                 std::to_string(e + 1) + " of " + std::to_string(epochs) + ", step " +
+                                 std::to_string(batches + 1) +
+                                 " (diverged: check the data's ranges and the learning rate)");
       ++batches;
     }
     report.epoch = e + 1;

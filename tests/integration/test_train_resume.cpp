@@ -1,8 +1,12 @@
 // A training run stopped after a stage and resumed reaches the same metrics as an uninterrupted run
 // (timings and memory figures aside), and the run directory holds what run-format.md lists.
 #include <doctest/doctest.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
+#include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -11,6 +15,7 @@
 #include "trainer/json.hpp"
 #include "trainer/run.hpp"
 #include "trainer/run_folder.hpp"
+#include "trainer/run_lock.hpp"
 
 using namespace tdgr;
 namespace fs = std::filesystem;
@@ -189,4 +194,68 @@ TEST_CASE("train: packnet resumes with its masks, and no later stage moves an ea
     }
   }
   CHECK(fs::exists(dir + "/whole/export/policy.tdgrp"));
+}
+
+TEST_CASE("train: a run whose loss turns non-finite stops with one line and is never called complete") {
+  const std::string dir = tmp_dir("diverged");
+  RunConfig cfg = tiny_config(tiny_dataset(dir, 1));
+  cfg.lr = 1e12;  // Adam's steps of ~lr overflow the activations within a few steps
+  CHECK_THROWS_WITH_AS(run_training(cfg, RunOptions{dir + "/run", false, true, 0}),
+                       doctest::Contains("learner: the training loss is not finite at epoch 1"),
+                       std::runtime_error);
+  if (fs::exists(dir + "/run/metrics.json"))
+    CHECK_FALSE(json::parse_file(dir + "/run/metrics.json").at("complete").as_bool());
+  CHECK_FALSE(fs::exists(dir + "/run/export/policy.tdgrp"));
+}
+
+TEST_CASE("train: a checkpoint holding a NaN is refused on resume, naming the tensor") {
+  const std::string dir = tmp_dir("nan-checkpoint");
+  RunConfig cfg = tiny_config(tiny_dataset(dir, 1));
+  cfg.epochs_per_stage = 1;
+  run_training(cfg, RunOptions{dir + "/run", false, true, 2});
+  const std::string path = dir + "/run/checkpoints/stage-002.tdgrc";
+  CheckpointData ck = load_checkpoint(path);
+  for (ModelState& m : ck.models)
+    if (m.name == "learner") m.params[2].data[5] = std::numeric_limits<float>::quiet_NaN();
+  save_checkpoint(path, ck);
+  CHECK_THROWS_WITH_AS(
+      run_training(RunConfig{}, RunOptions{dir + "/run", true, true, 0}),
+      doctest::Contains("stage-002.tdgrc: model 'learner': tensor 'fc1.weight'[5]: not a finite number"),
+      std::runtime_error);
+}
+
+TEST_CASE("train: one writer per run folder, a killed writer's lock and temporaries do not block the next") {
+  const std::string dir = tmp_dir("lock");
+  RunConfig cfg = tiny_config(tiny_dataset(dir, 1));
+  cfg.epochs_per_stage = 1;
+  const std::string run = dir + "/run";
+  {
+    const RunLock other(run);  // another writer holds the folder
+    CHECK_THROWS_WITH_AS(run_training(cfg, RunOptions{run, false, true, 1}),
+                         doctest::Contains("is writing this run; wait for it to finish or use another --out"),
+                         std::runtime_error);
+    const std::string holder = "another tdgr (pid " + std::to_string(::getpid()) + ")";
+    CHECK_THROWS_WITH_AS(RunLock{run}, doctest::Contains(holder.c_str()), std::runtime_error);
+  }
+  // a writer killed while holding the lock (and while writing its first checkpoint)
+  const pid_t child = ::fork();
+  REQUIRE(child >= 0);
+  if (child == 0) {
+    RunLock held(run);
+    std::FILE* f = std::fopen((run + "/checkpoints/stage-001.tdgrc.tmp.4242").c_str(), "wb");
+    if (!f) {
+      fs::create_directories(run + "/checkpoints");
+      f = std::fopen((run + "/checkpoints/stage-001.tdgrc.tmp.4242").c_str(), "wb");
+    }
+    if (f) std::fputs("half a checkpoint", f), std::fclose(f);
+    ::_exit(0);  // no destructor runs: the kernel drops the lock
+  }
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  REQUIRE(fs::exists(run + "/checkpoints/stage-001.tdgrc.tmp.4242"));
+  // the folder is not wedged: a fresh run starts there, and the temporary is gone
+  const json::Value m = to_json(run_training(cfg, RunOptions{run, false, true, 1}));
+  CHECK(m.at("stages_done").as_int() == 1);
+  CHECK_FALSE(fs::exists(run + "/checkpoints/stage-001.tdgrc.tmp.4242"));
+  CHECK(fs::exists(run + "/checkpoints/stage-001.tdgrc"));
 }

@@ -86,8 +86,26 @@ TEST_CASE("dataset: truncated, foreign and inconsistent files give one clear err
   CHECK(error_of(serialize_dataset(wrong)).find("trajectories[0].task_index") != std::string::npos);
   wrong = small_dataset();
   wrong.trajectories[2].observations[5] = std::numeric_limits<float>::quiet_NaN();
-  CHECK(error_of(serialize_dataset(wrong)).find("trajectories[2].observations: expected finite") !=
-        std::string::npos);
+  CHECK(
+      error_of(serialize_dataset(wrong)).find("trajectories[2].observations[5]: expected a finite number") !=
+      std::string::npos);
+  // Well-formed, finite, and still wrong: values no arithmetic survives (every loss NaN from the start)
+  wrong = small_dataset();
+  wrong.trajectories[1].observations[7] = 3e38f;
+  CHECK(error_of(serialize_dataset(wrong))
+            .find("trajectories[1].observations[7]: expected a finite number "
+                  "within +-100 (positions in metres, quaternions, the gripper), "
+                  "found 3e+38") != std::string::npos);
+  wrong = small_dataset();
+  REQUIRE(wrong.actions_clipped);
+  wrong.trajectories[0].actions[2] = 1e30f;
+  CHECK(error_of(serialize_dataset(wrong))
+            .find("trajectories[0].actions[2]: expected a finite number within "
+                  "+-1 (actions marked clipped to [-1, 1]), found 1e+30") != std::string::npos);
+  wrong.trajectories[0].actions[2] = 1.5f;  // clipped means clipped
+  CHECK(error_of(serialize_dataset(wrong)).find("found 1.5") != std::string::npos);
+  wrong.actions_clipped = false;  // raw expert commands may be larger
+  CHECK(error_of(serialize_dataset(wrong)).empty());
 
   CHECK_THROWS_WITH_AS(load_dataset(tmp_path("does-not-exist.tdgrd")),
                        doctest::Contains("does-not-exist.tdgrd: cannot open"), std::runtime_error);
