@@ -13,6 +13,16 @@ namespace {
 
 bool is(const flatbuffers::String* s, const char* text) { return s && std::strcmp(s->c_str(), text) == 0; }
 
+// A text field that would reach a terminal with an escape sequence in it.
+bool has_control_character(const flatbuffers::String* s) {
+  if (!s) return false;
+  for (flatbuffers::uoffset_t i = 0; i < s->size(); ++i) {
+    const auto c = static_cast<unsigned char>(s->Get(i));
+    if (c < 0x20 || c == 0x7f) return true;
+  }
+  return false;
+}
+
 // The WGAN-GP generator's layout (schema/generator.fbs GanConfig) against its tensors, in order.
 Status check_gan(const fb::Generator* g) {
   const auto bad = StatusCode::invalid_model;
@@ -148,6 +158,12 @@ Status load_generator(const void* data, std::size_t size, GeneratorInfo* out) {
   if (g->max_trajectory_length()->size() != g->tasks()->size())
     return Status::error(bad, "max_trajectory_length: expected %u numbers (one per task), found %u",
                          g->tasks()->size(), g->max_trajectory_length()->size());
+  for (const flatbuffers::String* text : {g->producer(), g->architecture(), g->run_dir(), g->method()})
+    if (has_control_character(text))
+      return Status::error(bad, "a control character in the file's text fields");
+  for (flatbuffers::uoffset_t k = 0; k < g->tasks()->size(); ++k)
+    if (!g->tasks()->Get(k) || g->tasks()->Get(k)->size() == 0 || has_control_character(g->tasks()->Get(k)))
+      return Status::error(bad, "tasks[%u]: expected a printable name", k);
   if (version == kGanGeneratorSchemaVersion) {
     if (!is(g->architecture(), "wgan_gp"))
       return Status::error(bad, "architecture: expected 'wgan_gp' in schema_version %u, found '%s'", version,
@@ -173,6 +189,25 @@ Status load_generator(const void* data, std::size_t size, GeneratorInfo* out) {
                          u->cond_channels());
   const fb::Schedule* s = g->schedule();
   if (s->timesteps() < 1) return Status::error(bad, "schedule.timesteps: expected a positive number");
+  // What the header promises, checked (issue 22, case 7): a file can verify and still mean nothing.
+  for (flatbuffers::uoffset_t i = 0; i < u->dim_mults()->size(); ++i)
+    if (u->dim_mults()->Get(i) < 1)
+      return Status::error(bad, "unet.dim_mults[%u]: expected a positive factor", i);
+  if (!is(s->kind(), "cosine")) return Status::error(bad, "schedule.kind: expected 'cosine'");
+  if (!(std::isfinite(s->cosine_s()) && s->cosine_s() > 0 && s->cosine_s() < 1))
+    return Status::error(bad, "schedule.cosine_s: expected a number in (0, 1), found %g", s->cosine_s());
+  if (!(s->max_beta() > 0 && s->max_beta() < 1))
+    return Status::error(bad, "schedule.max_beta: expected a number in (0, 1), found %g", s->max_beta());
+  if (!is(s->prediction(), "epsilon") && !is(s->prediction(), "x0") && !is(s->prediction(), "v"))
+    return Status::error(bad, "schedule.prediction: expected epsilon, x0 or v");
+  if (!is(s->loss(), "l1") && !is(s->loss(), "l2"))
+    return Status::error(bad, "schedule.loss: expected l1 or l2");
+  if (!is(s->sampler(), "ddpm") && !is(s->sampler(), "ddim"))
+    return Status::error(bad, "schedule.sampler: expected ddpm or ddim");
+  if (is(s->sampler(), "ddim") && (s->ddim_steps() < 1 || s->ddim_steps() > s->timesteps()))
+    return Status::error(bad, "schedule.ddim_steps: expected 1 .. timesteps (%u), found %u", s->timesteps(),
+                         s->ddim_steps());
+  if (!std::isfinite(s->clip_range())) return Status::error(bad, "schedule.clip_range: not a finite number");
   if (g->normalization() && g->normalization()->enabled()) {
     // 64-bit: the product of two file numbers must not wrap in a 32-bit size_t
     const std::uint64_t n = static_cast<std::uint64_t>(u->state_channels()) * u->horizon();
@@ -181,6 +216,10 @@ Status load_generator(const void* data, std::size_t size, GeneratorInfo* out) {
     if (!sc || !of || sc->size() != n || of->size() != n)
       return Status::error(bad, "normalization: expected %llu scales and offsets",
                            static_cast<unsigned long long>(n));
+    for (flatbuffers::uoffset_t i = 0; i < sc->size(); ++i)
+      if (!std::isfinite(sc->Get(i)) || sc->Get(i) == 0 || !std::isfinite(of->Get(i)))
+        return Status::error(bad, "normalization[%u]: expected a finite non-zero scale and a finite offset",
+                             i);
   }
   if (const fb::TaskStandardization* st = g->standardization()) {
     const std::uint64_t n = static_cast<std::uint64_t>(g->tasks()->size()) * u->state_channels();

@@ -54,6 +54,23 @@ Status check_affine(const fb::Affine* a, long n, const char* field) {
   return check_floats(a->offset(), n, name);
 }
 
+// The index of the first control character (a file's text reaches terminals: an escape sequence could
+// set a title or hide a line), or -1. Null strings pass.
+long first_control_character(const flatbuffers::String* s) {
+  if (!s) return -1;
+  for (flatbuffers::uoffset_t i = 0; i < s->size(); ++i) {
+    const auto c = static_cast<unsigned char>(s->Get(i));
+    if (c < 0x20 || c == 0x7f) return static_cast<long>(i);
+  }
+  return -1;
+}
+
+Status check_text(const flatbuffers::String* s, const char* field) {
+  const long at = first_control_character(s);
+  if (at >= 0) return invalid("%s: a control character at byte %ld", field, at);
+  return Status::success();
+}
+
 // "push" matches "push" and "push-v2".
 bool same_name(std::string_view model_name, std::string_view name) {
   if (model_name == name) return true;
@@ -152,8 +169,29 @@ Status load_policy(const void* data, std::size_t size, PolicyModel* out) {
   const auto* tasks = p->tasks();
   if (tasks->size() > static_cast<flatbuffers::uoffset_t>(kMaxPolicyTasks))
     return invalid("tasks: at most %d, found %u", kMaxPolicyTasks, static_cast<unsigned>(tasks->size()));
-  for (flatbuffers::uoffset_t i = 0; i < tasks->size(); ++i)
+  if (tasks->size() == 0) return invalid("tasks: at least one task is needed");
+  for (flatbuffers::uoffset_t i = 0; i < tasks->size(); ++i) {
     if (!tasks->Get(i) || tasks->Get(i)->size() == 0) return invalid("tasks[%u]: empty name", i);
+    char field[32];
+    std::snprintf(field, sizeof field, "tasks[%u]", i);
+    if (Status s = check_text(tasks->Get(i), field); !s) return s;
+    for (flatbuffers::uoffset_t j = 0; j < i; ++j)  // the loop would silently act for the first one
+      if (tasks->Get(j)->string_view() == tasks->Get(i)->string_view())
+        return invalid("tasks[%u]: '%s' again (tasks[%u])", i, tasks->Get(i)->c_str(), j);
+  }
+  if (Status s = check_text(p->producer(), "producer"); !s) return s;
+  if (const fb::Provenance* pr = p->provenance()) {
+    const struct {
+      const flatbuffers::String* text;
+      const char* field;
+    } texts[] = {{pr->run_dir(), "provenance.run_dir"},
+                 {pr->benchmark(), "provenance.benchmark"},
+                 {pr->method(), "provenance.method"},
+                 {pr->preset(), "provenance.preset"},
+                 {pr->stage_name(), "provenance.stage_name"}};
+    for (const auto& t : texts)
+      if (Status s = check_text(t.text, t.field); !s) return s;
+  }
   m.num_tasks = static_cast<int>(tasks->size());
   if (p->obs_dim() < 1 || p->obs_dim() > static_cast<std::uint32_t>(kMaxPolicyDim))
     return invalid("obs_dim: expected 1 .. %d, found %u", kMaxPolicyDim, p->obs_dim());
@@ -239,9 +277,14 @@ Status load_policy(const void* data, std::size_t size, PolicyModel* out) {
     s = check_floats(p->action_low(), m.action_dim, "action_low");
     if (s) s = check_floats(p->action_high(), m.action_dim, "action_high");
     if (!s) return s;
-    for (int i = 0; i < m.action_dim; ++i)
-      if (!(p->action_low()->Get(i) <= p->action_high()->Get(i)))
-        return invalid("action_low[%d] > action_high[%d]", i, i);
+    for (int i = 0; i < m.action_dim; ++i) {
+      const float lo = p->action_low()->Get(i), hi = p->action_high()->Get(i);
+      if (!(lo < hi)) return invalid("action_low[%d] >= action_high[%d]: a clip box needs room", i, i);
+      if (!(lo >= -kMaxActionBound && hi <= kMaxActionBound))
+        return invalid("action_low[%d] .. action_high[%d]: expected within +-%g, found %g .. %g", i, i,
+                       static_cast<double>(kMaxActionBound), static_cast<double>(lo),
+                       static_cast<double>(hi));
+    }
     m.action_low = p->action_low()->data();
     m.action_high = p->action_high()->data();
   }

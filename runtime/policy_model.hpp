@@ -22,6 +22,7 @@ constexpr std::uint32_t kMaskedPolicySchemaVersion = 2;
 constexpr int kMaxPolicyTasks = 64;
 constexpr int kMaxPolicyDim = 1 << 16;  // any layer width or input/output size
 constexpr int kMaxPolicyActionDim = 16;
+constexpr float kMaxActionBound = 1e6f;  // a clip box beyond this is a damaged file, not a robot
 
 struct PolicyModel {
   const fb::Policy* root = nullptr;  // the verified table (for names and provenance)

@@ -83,6 +83,12 @@ tdgr_cli_error_test(tdgr-data-info-foreign "not-a-dataset.tdgrd: not a tdgr data
                     "${TDGR_CLI_TMP}/not-a-dataset.tdgrd")
 tdgr_cli_error_test(tdgr-run-unknown-task "unknown task 'pussh'" $<TARGET_FILE:tdgr-run> --task pussh)
 tdgr_cli_error_test(tdgr-run-unknown-flag "not expected: --bogus" $<TARGET_FILE:tdgr-run> --task push --bogus)
+# A 3 GiB sparse file is refused from its first 12 bytes, in well under the test's timeout (it used to
+# be read whole: 3 GiB of memory and 270 s before "not a tdgr policy").
+add_test(NAME cli/tdgr-run-huge-file
+         COMMAND bash -c "truncate -s 3G '${TDGR_CLI_TMP}/huge.tdgrp' && bash '${TDGR_EXPECT}' 'huge.tdgrp: not a tdgr policy or generator' \
+                 '$<TARGET_FILE:tdgr-run>' inspect '${TDGR_CLI_TMP}/huge.tdgrp'; rc=$?; rm -f '${TDGR_CLI_TMP}/huge.tdgrp'; exit $rc")
+set_tests_properties(cli/tdgr-run-huge-file PROPERTIES LABELS integration TIMEOUT 20)
 tdgr_cli_error_test(tdgr-run-bad-episodes "--episodes" $<TARGET_FILE:tdgr-run> --task push --episodes -3)
 file(WRITE "${TDGR_CLI_TMP}/empty.tdgrd" "")
 tdgr_cli_error_test(tdgr-train-unknown-method "unknown method 'fintune'" $<TARGET_FILE:tdgr> train --method fintune

@@ -72,8 +72,14 @@ bool resolve_tasks(const std::vector<std::string>& names, std::vector<const tdgr
 }
 
 // Reads a model file into one aligned block the program owns.
-tdgr::Status read_model(const std::string& path, Block* block, std::size_t* size) {
+// policy_only: --model (a policy); otherwise inspect (a policy or a generator).
+tdgr::Status read_model(const std::string& path, Block* block, std::size_t* size, bool policy_only) {
   tdgr::Status s = tdgr::file_size(path.c_str(), size);
+  if (!s) return s;
+  static const char* const kIdentifiers[] = {"TDGP", "TDGG"};  // policy, generator
+  // before a buffer for the whole file is reserved
+  s = tdgr::check_model_header(path.c_str(), *size, kIdentifiers, policy_only ? 1 : 2,
+                               policy_only ? "policy" : "policy or generator");
   if (!s) return s;
   *block = reserve(*size);
   if (!*block)
@@ -147,7 +153,7 @@ int run_model(const Options& opt, const std::vector<const tdgr::TaskEntry*>& ent
   // Start-up: every reservation happens here, before the first episode.
   Block file;
   std::size_t size = 0;
-  tdgr::Status s = read_model(opt.model, &file, &size);
+  tdgr::Status s = read_model(opt.model, &file, &size, true);
   if (!s) return fail(s.what());
   tdgr::PolicyModel model;
   s = tdgr::load_policy(file.get(), size, &model);
@@ -292,7 +298,7 @@ void print_masks(const tdgr::PolicyModel& m) {
 int inspect(const std::string& path) {
   Block file;
   std::size_t size = 0;
-  tdgr::Status s = read_model(path, &file, &size);
+  tdgr::Status s = read_model(path, &file, &size, false);
   if (!s) return fail(s.what());
   const auto* bytes = static_cast<const std::uint8_t*>(file.get());
   if (size >= 12 && tdgr::fb::SizePrefixedGeneratorBufferHasIdentifier(bytes)) {

@@ -195,6 +195,19 @@ TEST_CASE("export: a t-DGR run exports its generator's EMA weights with its layo
                           .find("standardization: task") != std::string::npos,
                   "entry " << at);
   }
+  // Well-formed and meaningless: an unknown sampler or prediction target (issue 22, case 7).
+  for (const auto& [text, message] : {std::pair<const flatbuffers::String*, const char*>{
+                                          g.root->schedule()->sampler(), "schedule.sampler: expected"},
+                                      {g.root->schedule()->prediction(), "schedule.prediction: expected"}}) {
+    File broken = file;
+    const std::ptrdiff_t offset =
+        reinterpret_cast<const char*>(text->c_str()) - reinterpret_cast<const char*>(file.words.data());
+    reinterpret_cast<char*>(broken.words.data())[offset] = 'Q';
+    GeneratorInfo gb;
+    CHECK_MESSAGE(std::string(load_generator(broken.words.data(), broken.size, &gb).what()).find(message) !=
+                      std::string::npos,
+                  message);
+  }
   // Truncated and foreign generator files are refused with a clear message.
   GeneratorInfo bad;
   CHECK(std::string(load_generator(file.words.data(), file.size - 1, &bad).what()).find("truncated") !=

@@ -47,7 +47,9 @@ struct Spec {
   float bias_poison = 0;                      // written into layer 1's bias[2] if non-zero
   int activation = 1;
   bool clip = true;
-  float low = -1;
+  float low = -1, high = 1;
+  bool duplicate_task = false;  // tasks[3] named as tasks[1]
+  const char* producer = "test";
   int success_count = 10;
   bool normalization = false;
   float norm_poison = 0;
@@ -70,7 +72,8 @@ std::string build(const Spec& s) {
   }
   auto lv = b.CreateVector(layers);
   std::vector<flatbuffers::Offset<flatbuffers::String>> names;
-  for (int i = 0; i < s.tasks; ++i) names.push_back(b.CreateString("task" + std::to_string(i)));
+  for (int i = 0; i < s.tasks; ++i)
+    names.push_back(b.CreateString("task" + std::to_string(s.duplicate_task && i == 3 ? 1 : i)));
   auto tv = b.CreateVector(names);
   flatbuffers::Offset<fb::Affine> norm = 0;
   if (s.normalization) {
@@ -81,11 +84,11 @@ std::string build(const Spec& s) {
   flatbuffers::Offset<flatbuffers::Vector<float>> lo = 0, hi = 0;
   if (s.clip) {
     lo = b.CreateVector(std::vector<float>(s.action_dim, s.low));
-    hi = b.CreateVector(std::vector<float>(s.action_dim, 1.0f));
+    hi = b.CreateVector(std::vector<float>(s.action_dim, s.high));
   }
   auto succ = b.CreateVector(std::vector<float>(static_cast<std::size_t>(s.success_count), 0.5f));
   auto prov = fb::CreateProvenance(b, 0, 0, 0, 0, 1, 1, 0, 1, 200, succ);
-  auto root = fb::CreatePolicy(b, s.version, b.CreateString("test"), s.obs_dim, s.action_dim, tv,
+  auto root = fb::CreatePolicy(b, s.version, b.CreateString(s.producer), s.obs_dim, s.action_dim, tv,
                                s.onehot_offset, lv, norm, 0, lo, hi, prov);
   b.FinishSizePrefixed(root, s.identifier);
   return std::string(reinterpret_cast<const char*>(b.GetBufferPointer()), b.GetSize());
@@ -228,7 +231,26 @@ TEST_CASE("policy file: inconsistent shapes") {
   CHECK(with([](Spec& s) { s.activation = 9; }).find("activation: unknown value 9") != std::string::npos);
   CHECK(with([](Spec& s) { s.dims = {49, 0, 4}; }).find("out of range") != std::string::npos);
   CHECK(with([](Spec& s) { s.dims = {49}; }).find("layers: expected 1 ..") != std::string::npos);
-  CHECK(with([](Spec& s) { s.low = 2; }).find("action_low[0] > action_high[0]") != std::string::npos);
+  CHECK(with([](Spec& s) { s.low = 2; }).find("action_low[0] >= action_high[0]") != std::string::npos);
+  // well-formed and still wrong (issue 22, case 8)
+  CHECK(with([](Spec& s) {
+          s.low = 1e30f;
+          s.high = 1e30f;
+        }).find("action_low[0] >= action_high[0]: a clip box needs room") != std::string::npos);
+  CHECK(with([](Spec& s) {
+          s.low = -1e30f;
+          s.high = 1e30f;
+        }).find("expected within +-1e+06") != std::string::npos);
+  CHECK(with([](Spec& s) { s.duplicate_task = true; }).find("tasks[3]: 'task1' again (tasks[1])") !=
+        std::string::npos);
+  CHECK(with([](Spec& s) {
+          s.tasks = 0;
+          s.dims = {39, 6, 4};
+          s.success_count = 0;
+        }).find("tasks: at least one task") != std::string::npos);
+  CHECK(with([](Spec& s) {
+          s.producer = "tdgr \x1b]0;owned\x07";
+        }).find("producer: a control character at byte 5") != std::string::npos);
   CHECK(with([](Spec& s) { s.obs_dim = 0; }).find("obs_dim: expected 1") != std::string::npos);
 }
 
