@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "runtime/rng.hpp"
+#include "trainer/random_samples.hpp"
 #include "trainer/regularizers/ewc_penalty.hpp"
 #include "trainer/train_loop.hpp"
 
@@ -12,23 +13,9 @@ using namespace tdgr;
 
 namespace {
 
-SampleSet random_samples(int n, Rng& rng) {
-  SampleSet s;
-  s.inputs.resize(n, 49);
-  s.targets.resize(n, 4);
-  for (Eigen::Index i = 0; i < s.inputs.size(); ++i)
-    s.inputs.data()[i] = static_cast<float>(rng.uniform(-1, 1));
-  for (Eigen::Index i = 0; i < s.targets.size(); ++i)
-    s.targets.data()[i] = static_cast<float>(rng.uniform(-1, 1));
-  return s;
-}
+using test::random_samples;
 
-LearnerConfig small_learner() {
-  LearnerConfig c;
-  c.hidden = {6, 5};
-  c.lr = 1e-2;
-  return c;
-}
+LearnerConfig small_learner() { return test::small_learner({6, 5}); }
 
 }  // namespace
 

@@ -12,6 +12,7 @@
 #include "runtime/rng.hpp"
 #include "schema/policy_generated.h"
 #include "trainer/export.hpp"
+#include "trainer/random_samples.hpp"
 #include "trainer/regularizers/packnet_masks.hpp"
 #include "trainer/train_loop.hpp"
 
@@ -19,23 +20,9 @@ using namespace tdgr;
 
 namespace {
 
-SampleSet random_samples(int n, Rng& rng) {
-  SampleSet s;
-  s.inputs.resize(n, 49);
-  s.targets.resize(n, 4);
-  for (Eigen::Index i = 0; i < s.inputs.size(); ++i)
-    s.inputs.data()[i] = static_cast<float>(rng.uniform(-1, 1));
-  for (Eigen::Index i = 0; i < s.targets.size(); ++i)
-    s.targets.data()[i] = static_cast<float>(rng.uniform(-1, 1));
-  return s;
-}
+using test::random_samples;
 
-LearnerConfig small_learner() {
-  LearnerConfig c;
-  c.hidden = {12, 10};
-  c.lr = 1e-2;
-  return c;
-}
+LearnerConfig small_learner() { return test::small_learner({12, 10}); }
 
 std::vector<nn::Matrix<float>> values(Learner& l) {
   std::vector<nn::Matrix<float>> v;
