@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <string_view>
 
 #include "schema/generator_generated.h"
 
@@ -11,7 +12,10 @@ namespace tdgr {
 
 namespace {
 
-bool is(const flatbuffers::String* s, const char* text) { return s && std::strcmp(s->c_str(), text) == 0; }
+// (string_view, not strcmp on c_str(): GCC's -Wstringop-overread misreads the FlatBuffers table's size.)
+bool is(const flatbuffers::String* s, const char* text) {
+  return s && s->string_view() == std::string_view(text);
+}
 
 // A text field that would reach a terminal with an escape sequence in it.
 bool has_control_character(const flatbuffers::String* s) {
