@@ -19,7 +19,6 @@ class RunLock {
   RunLock(const RunLock&) = delete;
   RunLock& operator=(const RunLock&) = delete;
 
-  bool held() const { return fd_ >= 0; }
 
  private:
   int fd_ = -1;

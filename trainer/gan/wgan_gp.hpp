@@ -134,7 +134,6 @@ class StateGan {
   StateGan(const GanConfig& cfg, std::uint64_t seed);
 
   bool time_conditioned() const { return cfg_.time_conditioned; }
-  const GanConfig& config() const { return cfg_; }
   long long critic_steps() const { return critic_opt_.steps(); }
   long long num_params();  // the generator's
 

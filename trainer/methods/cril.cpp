@@ -162,10 +162,7 @@ class Cril final : public Method {
         SampleSet gen_pairs, gen_transitions;
         WindowSet gen_starts;
         rollout(ctx, replayed, real, gen_pairs, gen_transitions, gen_starts);
-        json::Value f;
-        f.set("tasks", replayed);
-        f.set("real_pairs", real);
-        f.set("generated_states", static_cast<long long>(gen_pairs.size()));
+        json::Value f = replay_record(replayed, real, static_cast<long long>(gen_pairs.size()));
         f.set("rollouts", static_cast<long long>(gen_starts.size()));
         report.phase("replay", f,
                      "replay: " + std::to_string(gen_starts.size()) + " rollouts, " +

@@ -53,11 +53,7 @@ class GanReplay final : public Method {
         const WindowSet generated =
             gan_.sample(plan.tasks, plan.starts, stage_seed(cfg, ctx.stage, "replay/gan"));
         SampleSet gen_samples = label_with_learner(ctx.learner, planned_inputs(generated, plan));
-        json::Value f;
-        f.set("tasks", replayed);
-        f.set("real_pairs", real);
-        f.set("generated_states", static_cast<long long>(gen_samples.size()));
-        report.phase("replay", f,
+        report.phase("replay", replay_record(replayed, real, static_cast<long long>(gen_samples.size())),
                      "replay: " + std::to_string(gen_samples.size()) + " GAN states of " +
                          std::to_string(replayed.size()) + " tasks");
         append_samples(samples, gen_samples);

@@ -62,10 +62,7 @@ class WindowReplay final : public Method {
       ctx.replay_s = timed([&] {
         WindowSet gen_windows;
         SampleSet gen_samples = generate(ctx, replayed, real, gen_windows);
-        json::Value f;
-        f.set("tasks", replayed);
-        f.set("real_pairs", real);
-        f.set("generated_states", static_cast<long long>(gen_samples.size()));
+        json::Value f = replay_record(replayed, real, static_cast<long long>(gen_samples.size()));
         f.set("generated_windows", static_cast<long long>(gen_windows.size()));
         report.phase("replay", f,
                      "replay: " + std::to_string(gen_samples.size()) + " states of " +

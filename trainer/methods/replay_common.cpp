@@ -28,6 +28,15 @@ GeneratorTraining replay_generator_training(const RunConfig& cfg) {
   return g;
 }
 
+json::Value replay_record(const std::vector<int>& replayed, long long real_pairs,
+                          long long generated_states) {
+  json::Value f;
+  f.set("tasks", replayed);
+  f.set("real_pairs", real_pairs);
+  f.set("generated_states", generated_states);
+  return f;
+}
+
 SampleSet label_with_learner(Learner& learner, nn::Matrix<float> inputs) {
   SampleSet s;
   s.inputs = std::move(inputs);

@@ -26,6 +26,10 @@ GeneratorTraining replay_generator_training(const RunConfig& cfg);
 // Generated learner inputs (N x 49) with the previous learner's raw outputs as targets.
 SampleSet label_with_learner(Learner& learner, nn::Matrix<float> inputs);
 
+// The replay phase's progress record: the replayed tasks, the stage's real pairs and the generated
+// states added to them (each method adds its own fields).
+json::Value replay_record(const std::vector<int>& replayed, long long real_pairs, long long generated_states);
+
 // Runs every job at once, the first on the calling thread and each other on a thread of its own, and
 // waits for all; then rethrows the first job's exception, if any.
 void run_concurrently(const std::vector<std::function<void()>>& jobs);

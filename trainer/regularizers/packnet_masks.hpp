@@ -25,7 +25,6 @@ namespace tdgr {
 struct PolicyMasks {
   std::vector<const std::uint8_t*> layer_owner;
   std::vector<int> task_owner_limit;
-  bool empty() const { return task_owner_limit.empty(); }
 };
 
 // The view with the masks' owner arrays attached (unchanged when masks is empty).
