@@ -13,3 +13,6 @@ target_link_libraries(tdgr_bench_replay PRIVATE tdgr_trainer CLI11::CLI11 tdgr_o
 
 add_executable(tdgr_bench_policy bench_policy.cpp)
 target_link_libraries(tdgr_bench_policy PRIVATE tdgr_trainer CLI11::CLI11 tdgr_options)
+
+add_executable(tdgr_bench_damage bench_damage.cpp)
+target_link_libraries(tdgr_bench_damage PRIVATE tdgr_trainer CLI11::CLI11 tdgr_options)

@@ -16,6 +16,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,7 @@
 #endif
 
 #include "bench/bench_cli.hpp"
+#include "runtime/checksum.hpp"
 #include "runtime/policy_model.hpp"
 #include "runtime/rng.hpp"
 #include "trainer/export.hpp"
@@ -187,6 +189,28 @@ int main(int argc, char** argv) {
       "(%ld hot calls, %ld cold; floor = weight bytes (and with masks one byte more a weight) / read "
       "bandwidth; hot p50 = %.1f GFLOP/s)\n",
       calls, std::max(200l, calls / 50), flops / (hot.p50 * 1e3));
+  // What the file's integrity check costs at load (start-up only, never in the loop): the whole load
+  // (checksum, FlatBuffers verification, every shape and finiteness check) against the checksum alone.
+  auto median_ms = [&](const std::function<void()>& f) {
+    std::vector<double> ms;
+    for (int i = 0; i < 21; ++i) {
+      const auto t0 = Clock::now();
+      f();
+      ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+    }
+    std::sort(ms.begin(), ms.end());
+    return ms[ms.size() / 2];
+  };
+  tdgr::PolicyModel reloaded;
+  volatile std::uint32_t crc_sink = 0;
+  const double load_ms = median_ms([&] { (void)tdgr::load_policy(buffer, bytes.size(), &reloaded); });
+  const double crc_ms = median_ms([&] { crc_sink = tdgr::crc32c(buffer, bytes.size()); });
+  (void)crc_sink;
+  std::printf(
+      "\nload (verify) of the %zu-byte file, median of 21: %.2f ms in all, of which the CRC-32C checksum "
+      "%.2f ms (%.2f GB/s, %.0f %% of the load)\n",
+      bytes.size(), load_ms, crc_ms, static_cast<double>(bytes.size()) / (crc_ms * 1e6),
+      100.0 * crc_ms / load_ms);
   if (torch) {
     const double t = torch_batch1_us(peer);
     if (t > 0)

@@ -6,6 +6,7 @@
 #include <cstring>
 #include <string_view>
 
+#include "runtime/checksum.hpp"
 #include "schema/generator_generated.h"
 
 namespace tdgr {
@@ -108,7 +109,7 @@ Status check_gan(const fb::Generator* g) {
 }
 
 // Every tensor's count and finiteness, and the totals.
-Status finish(const fb::Generator* g, GeneratorInfo* out) {
+Status finish(const fb::Generator* g, const ChecksumCheck& checksum, GeneratorInfo* out) {
   const auto bad = StatusCode::invalid_model;
   GeneratorInfo info;
   info.root = g;
@@ -129,6 +130,7 @@ Status finish(const fb::Generator* g, GeneratorInfo* out) {
   }
   info.num_tensors = static_cast<int>(ws->size());
   info.weight_bytes = static_cast<std::size_t>(info.num_params) * sizeof(float);
+  info.checksum = checksum;
   *out = info;
   return Status::success();
 }
@@ -145,13 +147,10 @@ Status load_generator(const void* data, std::size_t size, GeneratorInfo* out) {
   if (size < 12 || !fb::SizePrefixedGeneratorBufferHasIdentifier(bytes))
     return Status::error(bad, "not a tdgr generator (expected file identifier '%s')",
                          fb::GeneratorIdentifier());
-  const std::uint64_t expected = 4ull + flatbuffers::ReadScalar<flatbuffers::uoffset_t>(bytes);
-  if (expected != size)
-    return Status::error(bad, "%s: the file holds %zu bytes, its header says %llu",
-                         size < expected ? "truncated" : "trailing data", size,
-                         static_cast<unsigned long long>(expected));
   if (size >= FLATBUFFERS_MAX_BUFFER_SIZE) return Status::error(bad, "file too large for a FlatBuffer");
-  flatbuffers::Verifier verifier(bytes, size, 64, 10000000);
+  ChecksumCheck checksum;  // before anything else of the body is read
+  if (Status s = check_model_bytes(bytes, size, "generator", &checksum); !s) return s;
+  flatbuffers::Verifier verifier(bytes, checksum.payload_size, 64, 10000000);
   if (!fb::VerifySizePrefixedGeneratorBuffer(verifier))
     return Status::error(bad, "corrupt generator (FlatBuffers verification failed)");
   const fb::Generator* g = fb::GetSizePrefixedGenerator(bytes);
@@ -177,7 +176,7 @@ Status load_generator(const void* data, std::size_t size, GeneratorInfo* out) {
       return Status::error(bad, "wgan_gp: unet, schedule, normalization and standardization must be absent");
     Status st = check_gan(g);
     if (!st) return st;
-    return finish(g, out);
+    return finish(g, checksum, out);
   }
   if (!is(g->architecture(), "temporal_unet"))
     return Status::error(bad, "architecture: expected 'temporal_unet' in schema_version 1, found '%s'",
@@ -243,7 +242,7 @@ Status load_generator(const void* data, std::size_t size, GeneratorInfo* out) {
     }
   }
   if (!(s->clip_range() > 0)) return Status::error(bad, "schedule.clip_range: expected a positive number");
-  return finish(g, out);
+  return finish(g, checksum, out);
 }
 
 }  // namespace tdgr

@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "runtime/checksum.hpp"
 #include "runtime/status.hpp"
 
 namespace tdgr {
@@ -25,6 +26,7 @@ struct GeneratorInfo {
   std::size_t weight_bytes = 0;
   int num_tensors = 0;
   int num_tasks = 0;
+  ChecksumCheck checksum;  // verified, or absent in a file written before checksums
 };
 
 Status load_generator(const void* data, std::size_t size, GeneratorInfo* out);

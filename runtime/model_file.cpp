@@ -1,5 +1,7 @@
 #include "runtime/model_file.hpp"
 
+#include "runtime/checksum.hpp"
+
 #include <sys/stat.h>
 
 #include <cerrno>
@@ -48,7 +50,7 @@ Status check_model_header(const char* path, std::size_t size, const char* const*
   const std::uint64_t prefix =
       static_cast<std::uint64_t>(head[0]) | static_cast<std::uint64_t>(head[1]) << 8 |
       static_cast<std::uint64_t>(head[2]) << 16 | static_cast<std::uint64_t>(head[3]) << 24;
-  if (prefix + 4 != size)
+  if (prefix + 4 != size && prefix + 4 + kChecksumFooterBytes != size)  // with or without a checksum
     return Status::error(StatusCode::invalid_model, "%s: %s: the file holds %zu bytes, its header says %llu",
                          path, size < prefix + 4 ? "truncated" : "trailing data", size,
                          static_cast<unsigned long long>(prefix + 4));

@@ -23,7 +23,8 @@ PolicyBuffers lay_out_policy_buffers(Arena& a, const PolicyModel& m) {
   return b;
 }
 
-bool policy_step(const PolicyModel& m, int task_index, const PolicyBuffers& b, float* action) {
+bool policy_step(const PolicyModel& m, int task_index, const PolicyBuffers& b, float* action,
+                 bool* saturated) {
 #if defined(TDGR_HEAPFREE_SELFTEST_ALLOC)
   heapfree_selftest_sink = new float[static_cast<std::size_t>(m.input_dim())];
   delete[] heapfree_selftest_sink;
@@ -35,14 +36,18 @@ bool policy_step(const PolicyModel& m, int task_index, const PolicyBuffers& b, f
   if (m.input_scale)
     for (int i = 0; i < n; ++i) input[i] = input[i] * m.input_scale[i] + m.input_offset[i];
   mlp_forward(m.mlp, input, b.output, b.scratch, m.owner_limit(task_index));
-  bool finite = true;
+  bool finite = true, clipped = false;
   for (int i = 0; i < m.action_dim; ++i) {
     float y = b.output[i];
     if (m.output_scale) y = y * m.output_scale[i] + m.output_offset[i];
     finite = finite && std::isfinite(y);  // before clipping, which would hide an infinity
-    if (m.action_low) y = std::min(std::max(y, m.action_low[i]), m.action_high[i]);
+    if (m.action_low) {
+      clipped = clipped || y < m.action_low[i] || y > m.action_high[i];
+      y = std::min(std::max(y, m.action_low[i]), m.action_high[i]);
+    }
     action[i] = y;
   }
+  if (saturated) *saturated = clipped;
   return finite;
 }
 

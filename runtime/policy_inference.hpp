@@ -39,9 +39,11 @@ PolicyBuffers lay_out_policy_buffers(Arena& arena, const PolicyModel& model);
 // One step on laid-out buffers. On entry b.input[0, obs_dim) holds the observation; the rest of the
 // input is zeroed, the one-hot of task_index (0 .. num_tasks-1, not checked here) set to 1, the input
 // normalised, the network run, the output de-normalised and clipped into action[0, action_dim). Returns
-// false when an output was not finite before clipping (action then holds what was computed). Never
-// allocates, throws or logs.
-bool policy_step(const PolicyModel& model, int task_index, const PolicyBuffers& b, float* action);
+// false when an output was not finite before clipping (action then holds what was computed);
+// *saturated (when given) says whether the clip box changed any component. Never allocates, throws or
+// logs.
+bool policy_step(const PolicyModel& model, int task_index, const PolicyBuffers& b, float* action,
+                 bool* saturated = nullptr);
 
 struct InferencePlan {
   std::size_t arena_bytes = 0;                    // the arena PolicyInference::init needs

@@ -172,7 +172,9 @@ void PolicyLoop::act(const Task& task, double action[kActionDim]) {
   const double* obs = task.observation();
   for (int i = 0; i < kObsDim; ++i) buffers_.input[i] = static_cast<float>(obs[i]);
   float y[kActionDim];
-  const bool finite = policy_step(*model_, onehot_index_, buffers_, y);
+  bool saturated = false;
+  const bool finite = policy_step(*model_, onehot_index_, buffers_, y, &saturated);
+  faults_.saturated_actions += saturated;
   for (int i = 0; i < kActionDim; ++i) action[i] = y[i];
   if (!finite) {
     ++faults_.non_finite_action;

@@ -18,7 +18,8 @@
 //  - a deadline miss (the step's compute latency above the deadline, by default the control period):
 //    counted; the late action is still applied (the freshest one there is);
 //  - with LoopOptions::realtime, an overrun (policy + physics longer than the period): counted, and the
-//    next step starts at once instead of waiting for a tick already past.
+//    next step starts at once instead of waiting for a tick already past;
+//  - not a fault, reported beside them: a saturated action (an output outside the clip box, clipped).
 #include <cstddef>
 #include <cstdint>
 
@@ -85,10 +86,11 @@ struct FaultCounts {
   long faulted_episodes = 0;  // episodes ended by a MuJoCo fault
   long deadline_misses = 0;
   long overruns = 0;  // realtime only: steps (policy + physics) longer than the control period
-  long total() const {
-    return non_finite_action + bad_qacc + contact_full + constraint_full + bad_state + deadline_misses +
-           overruns;
-  }
+  // Not a fault: steps whose policy output lay outside the clip box in some component (the clip is the
+  // design; a policy that lives there, e.g. outputs of 1e30, shows it here).
+  long saturated_actions = 0;
+  long mujoco() const { return bad_qacc + contact_full + constraint_full + bad_state; }
+  long total() const { return non_finite_action + mujoco() + deadline_misses + overruns; }
 };
 
 class PolicyLoop final : public Controller {

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <string_view>
 
+#include "runtime/checksum.hpp"
 #include "schema/policy_generated.h"
 
 namespace tdgr {
@@ -149,13 +150,10 @@ Status load_policy(const void* data, std::size_t size, PolicyModel* out) {
   // alignment padding, is detected.
   if (size < 12 || !fb::SizePrefixedPolicyBufferHasIdentifier(bytes))
     return invalid("not a tdgr policy (expected file identifier '%s')", fb::PolicyIdentifier());
-  const std::uint64_t expected = 4ull + flatbuffers::ReadScalar<flatbuffers::uoffset_t>(bytes);
-  if (expected != size)
-    return invalid("%s: the file holds %zu bytes, its header says %llu",
-                   size < expected ? "truncated" : "trailing data", size,
-                   static_cast<unsigned long long>(expected));
   if (size >= FLATBUFFERS_MAX_BUFFER_SIZE) return invalid("file too large for a FlatBuffer");
-  flatbuffers::Verifier verifier(bytes, size);
+  ChecksumCheck checksum;  // before anything else of the body is read
+  if (Status s = check_model_bytes(bytes, size, "policy", &checksum); !s) return s;
+  flatbuffers::Verifier verifier(bytes, checksum.payload_size);
   if (!fb::VerifySizePrefixedPolicyBuffer(verifier))
     return invalid("corrupt policy (FlatBuffers verification failed)");
   const fb::Policy* p = fb::GetSizePrefixedPolicy(bytes);
@@ -166,6 +164,7 @@ Status load_policy(const void* data, std::size_t size, PolicyModel* out) {
   PolicyModel m;
   m.root = p;
   m.file_bytes = size;
+  m.checksum = checksum;
   const auto* tasks = p->tasks();
   if (tasks->size() > static_cast<flatbuffers::uoffset_t>(kMaxPolicyTasks))
     return invalid("tasks: at most %d, found %u", kMaxPolicyTasks, static_cast<unsigned>(tasks->size()));

@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "runtime/checksum.hpp"
 #include "runtime/mlp.hpp"
 #include "runtime/status.hpp"
 
@@ -39,6 +40,7 @@ struct PolicyModel {
   // mlp); nullptr for a policy without masks.
   const std::uint8_t* task_owner_limit = nullptr;
   std::size_t file_bytes = 0;
+  ChecksumCheck checksum;        // verified, or absent in a file written before checksums
   std::size_t weight_bytes = 0;  // bytes of weights and biases one forward reads
   long long num_params = 0;
 

@@ -59,6 +59,8 @@ endif()
 
 file(GLOB TDGR_INTEGRATION_TESTS CONFIGURE_DEPENDS integration/*.cpp)
 tdgr_test_executable(tdgr_integration_tests integration ${TDGR_INTEGRATION_TESTS})
+target_compile_definitions(tdgr_integration_tests PRIVATE TDGR_RUN_BIN="$<TARGET_FILE:tdgr-run>")
+add_dependencies(tdgr_integration_tests tdgr-run)
 
 file(GLOB TDGR_SLOW_TESTS CONFIGURE_DEPENDS slow/*.cpp)
 tdgr_test_executable(tdgr_slow_tests slow ${TDGR_SLOW_TESTS})

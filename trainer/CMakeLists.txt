@@ -4,6 +4,7 @@ file(GLOB TDGR_METHOD_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/met
 add_library(tdgr_trainer STATIC
   ${TDGR_METHOD_SOURCES}
   atomic_file.cpp
+  checksummed_file.cpp
   run_lock.cpp
   json.cpp
   dataset.cpp

@@ -5,6 +5,7 @@
 
 #include "schema/checkpoint_generated.h"
 #include "trainer/atomic_file.hpp"
+#include "trainer/checksummed_file.hpp"
 
 namespace tdgr {
 
@@ -86,11 +87,12 @@ void save_checkpoint(const std::string& path, const CheckpointData& c) {
   auto mv = b.CreateVector(models);
   fb::FinishCheckpointBuffer(
       b, fb::CreateCheckpoint(b, kCheckpointSchemaVersion, config, c.stages_done, metrics, mv));
-  write_file_atomic(path, std::string_view(reinterpret_cast<const char*>(b.GetBufferPointer()), b.GetSize()));
+  write_file_atomic(path, checksummed_bytes(b.GetBufferPointer(), b.GetSize()));
 }
 
 CheckpointData load_checkpoint(const std::string& path) {
-  const std::string bytes = read_file(path);
+  const std::string file = read_file(path);
+  const std::string_view bytes = verified_payload(file, path, "checkpoint", fb::CheckpointIdentifier());
   const auto* data = reinterpret_cast<const std::uint8_t*>(bytes.data());
   if (bytes.size() < 8 || !fb::CheckpointBufferHasIdentifier(data))
     throw std::runtime_error(path + ": not a tdgr checkpoint (expected file identifier 'TDGC')");

@@ -8,6 +8,7 @@
 #include "runtime/version.hpp"
 #include "schema/dataset_generated.h"
 #include "trainer/atomic_file.hpp"
+#include "trainer/checksummed_file.hpp"
 
 namespace tdgr {
 
@@ -46,7 +47,7 @@ std::string serialize_dataset(const Dataset& ds) {
   db.add_tasks(tasks);
   db.add_trajectories(trajv);
   fb::FinishDatasetBuffer(b, db.Finish());
-  return std::string(reinterpret_cast<const char*>(b.GetBufferPointer()), b.GetSize());
+  return checksummed_bytes(b.GetBufferPointer(), b.GetSize());
 }
 
 void save_dataset(const std::string& path, const Dataset& ds) {
@@ -84,7 +85,8 @@ void require_in_range(const std::string& path, const std::string& field, const f
 }
 }  // namespace
 
-Dataset parse_dataset(const std::string& bytes, const std::string& path) {
+Dataset parse_dataset(const std::string& file, const std::string& path) {
+  const std::string_view bytes = verified_payload(file, path, "dataset", fb::DatasetIdentifier());
   const auto* data = reinterpret_cast<const std::uint8_t*>(bytes.data());
   if (bytes.size() < 8 || !fb::DatasetBufferHasIdentifier(data))
     fail(path, "not a tdgr dataset (expected file identifier 'TDGD')");

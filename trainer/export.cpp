@@ -14,6 +14,7 @@
 #include "schema/policy_generated.h"
 #include "trainer/atomic_file.hpp"
 #include "trainer/checkpoint.hpp"
+#include "trainer/checksummed_file.hpp"
 #include "trainer/gan/wgan_gp.hpp"
 #include "trainer/json.hpp"
 #include "trainer/learner.hpp"
@@ -124,7 +125,7 @@ std::string generator_file_bytes(const RunConfig& cfg, const std::string& predic
       b.CreateVector(weights), b.CreateString(run_dir), b.CreateString(cfg.method),
       static_cast<std::uint32_t>(stage), standardization);
   fb::FinishSizePrefixedGeneratorBuffer(b, root);
-  return std::string(reinterpret_cast<const char*>(b.GetBufferPointer()), b.GetSize());
+  return checksummed_bytes(b.GetBufferPointer(), b.GetSize());
 }
 
 // The WGAN-GP generator of a --generator gan run (schema_version 2): its weights and BatchNorm running
@@ -162,7 +163,7 @@ std::string gan_generator_file_bytes(const RunConfig& cfg, const CheckpointData&
       b.CreateVector(tasks), b.CreateVector(lengths), pair.critic_steps(), 0.0, b.CreateVector(weights),
       b.CreateString(run_dir), b.CreateString(cfg.method), static_cast<std::uint32_t>(stage), 0, layout);
   fb::FinishSizePrefixedGeneratorBuffer(b, root);
-  return std::string(reinterpret_cast<const char*>(b.GetBufferPointer()), b.GetSize());
+  return checksummed_bytes(b.GetBufferPointer(), b.GetSize());
 }
 
 // Verifies bytes with the runtime's loader before anything is written: an export that the runtime
@@ -232,7 +233,7 @@ std::string policy_file_bytes(const MlpView& mlp, const PolicyProvenance& p,
   auto root = fb::CreatePolicy(b, version, b.CreateString(producer()), kObsDim, kActionDim, task_vec, kObsDim,
                                layer_vec, 0, 0, low_vec, high_vec, prov, limits);
   fb::FinishSizePrefixedPolicyBuffer(b, root);
-  return std::string(reinterpret_cast<const char*>(b.GetBufferPointer()), b.GetSize());
+  return checksummed_bytes(b.GetBufferPointer(), b.GetSize());
 }
 
 ExportResult export_run(const ExportOptions& opt) {

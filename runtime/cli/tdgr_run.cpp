@@ -36,6 +36,7 @@ struct Options {
   bool seed_given = false;
   double deadline_us = 0;
   bool realtime = false;
+  bool allow_faults = false;
 };
 
 struct AlignedFree {
@@ -126,9 +127,16 @@ int run_experts(const Options& opt, const std::vector<const tdgr::TaskEntry*>& e
   return 0;
 }
 
+void print_checksum(const tdgr::ChecksumCheck& c) {
+  char line[96];
+  tdgr::describe_checksum(c, line, sizeof line);
+  std::printf("  checksum %s\n", line);
+}
+
 void print_policy_header(const std::string& path, const tdgr::PolicyModel& m) {
   std::printf("policy %s: %s, %d layers, %lld parameters, %zu weight bytes, file %zu bytes\n", path.c_str(),
               m.producer(), m.mlp.num_layers, m.num_params, m.weight_bytes, m.file_bytes);
+  print_checksum(m.checksum);
   if (const tdgr::fb::Provenance* p = m.root->provenance())
     std::printf("  from %s: %s %s (preset %s, seed %llu), stage %u%s%s%s\n",
                 p->run_dir() ? p->run_dir()->c_str() : "?", p->benchmark() ? p->benchmark()->c_str() : "?",
@@ -140,14 +148,47 @@ void print_policy_header(const std::string& path, const tdgr::PolicyModel& m) {
 struct TaskRun {
   const char* name;
   double rate = 0, trainer = -1, mean_len = 0;
-  long faults = 0;
+  tdgr::FaultCounts faults;
   tdgr::RunPlan plan;
   std::size_t arena_used = 0;
   long stack_used = 0, stack_size = 0;
   tdgr::LatencySummary policy, step;
   double deadline_us = 0;
-  long overruns = 0;
 };
+
+// The run's verdict on its faults: a non-finite policy output or a MuJoCo fault (and, with --realtime,
+// a deadline miss or an overrun, where the period is a contract; without it a shared machine's
+// scheduler can stall a step) ends tdgr-run with exit 3 unless --allow-faults. Saturation is reported,
+// never fatal: the clip box is part of the design.
+int fault_exit(const Options& opt, const std::vector<TaskRun>& runs) {
+  tdgr::FaultCounts all;
+  long steps = 0;
+  for (const TaskRun& r : runs) {
+    all.non_finite_action += r.faults.non_finite_action;
+    all.faulted_episodes += r.faults.faulted_episodes;
+    all.bad_qacc += r.faults.bad_qacc;
+    all.contact_full += r.faults.contact_full;
+    all.constraint_full += r.faults.constraint_full;
+    all.bad_state += r.faults.bad_state;
+    all.deadline_misses += r.faults.deadline_misses;
+    all.overruns += r.faults.overruns;
+    all.saturated_actions += r.faults.saturated_actions;
+    steps += r.policy.total;
+  }
+  std::printf(
+      "\nfaults: %ld non-finite policy outputs (replaced by the last safe action), %ld episodes ended by "
+      "MuJoCo (bad acceleration %ld, contact buffer %ld, constraint buffer %ld, bad state %ld), %ld deadline "
+      "misses, %ld realtime overruns; %ld of %ld actions saturated (clipped)\n",
+      all.non_finite_action, all.faulted_episodes, all.bad_qacc, all.contact_full, all.constraint_full,
+      all.bad_state, all.deadline_misses, all.overruns, all.saturated_actions, steps);
+  const long fatal =
+      all.non_finite_action + all.faulted_episodes + (opt.realtime ? all.deadline_misses + all.overruns : 0);
+  if (fatal == 0 || opt.allow_faults) return 0;
+  std::fprintf(stderr,
+               "tdgr-run: error: %s: the run ended with %ld faults (see above; --allow-faults to exit 0)\n",
+               opt.model.c_str(), fatal);
+  return 3;
+}
 
 int run_model(const Options& opt, const std::vector<const tdgr::TaskEntry*>& entries) {
   // Start-up: every reservation happens here, before the first episode.
@@ -173,7 +214,8 @@ int run_model(const Options& opt, const std::vector<const tdgr::TaskEntry*>& ent
 
   std::vector<TaskRun> runs;
   runs.reserve(entries.size());
-  std::printf("%-18s %8s %8s %9s %7s\n", "task", "success", "trainer", "mean len", "faults");
+  std::printf("%-18s %8s %8s %9s %9s %7s %7s %6s\n", "task", "success", "trainer", "mean len", "nonfinite",
+              "mujoco", "misses", "sat %");
   double sum = 0, trainer_sum = 0;
   int trainer_n = 0;
   for (const tdgr::TaskEntry* e : entries) {
@@ -193,20 +235,18 @@ int run_model(const Options& opt, const std::vector<const tdgr::TaskEntry*>& ent
     if (!st) return fail(st.what());
     // The loop: nothing below allocates until the episodes are done.
     int successes = 0;
-    long success_steps = 0, faulted = 0;
+    long success_steps = 0;
     for (int ep = 0; ep < opt.episodes; ++ep) {
       const tdgr::EpisodeResult er = loop.run_episode(tdgr::policy_episode_seed(seed, e->info.name, ep));
       if (er.success) {
         ++successes;
         success_steps += er.steps;
       }
-      faulted += er.faults != 0;
     }
     r.rate = double(successes) / opt.episodes;
     r.mean_len = successes ? double(success_steps) / successes : 0;
     r.trainer = model.trainer_success(model.task_index(e->info.name));
-    r.faults = loop.faults().non_finite_action + loop.faults().faulted_episodes;
-    r.overruns = loop.faults().overruns;
+    r.faults = loop.faults();
     r.arena_used = loop.arena().high_water();
     r.stack_used = task->data()->maxuse_stack;
     r.stack_size = task->data()->nstack;
@@ -220,7 +260,9 @@ int run_model(const Options& opt, const std::vector<const tdgr::TaskEntry*>& ent
       trainer_sum += r.trainer;
       ++trainer_n;
     }
-    std::printf("%-18s %8.3f %8s %9.1f %7ld\n", r.name, r.rate, trainer, r.mean_len, r.faults);
+    const double sat = r.policy.total ? 100.0 * r.faults.saturated_actions / r.policy.total : 0.0;
+    std::printf("%-18s %8.3f %8s %9.1f %9ld %7ld %7ld %6.1f\n", r.name, r.rate, trainer, r.mean_len,
+                r.faults.non_finite_action, r.faults.faulted_episodes, r.faults.deadline_misses, sat);
     std::fflush(stdout);
     runs.push_back(r);
   }
@@ -252,13 +294,13 @@ int run_model(const Options& opt, const std::vector<const tdgr::TaskEntry*>& ent
   }
   if (opt.realtime)
     for (const TaskRun& r : runs)
-      std::printf("%-18s realtime overruns (step longer than the period): %ld\n", r.name, r.overruns);
+      std::printf("%-18s realtime overruns (step longer than the period): %ld\n", r.name, r.faults.overruns);
   if (!runs.empty())
     std::printf(
         "  policy = observation -> action; + physics = with the %d MuJoCo steps; misses: policy above the "
         "%.0f us deadline\n",
         tdgr::kSubsteps, runs[0].deadline_us);
-  return 0;
+  return fault_exit(opt, runs);
 }
 
 void print_lengths(const tdgr::fb::Generator* r) {
@@ -309,6 +351,7 @@ int inspect(const std::string& path) {
     std::printf("generator %s: %s, %s, %lld parameters in %d tensors, %zu weight bytes, file %zu bytes\n",
                 path.c_str(), r->producer() ? r->producer()->c_str() : "", r->architecture()->c_str(),
                 g.num_params, g.num_tensors, g.weight_bytes, size);
+    print_checksum(g.checksum);
     if (const tdgr::fb::GanConfig* c = r->gan()) {  // WGAN-GP (schema_version 2): no U-net, no schedule
       std::printf("  WGAN-GP generator: z %u, one-hot %u, hidden", c->noise_dim(), c->cond_channels());
       for (auto h : *c->hidden()) std::printf(" %u", h);
@@ -420,6 +463,9 @@ int main(int argc, char** argv) {
   app.add_option("--deadline-us", opt.deadline_us, "policy compute deadline (default: the control period)")
       ->check(CLI::Range(0.0, 1e9));
   app.add_flag("--realtime", opt.realtime, "--model: pace the loop on the wall clock at the control period");
+  app.add_flag("--allow-faults", opt.allow_faults,
+               "--model: exit 0 even when the run had faults (non-finite outputs, MuJoCo faults; with "
+               "--realtime also deadline misses and overruns), which otherwise exit 3");
   std::string inspect_path;
   CLI::App* ins =
       app.add_subcommand("inspect", "verify a model file and print what it holds and the memory plan");

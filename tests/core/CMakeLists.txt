@@ -2,7 +2,7 @@
 # CTest runs them through the toolchain's CMAKE_CROSSCOMPILING_EMULATOR (qemu). They read the fixture
 # (core_cases.hpp) from the source tree, which qemu's user mode sees as it is.
 set(TDGR_CORE_FIXTURES "${CMAKE_CURRENT_SOURCE_DIR}/fixtures")
-add_executable(tdgr_core_tests test_core_mlp.cpp test_core_policy.cpp)
+add_executable(tdgr_core_tests test_core_checksum.cpp test_core_mlp.cpp test_core_policy.cpp)
 target_link_libraries(tdgr_core_tests PRIVATE tdgr_doctest_main tdgr_runtime_core tdgr_runtime_files tdgr_options)
 target_include_directories(tdgr_core_tests PRIVATE "${PROJECT_SOURCE_DIR}/tests")
 target_compile_definitions(tdgr_core_tests PRIVATE TDGR_CORE_FIXTURES="${TDGR_CORE_FIXTURES}")

@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "runtime/checksum.hpp"
 #include "runtime/generator_file.hpp"
 #include "runtime/policy_inference.hpp"
 #include "runtime/policy_loop.hpp"
@@ -67,6 +68,13 @@ struct File {
     words.resize(bytes.size() / 8 + 1);
     std::memcpy(words.data(), bytes.data(), bytes.size());
     size = bytes.size();
+  }
+  char* bytes() { return reinterpret_cast<char*>(words.data()); }
+  // After an edit: the checksum footer written again, as a producer that wrote wrong values would have
+  // (so that the loader's value checks, not the checksum, are what refuses the file).
+  void reseal() {
+    write_checksum_footer(crc32c(bytes(), size - kChecksumFooterBytes),
+                          reinterpret_cast<std::uint8_t*>(bytes()) + size - kChecksumFooterBytes);
   }
 };
 
@@ -189,7 +197,8 @@ TEST_CASE("export: a t-DGR run exports its generator's EMA weights with its layo
     const std::ptrdiff_t offset =
         reinterpret_cast<const char*>(scale->data() + at) - reinterpret_cast<const char*>(file.words.data());
     const float v = at < 39 ? 0.0f : 0.5f;
-    std::memcpy(reinterpret_cast<char*>(broken.words.data()) + offset, &v, sizeof v);
+    std::memcpy(broken.bytes() + offset, &v, sizeof v);
+    broken.reseal();
     GeneratorInfo gb;
     CHECK_MESSAGE(std::string(load_generator(broken.words.data(), broken.size, &gb).what())
                           .find("standardization: task") != std::string::npos,
@@ -202,7 +211,8 @@ TEST_CASE("export: a t-DGR run exports its generator's EMA weights with its layo
     File broken = file;
     const std::ptrdiff_t offset =
         reinterpret_cast<const char*>(text->c_str()) - reinterpret_cast<const char*>(file.words.data());
-    reinterpret_cast<char*>(broken.words.data())[offset] = 'Q';
+    broken.bytes()[offset] = 'Q';
+    broken.reseal();
     GeneratorInfo gb;
     CHECK_MESSAGE(std::string(load_generator(broken.words.data(), broken.size, &gb).what()).find(message) !=
                       std::string::npos,
@@ -305,7 +315,8 @@ TEST_CASE(
   };
   auto refused = [&](std::ptrdiff_t at, const void* bytes, std::size_t n, const char* message) {
     File broken = file;
-    std::memcpy(reinterpret_cast<char*>(broken.words.data()) + at, bytes, n);
+    std::memcpy(broken.bytes() + at, bytes, n);
+    broken.reseal();
     GeneratorInfo gb;
     const std::string what = load_generator(broken.words.data(), broken.size, &gb).what();
     CHECK_MESSAGE(what.find(message) != std::string::npos, what);

@@ -4,12 +4,14 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <limits>
 #include <stdexcept>
 #include <string>
 
+#include "trainer/atomic_file.hpp"
 #include "trainer/checkpoint.hpp"
 #include "trainer/collect.hpp"
 #include "trainer/json.hpp"
@@ -90,6 +92,34 @@ TEST_CASE("train: a torn newest checkpoint falls back to the one before") {
   fs::resize_file(dir + "/run/checkpoints/stage-003.tdgrc", 100);  // as if killed mid-write
   const json::Value m = to_json(run_training(RunConfig{}, RunOptions{dir + "/run", true, true, 0}));
   CHECK(m.at("complete").as_bool());
+}
+
+TEST_CASE(
+    "train: a damaged newest checkpoint (a flipped byte, a zeroed block) is skipped for the one before") {
+  const std::string dir = tmp_dir("damaged");
+  RunConfig cfg = tiny_config(tiny_dataset(dir, 1));
+  cfg.epochs_per_stage = 1;
+  const json::Value whole = to_json(run_training(cfg, RunOptions{dir + "/whole", false, true, 0}));
+  for (const bool zero_block : {false, true}) {
+    const std::string run = dir + (zero_block ? "/zeroed" : "/flipped");
+    run_training(cfg, RunOptions{run, false, true, 3});
+    const std::string path = run + "/checkpoints/stage-003.tdgrc";
+    std::string bytes = read_file(path);
+    REQUIRE(bytes.size() > 3 * 4096);
+    if (zero_block)
+      std::fill(bytes.begin() + static_cast<long>(bytes.size() / 2),
+                bytes.begin() + static_cast<long>(bytes.size() / 2 + 4096), '\0');
+    else
+      bytes[bytes.size() / 2] ^= 0x10;  // before checksums, such a file resumed silently with other weights
+    write_file_atomic(path, bytes);
+    CHECK_THROWS_WITH_AS(load_checkpoint(path),
+                         doctest::Contains("checksum mismatch: the checkpoint is damaged"),
+                         std::runtime_error);
+    const json::Value m = to_json(run_training(RunConfig{}, RunOptions{run, true, true, 0}));
+    CHECK(m.at("complete").as_bool());
+    // Resumed from stage 2, so the run ends exactly as the uninterrupted one.
+    CHECK(json::dump(comparable(m)) == json::dump(comparable(whole)));
+  }
 }
 
 TEST_CASE("config: a config.json from before the U-net layout's rename reads with today's name") {

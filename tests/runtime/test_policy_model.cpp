@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -153,13 +154,20 @@ TEST_CASE("policy file: truncated at every length") {
   REQUIRE(load(bytes, &m).ok());
   for (std::size_t n = 0; n < bytes.size(); ++n) {
     const Status s = load(bytes.substr(0, n), &m);
+    if (n == bytes.size() - kChecksumFooterBytes) {  // just the footer cut off: a whole, unverified file
+      CHECK_MESSAGE(s.ok(), s.what());
+      CHECK(m.checksum.state == ChecksumCheck::absent);
+      continue;
+    }
     CHECK_MESSAGE(!s.ok(), "length ", n);
     CHECK(std::strlen(s.what()) > 0);
   }
 }
 
 TEST_CASE("policy file: random byte flips never crash, and what loads is usable") {
-  const std::string& bytes = small_policy();
+  // Without its checksum footer (a file written before checksums), so that flips reach the verifier and
+  // the loader's checks instead of stopping at the checksum.
+  const std::string bytes = small_policy().substr(0, small_policy().size() - kChecksumFooterBytes);
   Rng rng(11);
   int accepted = 0;
   std::vector<float> scratch(2 * kMaxPolicyDim);
@@ -183,6 +191,27 @@ TEST_CASE("policy file: random byte flips never crash, and what loads is usable"
     mlp_forward(m.mlp, in.data(), out.data(), scratch.data());
   }
   MESSAGE("byte flips: " << accepted << " of 3000 still verify (flips in weights or padding)");
+}
+
+TEST_CASE("policy file: any byte flip of a checksummed file is refused before the body is read") {
+  const std::string& bytes = small_policy();
+  PolicyModel m;
+  REQUIRE(load(bytes, &m).ok());
+  CHECK(m.checksum.state == ChecksumCheck::verified);
+  Rng rng(12);
+  for (int trial = 0; trial < 2000; ++trial) {
+    std::string b = bytes;
+    b[rng.next_u64() % b.size()] ^= static_cast<char>(1 + rng.next_u64() % 255);
+    REQUIRE_FALSE(load(b, &m).ok());
+  }
+  // A flip in the payload is named as damage, not as a malformed file.
+  std::string b = bytes;
+  b[bytes.size() / 2] ^= 1;
+  CHECK(std::string(load(b, &m).what()).find("checksum mismatch: the policy is damaged") == 0);
+  // Eight bytes that are not a footer are trailing data.
+  b = bytes;
+  std::memcpy(&b[b.size() - 4], "XXXX", 4);
+  CHECK(std::string(load(b, &m).what()).find("trailing data: 8 bytes after the policy") == 0);
 }
 
 TEST_CASE("policy file: wrong identifier, version, and foreign files") {

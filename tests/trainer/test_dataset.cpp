@@ -1,6 +1,7 @@
 // The dataset file: FlatBuffers round trip through the Verifier, and clear errors for bad files.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <limits>
@@ -68,13 +69,32 @@ TEST_CASE("dataset: round trip through a file and the Verifier") {
     CHECK(entry.path().string().find(".tmp.") == std::string::npos);
 }
 
+TEST_CASE("dataset: a damaged file is refused by its checksum, one written before checksums still loads") {
+  const std::string good = serialize_dataset(small_dataset());
+  // A flipped bit in an observation is well-formed and in range: only the checksum can see it.
+  const std::string payload = good.substr(0, good.size() - 8);
+  std::string flipped = good;
+  const std::size_t at = good.find(std::string("\x00\x00\x80\x3e", 4));  // 0.25f, a final observation
+  REQUIRE(at != std::string::npos);
+  flipped[at + 2] ^= 0x01;
+  CHECK(error_of(flipped).find("f.tdgrd: checksum mismatch: the dataset is damaged (stored crc32c") == 0);
+  std::string unprotected = payload;  // before: the same flip in a file without a footer loads
+  unprotected[at + 2] ^= 0x01;
+  CHECK(error_of(unprotected).empty());
+  CHECK(error_of(payload).empty());  // a file written before checksums
+  std::string zeroed = good;         // a block zeroed mid-file
+  std::fill(zeroed.begin() + static_cast<long>(good.size() / 3),
+            zeroed.begin() + static_cast<long>(good.size() / 2), '\0');
+  CHECK(error_of(zeroed).find("checksum mismatch") != std::string::npos);
+}
+
 TEST_CASE("dataset: truncated, foreign and inconsistent files give one clear error") {
   const std::string good = serialize_dataset(small_dataset());
   CHECK(error_of(good).empty());
   CHECK(error_of(good.substr(0, good.size() / 2)).find("truncated") != std::string::npos);
   CHECK(error_of("").find("identifier") != std::string::npos);
-  std::string foreign = good;
-  foreign[4] = 'X';  // the identifier sits at bytes 4..7
+  std::string foreign = good.substr(0, good.size() - 8);  // no checksum footer, as a foreign file
+  foreign[4] = 'X';                                       // the identifier sits at bytes 4..7
   CHECK(error_of(foreign).find("identifier 'TDGD'") != std::string::npos);
 
   Dataset wrong = small_dataset();

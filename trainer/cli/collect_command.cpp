@@ -2,7 +2,9 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "runtime/checksum.hpp"
 #include "runtime/task_registry.hpp"
+#include "trainer/atomic_file.hpp"
 
 #include "trainer/cli/commands.hpp"
 #include "trainer/expert_reference.hpp"
@@ -45,10 +47,15 @@ int run_collect(CollectArgs args) {
 }
 
 int run_data_info(const std::string& path) {
-  const Dataset ds = load_dataset(path);
+  const std::string bytes = read_file(path);
+  const Dataset ds = parse_dataset(bytes, path);  // the checksum first, then the whole file
+  char checksum[96];
+  describe_checksum(check_checksum_footer(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()),
+                    checksum, sizeof checksum);
   std::printf("%s: verified; %zu trajectories, %zu tasks, max_steps %u, actions %s, seed %llu\n",
               path.c_str(), ds.trajectories.size(), ds.tasks.size(), ds.max_steps,
               ds.actions_clipped ? "clipped" : "raw", static_cast<unsigned long long>(ds.seed));
+  std::printf("  checksum %s\n", checksum);
   for (size_t i = 0; i < ds.tasks.size(); ++i) {
     int n = 0;
     long steps = 0;

@@ -1,0 +1,35 @@
+#include "trainer/checksummed_file.hpp"
+
+#include <cstdint>
+#include <cstdio>
+#include <stdexcept>
+
+#include "runtime/checksum.hpp"
+
+namespace tdgr {
+
+std::string checksummed_bytes(const void* data, std::size_t size) {
+  std::string out(static_cast<const char*>(data), size);
+  std::uint8_t footer[kChecksumFooterBytes];
+  write_checksum_footer(crc32c(data, size), footer);
+  out.append(reinterpret_cast<const char*>(footer), sizeof footer);
+  return out;
+}
+
+std::string_view verified_payload(const std::string& bytes, const std::string& path, const char* what,
+                                  const char* identifier) {
+  const ChecksumCheck c =
+      check_checksum_footer(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size());
+  if (c.state == ChecksumCheck::mismatch) {
+    char detail[96];
+    std::snprintf(detail, sizeof detail, " (stored crc32c %08x, computed %08x)",
+                  static_cast<unsigned>(c.stored), static_cast<unsigned>(c.computed));
+    throw std::runtime_error(path + ": checksum mismatch: the " + what + " is damaged" + detail);
+  }
+  if (c.state == ChecksumCheck::absent && bytes.size() >= 8 && bytes.compare(4, 4, identifier, 4) == 0)
+    std::fprintf(stderr, "note: %s: no checksum (a %s written before checksums); read unverified\n",
+                 path.c_str(), what);
+  return std::string_view(bytes.data(), c.payload_size);
+}
+
+}  // namespace tdgr
