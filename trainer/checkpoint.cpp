@@ -25,7 +25,8 @@ flatbuffers::Offset<flatbuffers::Vector<flatbuffers::Offset<fb::Tensor>>> write_
 }
 
 std::vector<TensorData> read_tensors(const flatbuffers::Vector<flatbuffers::Offset<fb::Tensor>>* ts,
-                                     const std::string& path, const std::string& field) {
+                                     const std::string& path, const std::string& model,
+                                     const std::string& field) {
   std::vector<TensorData> out;
   if (!ts) return out;
   for (const fb::Tensor* t : *ts) {
@@ -34,10 +35,17 @@ std::vector<TensorData> read_tensors(const flatbuffers::Vector<flatbuffers::Offs
     d.rows = static_cast<int>(t->rows());
     d.cols = static_cast<int>(t->cols());
     if (size_t(t->rows()) * t->cols() != t->data()->size())
-      throw std::runtime_error(path + ": " + field + " '" + d.name + "': expected " +
+      throw std::runtime_error(path + ": model '" + model + "': " + field + " '" + d.name + "': expected " +
                                std::to_string(t->rows()) + "x" + std::to_string(t->cols()) +
                                " numbers, found " + std::to_string(t->data()->size()));
     d.data.assign(t->data()->begin(), t->data()->end());
+    // Values at every load, not only at restore: a NaN checkpoint is damage (a run whose loss turns
+    // non-finite stops before it writes one), and Adam's second moments are squares.
+    for (size_t i = 0; i < d.data.size(); ++i)
+      if (!std::isfinite(d.data[i]) || (field == "second_moments" && d.data[i] < 0))
+        throw std::runtime_error(
+            path + ": model '" + model + "': " + field + " '" + d.name + "'[" + std::to_string(i) +
+            "]: " + (std::isfinite(d.data[i]) ? "a negative second moment" : "not a finite number"));
     out.push_back(std::move(d));
   }
   return out;
@@ -110,14 +118,14 @@ CheckpointData load_checkpoint(const std::string& path) {
   for (const fb::ModelState* m : *c->models()) {
     ModelState s;
     s.name = m->name()->str();
-    s.params = read_tensors(m->params(), path, "params");
+    s.params = read_tensors(m->params(), path, s.name, "params");
     if (m->optimizer()) {
       s.has_optimizer = true;
       s.optimizer_steps = m->optimizer()->steps();
-      s.first_moments = read_tensors(m->optimizer()->first_moments(), path, "first_moments");
-      s.second_moments = read_tensors(m->optimizer()->second_moments(), path, "second_moments");
+      s.first_moments = read_tensors(m->optimizer()->first_moments(), path, s.name, "first_moments");
+      s.second_moments = read_tensors(m->optimizer()->second_moments(), path, s.name, "second_moments");
     }
-    s.buffers = read_tensors(m->buffers(), path, "buffers");
+    s.buffers = read_tensors(m->buffers(), path, s.name, "buffers");
     out.models.push_back(std::move(s));
   }
   return out;

@@ -238,7 +238,7 @@ TEST_CASE("train: a run whose loss turns non-finite stops with one line and is n
   CHECK_FALSE(fs::exists(dir + "/run/export/policy.tdgrp"));
 }
 
-TEST_CASE("train: a checkpoint holding a NaN is refused on resume, naming the tensor") {
+TEST_CASE("train: a checkpoint holding a NaN is refused at load, naming the tensor, and skipped on resume") {
   const std::string dir = tmp_dir("nan-checkpoint");
   RunConfig cfg = tiny_config(tiny_dataset(dir, 1));
   cfg.epochs_per_stage = 1;
@@ -247,11 +247,12 @@ TEST_CASE("train: a checkpoint holding a NaN is refused on resume, naming the te
   CheckpointData ck = load_checkpoint(path);
   for (ModelState& m : ck.models)
     if (m.name == "learner") m.params[2].data[5] = std::numeric_limits<float>::quiet_NaN();
-  save_checkpoint(path, ck);
-  CHECK_THROWS_WITH_AS(
-      run_training(RunConfig{}, RunOptions{dir + "/run", true, true, 0}),
-      doctest::Contains("stage-002.tdgrc: model 'learner': tensor 'fc1.weight'[5]: not a finite number"),
-      std::runtime_error);
+  save_checkpoint(path, ck);  // with a valid checksum: as a faulty producer would write it
+  CHECK_THROWS_WITH_AS(load_checkpoint(path),
+                       doctest::Contains("stage-002.tdgrc: model 'learner': params 'fc1.weight'[5]: not a finite number"),
+                       std::runtime_error);
+  // Resuming takes the good checkpoint before it (stage 1) and finishes.
+  CHECK(to_json(run_training(RunConfig{}, RunOptions{dir + "/run", true, true, 0})).at("complete").as_bool());
 }
 
 TEST_CASE("train: one writer per run folder, a killed writer's lock and temporaries do not block the next") {
