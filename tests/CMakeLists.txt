@@ -46,15 +46,23 @@ tdgr_test_executable(tdgr_unit_tests unit ${TDGR_UNIT_TESTS})
 # Memory-bound tests replace the global operator new, so they live in an executable of their own.
 file(GLOB TDGR_MEMORY_TESTS CONFIGURE_DEPENDS memory/*.cpp)
 tdgr_test_executable(tdgr_memory_tests memory ${TDGR_MEMORY_TESTS})
-target_compile_definitions(tdgr_unit_tests PRIVATE TDGR_FUZZ_CORPUS="${CMAKE_CURRENT_SOURCE_DIR}/runtime/fuzz_corpus")
+target_compile_definitions(tdgr_unit_tests PRIVATE TDGR_FUZZ_CORPUS="${CMAKE_CURRENT_SOURCE_DIR}/runtime/fuzz_corpus"
+                           TDGR_TRAINER_FUZZ_CORPUS="${CMAKE_CURRENT_SOURCE_DIR}/trainer/fuzz_corpus")
 
-# The model loaders' libFuzzer target: an opt-in clang build of its own (tests/runtime/fuzz_loader.sh).
+# The loaders' libFuzzer targets: an opt-in clang build of its own (scripts/fuzz.sh).
 option(TDGR_FUZZ "Build the libFuzzer target of the model loaders (clang; CMAKE_CXX_FLAGS with fuzzer-no-link)" OFF)
 if(TDGR_FUZZ)
   add_executable(tdgr_fuzz_loader runtime/fuzz_loader.cpp)
   target_include_directories(tdgr_fuzz_loader PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
   target_link_libraries(tdgr_fuzz_loader PRIVATE tdgr_runtime tdgr_options)
   target_link_options(tdgr_fuzz_loader PRIVATE -fsanitize=fuzzer,address,undefined)
+  foreach(kind dataset checkpoint config)  # the trainer's loaders, one target a file kind
+    add_executable(tdgr_fuzz_${kind} trainer/fuzz_trainer.cpp)
+    target_include_directories(tdgr_fuzz_${kind} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+    target_compile_definitions(tdgr_fuzz_${kind} PRIVATE TDGR_FUZZ_KIND=${kind})
+    target_link_libraries(tdgr_fuzz_${kind} PRIVATE tdgr_trainer tdgr_options)
+    target_link_options(tdgr_fuzz_${kind} PRIVATE -fsanitize=fuzzer,address,undefined)
+  endforeach()
 endif()
 
 file(GLOB TDGR_INTEGRATION_TESTS CONFIGURE_DEPENDS integration/*.cpp)

@@ -98,8 +98,9 @@ void save_checkpoint(const std::string& path, const CheckpointData& c) {
   write_file_atomic(path, checksummed_bytes(b.GetBufferPointer(), b.GetSize()));
 }
 
-CheckpointData load_checkpoint(const std::string& path) {
-  const std::string file = read_file(path);
+CheckpointData load_checkpoint(const std::string& path) { return parse_checkpoint(read_file(path), path); }
+
+CheckpointData parse_checkpoint(const std::string& file, const std::string& path) {
   const std::string_view bytes = verified_payload(file, path, "checkpoint", fb::CheckpointIdentifier());
   const auto* data = reinterpret_cast<const std::uint8_t*>(bytes.data());
   if (bytes.size() < 8 || !fb::CheckpointBufferHasIdentifier(data))

@@ -37,6 +37,8 @@ struct CheckpointData {
 void save_checkpoint(const std::string& path, const CheckpointData& ckpt);
 // Throws std::runtime_error("PATH: FIELD: ...") for a file that is not a valid checkpoint.
 CheckpointData load_checkpoint(const std::string& path);
+// The same from a file's bytes (`path` names it in messages).
+CheckpointData parse_checkpoint(const std::string& file, const std::string& path);
 
 // One matrix as a named tensor, and back (throws "SOURCE: tensor 'NAME': expected RxC, found ..." when
 // the shapes differ).

@@ -1,4 +1,4 @@
-// libFuzzer target for the runtime's model loaders (an opt-in build; see tests/runtime/fuzz_loader.sh).
+// libFuzzer target for the runtime's model loaders (an opt-in build; see scripts/fuzz.sh).
 // Its corpus, tests/runtime/fuzz_corpus/, is replayed by the CI test runtime/test_fuzz_corpus.cpp.
 #include <cstddef>
 #include <cstdint>

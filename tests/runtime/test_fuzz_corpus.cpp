@@ -1,4 +1,4 @@
-// Replays the loader fuzzer's corpus (tests/runtime/fuzz_corpus/, see fuzz_loader.sh) in CI, under the
+// Replays the loader fuzzer's corpus (tests/runtime/fuzz_corpus/, see scripts/fuzz.sh) in CI, under the
 // ci and asan builds: every input gives a status and no crash, and the valid seeds load.
 // TDGR_WRITE_FUZZ_SEEDS=DIR writes the seed files again (small policies and a generator, their truncations).
 #include <doctest/doctest.h>
