@@ -2,11 +2,22 @@
 
 #include <cstdint>
 #include <cstdio>
+#include <mutex>
+#include <set>
 #include <stdexcept>
 
 #include "runtime/checksum.hpp"
 
 namespace tdgr {
+namespace {
+// A run reads its dataset more than once (and a fuzzer a million times): the note once a file a process.
+bool first_note_for(const std::string& path) {
+  static std::mutex mu;
+  static std::set<std::string> noted;
+  std::lock_guard<std::mutex> lock(mu);
+  return noted.insert(path).second;
+}
+}  // namespace
 
 std::string checksummed_bytes(const void* data, std::size_t size) {
   std::string out(static_cast<const char*>(data), size);
@@ -26,7 +37,8 @@ std::string_view verified_payload(const std::string& bytes, const std::string& p
                   static_cast<unsigned>(c.stored), static_cast<unsigned>(c.computed));
     throw std::runtime_error(path + ": checksum mismatch: the " + what + " is damaged" + detail);
   }
-  if (c.state == ChecksumCheck::absent && bytes.size() >= 8 && bytes.compare(4, 4, identifier, 4) == 0)
+  if (c.state == ChecksumCheck::absent && bytes.size() >= 8 && bytes.compare(4, 4, identifier, 4) == 0 &&
+      first_note_for(path))
     std::fprintf(stderr, "note: %s: no checksum (a %s written before checksums); read unverified\n",
                  path.c_str(), what);
   return std::string_view(bytes.data(), c.payload_size);

@@ -13,7 +13,8 @@ std::string checksummed_bytes(const void* data, std::size_t size);
 // The payload of a file read whole, without its footer. Throws std::runtime_error
 // "PATH: checksum mismatch: the WHAT is damaged (stored crc32c ..., computed ...)". A file without a
 // footer is returned whole; when it is one of ours (its FlatBuffers `identifier` at bytes 4..7), written
-// before checksums, a note says so on stderr (a foreign file gets only the caller's error).
+// before checksums, a note says so on stderr, once a path a process (a foreign file gets only the
+// caller's error).
 std::string_view verified_payload(const std::string& bytes, const std::string& path, const char* what,
                                   const char* identifier);
 
