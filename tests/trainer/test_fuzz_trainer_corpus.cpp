@@ -107,7 +107,7 @@ TEST_CASE("trainer fuzz corpus: every input loads or is refused with a message, 
       valid += ok;
       ++files;
     }
-    MESSAGE(k.folder << ": " << files << " corpus inputs, " << valid << " of them valid");
+    MESSAGE(std::string(k.folder) << ": " << files << " corpus inputs, " << valid << " of them valid");
     CHECK(files >= 3);
     CHECK(valid >= 1);
   }
