@@ -37,9 +37,15 @@ std::string float_bytes(const float* p, std::size_t n) {
   return std::string(reinterpret_cast<const char*>(p), n * 4);
 }
 
-Loaded load_policy_file(const std::string& bytes) {
+// The loaders want 8-byte aligned buffers, as a file read into a caller's block is.
+std::vector<std::uint64_t> aligned_copy(const std::string& bytes) {
   std::vector<std::uint64_t> words(bytes.size() / 8 + 1);
   std::memcpy(words.data(), bytes.data(), bytes.size());
+  return words;
+}
+
+Loaded load_policy_file(const std::string& bytes) {
+  const std::vector<std::uint64_t> words = aligned_copy(bytes);
   tdgr::PolicyModel m;
   const tdgr::Status s = tdgr::load_policy(words.data(), bytes.size(), &m);
   if (!s) return {false, "", s.what()};
@@ -61,8 +67,7 @@ Loaded load_policy_file(const std::string& bytes) {
 }
 
 Loaded load_generator_file(const std::string& bytes) {
-  std::vector<std::uint64_t> words(bytes.size() / 8 + 1);
-  std::memcpy(words.data(), bytes.data(), bytes.size());
+  const std::vector<std::uint64_t> words = aligned_copy(bytes);
   tdgr::GeneratorInfo g;
   const tdgr::Status s = tdgr::load_generator(words.data(), bytes.size(), &g);
   if (!s) return {false, "", s.what()};

@@ -72,16 +72,6 @@ ChecksumCheck check_checksum_footer(const std::uint8_t* bytes, std::size_t size)
   return verify_footer(bytes, size - kChecksumFooterBytes);
 }
 
-ChecksumCheck check_checksum_footer_after(const std::uint8_t* bytes, std::size_t size,
-                                          std::size_t payload_size) {
-  if (size != payload_size + kChecksumFooterBytes || std::memcmp(bytes + size - 4, kChecksumMagic, 4) != 0) {
-    ChecksumCheck r;
-    r.payload_size = size;  // no footer: the caller's size check then names what is wrong
-    return r;
-  }
-  return verify_footer(bytes, payload_size);
-}
-
 Status check_model_bytes(const std::uint8_t* bytes, std::size_t size, const char* what,
                          ChecksumCheck* check) {
   *check = ChecksumCheck{};
@@ -91,10 +81,12 @@ Status check_model_bytes(const std::uint8_t* bytes, std::size_t size, const char
                          size < payload + kChecksumFooterBytes ? "truncated" : "trailing data", size,
                          static_cast<unsigned long long>(payload),
                          size > payload ? " and a checksum footer of 8" : "");
-  *check = check_checksum_footer_after(bytes, size, static_cast<std::size_t>(payload));
-  if (size != payload && check->state == ChecksumCheck::absent)
+  check->payload_size = size;
+  if (size == payload) return Status::success();  // written before checksums
+  if (std::memcmp(bytes + size - 4, kChecksumMagic, 4) != 0)
     return Status::error(StatusCode::invalid_model,
                          "trailing data: 8 bytes after the %s, not a checksum footer", what);
+  *check = verify_footer(bytes, static_cast<std::size_t>(payload));
   if (check->state == ChecksumCheck::mismatch)
     return Status::error(StatusCode::invalid_model,
                          "checksum mismatch: the %s is damaged (stored crc32c %08x, computed %08x)", what,

@@ -30,14 +30,11 @@ struct ChecksumCheck {
 };
 // Whether `bytes` ends in a footer (its magic), and if so whether the CRC of what precedes it matches.
 ChecksumCheck check_checksum_footer(const std::uint8_t* bytes, std::size_t size);
-// For size-prefixed model files, whose prefix says where the payload ends: a footer is expected exactly
-// when the file is kChecksumFooterBytes longer than the payload.
-ChecksumCheck check_checksum_footer_after(const std::uint8_t* bytes, std::size_t size,
-                                          std::size_t payload_size);
 
 // A size-prefixed model file (policy, generator) of `size` bytes: its uint32 prefix (read by the caller
 // after checking size >= 4) against the size, with or without a footer, then the checksum. *check gets
-// the footer's state; the FlatBuffer is the first check->payload_size bytes. `what` names the kind.
+// the footer's state; the FlatBuffer is the first check->payload_size bytes. `what` names the kind. The
+// prefix says where the payload ends, so a footer is expected exactly when the file is 8 bytes longer.
 Status check_model_bytes(const std::uint8_t* bytes, std::size_t size, const char* what, ChecksumCheck* check);
 // The checksum's line for `inspect`: "crc32c 1a2b3c4d (verified)" or "none (...)".
 void describe_checksum(const ChecksumCheck& check, char* out, std::size_t capacity);

@@ -91,6 +91,18 @@ struct FaultCounts {
   long saturated_actions = 0;
   long mujoco() const { return bad_qacc + contact_full + constraint_full + bad_state; }
   long total() const { return non_finite_action + mujoco() + deadline_misses + overruns; }
+  FaultCounts& operator+=(const FaultCounts& o) {
+    non_finite_action += o.non_finite_action;
+    bad_qacc += o.bad_qacc;
+    contact_full += o.contact_full;
+    constraint_full += o.constraint_full;
+    bad_state += o.bad_state;
+    faulted_episodes += o.faulted_episodes;
+    deadline_misses += o.deadline_misses;
+    overruns += o.overruns;
+    saturated_actions += o.saturated_actions;
+    return *this;
+  }
 };
 
 class PolicyLoop final : public Controller {

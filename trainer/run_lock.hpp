@@ -19,7 +19,6 @@ class RunLock {
   RunLock(const RunLock&) = delete;
   RunLock& operator=(const RunLock&) = delete;
 
-
  private:
   int fd_ = -1;
 };

@@ -164,15 +164,7 @@ int fault_exit(const Options& opt, const std::vector<TaskRun>& runs) {
   tdgr::FaultCounts all;
   long steps = 0;
   for (const TaskRun& r : runs) {
-    all.non_finite_action += r.faults.non_finite_action;
-    all.faulted_episodes += r.faults.faulted_episodes;
-    all.bad_qacc += r.faults.bad_qacc;
-    all.contact_full += r.faults.contact_full;
-    all.constraint_full += r.faults.constraint_full;
-    all.bad_state += r.faults.bad_state;
-    all.deadline_misses += r.faults.deadline_misses;
-    all.overruns += r.faults.overruns;
-    all.saturated_actions += r.faults.saturated_actions;
+    all += r.faults;
     steps += r.policy.total;
   }
   std::printf(

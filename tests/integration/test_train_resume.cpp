@@ -248,9 +248,10 @@ TEST_CASE("train: a checkpoint holding a NaN is refused at load, naming the tens
   for (ModelState& m : ck.models)
     if (m.name == "learner") m.params[2].data[5] = std::numeric_limits<float>::quiet_NaN();
   save_checkpoint(path, ck);  // with a valid checksum: as a faulty producer would write it
-  CHECK_THROWS_WITH_AS(load_checkpoint(path),
-                       doctest::Contains("stage-002.tdgrc: model 'learner': params 'fc1.weight'[5]: not a finite number"),
-                       std::runtime_error);
+  CHECK_THROWS_WITH_AS(
+      load_checkpoint(path),
+      doctest::Contains("stage-002.tdgrc: model 'learner': params 'fc1.weight'[5]: not a finite number"),
+      std::runtime_error);
   // Resuming takes the good checkpoint before it (stage 1) and finishes.
   CHECK(to_json(run_training(RunConfig{}, RunOptions{dir + "/run", true, true, 0})).at("complete").as_bool());
 }
