@@ -2,7 +2,8 @@
 # verification, planning, the arena and policy inference. No MuJoCo, no file system, no heap (not one
 # reference to malloc, free, operator new or delete: tests/heapfree); builds for any target
 # (toolchains/). Eigen and FlatBuffers are used as header-only libraries.
-set(TDGR_CORE_SOURCES checksum.cpp mlp.cpp policy_model.cpp policy_inference.cpp generator_file.cpp)
+set(TDGR_CORE_SOURCES checksum.cpp mlp.cpp policy_model.cpp policy_inference.cpp generator_file.cpp
+    unet_layout.cpp)
 list(TRANSFORM TDGR_CORE_SOURCES PREPEND "${CMAKE_CURRENT_SOURCE_DIR}/")
 set(TDGR_CORE_SOURCES "${TDGR_CORE_SOURCES}" PARENT_SCOPE)  # tests/heapfree builds them once more
 # The core's settings, for it and for tests/heapfree's copy of it.

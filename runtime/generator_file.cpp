@@ -7,6 +7,7 @@
 #include <string_view>
 
 #include "runtime/checksum.hpp"
+#include "runtime/unet_layout.hpp"
 #include "schema/generator_generated.h"
 
 namespace tdgr {
@@ -108,6 +109,52 @@ Status check_gan(const fb::Generator* g) {
   return Status::success();
 }
 
+// The diffusion generator's tensors against the U-net its UnetConfig describes, in order.
+Status check_unet(const fb::Generator* g) {
+  const fb::UnetConfig* c = g->unet();
+  UnetShape u;
+  u.horizon = c->horizon();
+  u.state_channels = c->state_channels();
+  u.cond_channels = c->cond_channels();
+  u.dim = c->dim();
+  std::uint32_t mults[16];  // check_unet_shape allows at most 16 levels
+  u.levels = c->dim_mults()->size();
+  for (std::uint32_t k = 0; k < u.levels && k < 16; ++k) mults[k] = c->dim_mults()->Get(k);
+  u.dim_mults = mults;
+  u.attention = c->attention();
+  u.traj_time = c->traj_time();
+  u.input_skip = c->input_skip();
+  if (Status s = check_unet_shape(u); !s) return s;
+  struct Cursor {
+    const flatbuffers::Vector<flatbuffers::Offset<fb::GeneratorTensor>>* weights;
+    flatbuffers::uoffset_t next;
+  } cursor{g->weights(), 0};
+  const Status s = for_each_unet_tensor(
+      u,
+      [](const UnetTensor& want, void* context) -> Status {
+        const auto bad = StatusCode::invalid_model;
+        auto* at = static_cast<Cursor*>(context);
+        if (at->next >= at->weights->size())
+          return Status::error(bad, "weights: '%s' missing (only %u tensors)", want.name,
+                               at->weights->size());
+        const fb::GeneratorTensor* t = at->weights->Get(at->next);
+        if (!is(t->name(), want.name))
+          return Status::error(bad, "weights[%u]: expected '%s', found '%s'", at->next, want.name,
+                               t->name()->c_str());
+        if (t->rows() != want.rows || t->cols() != want.cols)
+          return Status::error(bad, "weights[%u] '%s': expected %u x %u, found %u x %u", at->next, want.name,
+                               want.rows, want.cols, t->rows(), t->cols());
+        ++at->next;
+        return Status::success();
+      },
+      &cursor);
+  if (!s) return s;
+  if (cursor.next != g->weights()->size())
+    return Status::error(StatusCode::invalid_model, "weights: %u tensors past the U-net's %u",
+                         g->weights()->size() - cursor.next, cursor.next);
+  return Status::success();
+}
+
 // Every tensor's count and finiteness, and the totals.
 Status finish(const fb::Generator* g, const ChecksumCheck& checksum, GeneratorInfo* out) {
   const auto bad = StatusCode::invalid_model;
@@ -185,17 +232,16 @@ Status load_generator(const void* data, std::size_t size, GeneratorInfo* out) {
     return Status::error(bad, "unet and schedule: required for temporal_unet");
   if (g->gan()) return Status::error(bad, "gan: only in schema_version %u", kGanGeneratorSchemaVersion);
   const fb::UnetConfig* u = g->unet();
-  if (u->horizon() < 1 || u->state_channels() < 1 || u->dim() < 1 || u->dim_mults()->size() < 1)
-    return Status::error(bad, "unet: horizon, state_channels, dim and dim_mults must be positive");
   if (u->cond_channels() != g->tasks()->size())
     return Status::error(bad, "unet.cond_channels: expected %u (one per task), found %u", g->tasks()->size(),
                          u->cond_channels());
+  // What the header promises, checked (issue 22, case 7): a file can verify and still mean nothing.
+  if (u->layout() && !is_known_unet_layout(u->layout()->c_str()))
+    return Status::error(bad, "unet.layout: expected tiny, small, small-skip, quarter or paper, found '%s'",
+                         u->layout()->c_str());
+  if (Status st = check_unet(g); !st) return st;
   const fb::Schedule* s = g->schedule();
   if (s->timesteps() < 1) return Status::error(bad, "schedule.timesteps: expected a positive number");
-  // What the header promises, checked (issue 22, case 7): a file can verify and still mean nothing.
-  for (flatbuffers::uoffset_t i = 0; i < u->dim_mults()->size(); ++i)
-    if (u->dim_mults()->Get(i) < 1)
-      return Status::error(bad, "unet.dim_mults[%u]: expected a positive factor", i);
   if (!is(s->kind(), "cosine")) return Status::error(bad, "schedule.kind: expected 'cosine'");
   if (!(std::isfinite(s->cosine_s()) && s->cosine_s() > 0 && s->cosine_s() < 1))
     return Status::error(bad, "schedule.cosine_s: expected a number in (0, 1), found %g", s->cosine_s());

@@ -218,6 +218,24 @@ TEST_CASE("export: a t-DGR run exports its generator's EMA weights with its layo
                       std::string::npos,
                   message);
   }
+  // Well-formed and not this net: a renamed tensor, a wider level than the tensors hold, an unknown layout
+  // name (issue 22, case 7: "tensors that do not fit the U-net").
+  auto offset_of = [&](const void* p) {
+    return reinterpret_cast<const char*>(p) - reinterpret_cast<const char*>(file.words.data());
+  };
+  auto refused = [&](std::ptrdiff_t at, const void* bytes, std::size_t n, const std::string& message) {
+    File broken = file;
+    std::memcpy(broken.bytes() + at, bytes, n);
+    broken.reseal();
+    GeneratorInfo gb;
+    const std::string what = load_generator(broken.words.data(), broken.size, &gb).what();
+    CHECK_MESSAGE(what.find(message) != std::string::npos, what);
+  };
+  const fb::GeneratorTensor* t7 = g.root->weights()->Get(7);
+  refused(offset_of(t7->name()->c_str()), "X", 1, "weights[7]: expected '" + t7->name()->str() + "'");
+  const std::uint32_t three = 3;  // tiny's mults 1, 2 -> 1, 3: level 2 is 24 wide, its tensors 16
+  refused(offset_of(g.root->unet()->dim_mults()->data() + 1), &three, sizeof three, ": expected 24 x ");
+  refused(offset_of(g.root->unet()->layout()->c_str()), "T", 1, "unet.layout: expected");
   // Truncated and foreign generator files are refused with a clear message.
   GeneratorInfo bad;
   CHECK(std::string(load_generator(file.words.data(), file.size - 1, &bad).what()).find("truncated") !=

@@ -11,6 +11,7 @@
 
 #include "runtime/fuzz_loader.hpp"
 #include "runtime/policy_test_util.hpp"
+#include "runtime/unet_layout.hpp"
 #include "schema/generator_generated.h"
 
 using namespace tdgr;
@@ -18,14 +19,36 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// The smallest U-net the loader accepts (dim 8, one level, 3 state and 2 task channels), its tensors
+// listed by the runtime's own layout walk.
 std::string tiny_generator() {
   flatbuffers::FlatBufferBuilder b;
   std::vector<flatbuffers::Offset<fb::GeneratorTensor>> ws;
-  for (int i = 0; i < 2; ++i)
-    ws.push_back(fb::CreateGeneratorTensor(b, b.CreateString("w" + std::to_string(i)), 2, 3,
-                                           b.CreateVector(std::vector<float>(6, 0.25f * i))));
-  std::vector<std::uint32_t> mults{1, 2};
-  auto unet = fb::CreateUnetConfig(b, b.CreateString("tiny"), 2, 3, 2, 4, b.CreateVector(mults), false, true);
+  std::vector<std::uint32_t> mults{1};
+  UnetShape shape;
+  shape.horizon = 2;
+  shape.state_channels = 3;
+  shape.cond_channels = 2;
+  shape.dim = 8;
+  shape.dim_mults = mults.data();
+  shape.levels = 1;
+  struct Context {
+    flatbuffers::FlatBufferBuilder* b;
+    std::vector<flatbuffers::Offset<fb::GeneratorTensor>>* ws;
+  } context{&b, &ws};
+  const Status listed = for_each_unet_tensor(
+      shape,
+      [](const UnetTensor& t, void* c) {
+        auto* at = static_cast<Context*>(c);
+        const std::vector<float> data(static_cast<std::size_t>(t.rows) * t.cols, 0.25f);
+        at->ws->push_back(fb::CreateGeneratorTensor(*at->b, at->b->CreateString(t.name), t.rows, t.cols,
+                                                    at->b->CreateVector(data)));
+        return Status::success();
+      },
+      &context);
+  REQUIRE(listed.ok());
+  auto unet = fb::CreateUnetConfig(b, b.CreateString("tiny"), shape.horizon, shape.state_channels,
+                                   shape.cond_channels, shape.dim, b.CreateVector(mults), false, false);
   auto sched = fb::CreateSchedule(b, b.CreateString("cosine"), 10, 0.008, 0.9999, b.CreateString("epsilon"),
                                   b.CreateString("l1"), true, b.CreateString("ddim"), 4);
   std::vector<flatbuffers::Offset<flatbuffers::String>> tasks{b.CreateString("a"), b.CreateString("b")};
