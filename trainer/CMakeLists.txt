@@ -28,6 +28,8 @@ add_library(tdgr_trainer STATIC
   run.cpp
   run_eta.cpp
   run_folder.cpp
+  sweep.cpp
+  sweep_runner.cpp
   parallel.cpp
   build_info.cpp
   figures.cpp
@@ -39,6 +41,7 @@ add_library(tdgr_trainer STATIC
   replay/oracle_replay.cpp
   replay/replay_fidelity.cpp
   cli/train_command.cpp
+  cli/sweep_command.cpp
   cli/report_command.cpp
   cli/collect_command.cpp
   diffusion/gaussian_diffusion.cpp

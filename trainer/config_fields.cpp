@@ -171,6 +171,34 @@ void copy_field(const ConfigField& field, const RunConfig& from, RunConfig& to) 
       field.member);
 }
 
+json::Value field_value(const ConfigField& field, const RunConfig& c) { return value_of(field, c); }
+
+void set_field(const ConfigField& field, const json::Value& value, RunConfig& to) {
+  if (std::holds_alternative<DerivedValue>(field.member))
+    throw std::logic_error(std::string("set_field: ") + field.key + " is derived");
+  read_into(field, value, to);
+}
+
+std::string config_difference(const RunConfig& a, const RunConfig& b) {
+  std::string out;
+  int listed = 0;
+  for (const ConfigField& f : kFields) {
+    // the thread count does not change results; the data's checksum is filled in when the run starts
+    if (std::holds_alternative<DerivedValue>(f.member) || std::strcmp(f.key, "threads") == 0 ||
+        std::strcmp(f.key, "fnv1a64") == 0)
+      continue;
+    const json::Value va = value_of(f, a), vb = value_of(f, b);
+    if (json::dump(va, 0) == json::dump(vb, 0)) continue;
+    if (++listed > 3) {
+      out += ", ...";
+      break;
+    }
+    out += (out.empty() ? "" : ", ") + std::string(*f.section ? f.section + std::string(".") : "") + f.key +
+           " " + json::dump(va, 0) + " vs " + json::dump(vb, 0);
+  }
+  return out;
+}
+
 // Sections are written where their first row stands, so config.json's order is the table's.
 json::Value to_json(const RunConfig& c) {
   json::Value v = json::Value::object();

@@ -52,5 +52,13 @@ const std::vector<ConfigField>& config_fields();
 const ConfigField* config_field_by_flag(const std::string& flag);
 // Copies one field's value from `from` to `to` (a flag's value over a preset's).
 void copy_field(const ConfigField& field, const RunConfig& from, RunConfig& to);
+// One field's value as config.json writes it.
+json::Value field_value(const ConfigField& field, const RunConfig& c);
+// Sets one field from a JSON value (a number or a string, as config.json holds it); throws naming
+// `where` and what was expected.
+void set_field(const ConfigField& field, const json::Value& value, RunConfig& to);
+// "" when a and b are the same run; otherwise the first fields that differ, as "seed 1 vs 2". Neither the
+// thread count (results do not depend on it) nor the data's checksum (found when a run starts) count.
+std::string config_difference(const RunConfig& a, const RunConfig& b);
 
 }  // namespace tdgr

@@ -13,6 +13,7 @@
 #include "trainer/build_info.hpp"
 #include "trainer/checkpoint.hpp"
 #include "trainer/collect.hpp"
+#include "trainer/config_fields.hpp"
 #include "trainer/evaluate.hpp"
 #include "trainer/export.hpp"
 #include "trainer/figures.hpp"
@@ -102,6 +103,15 @@ std::vector<double> load_reference_success(const std::string& run_dir) {
 
 namespace {
 
+// tdgr train --continue: the folder's run must be the one asked for.
+void require_same_run(const RunConfig& stored, RunConfig given, const std::string& dir) {
+  if (!given.data_path.empty()) given.data_path = fs::absolute(given.data_path).lexically_normal().string();
+  const std::string differs = config_difference(stored, given);
+  if (!differs.empty())
+    throw std::runtime_error(dir + ": holds a run of another configuration (" + differs +
+                             "); use another --out");
+}
+
 // The folder a run writes to, checked, and (when resuming) the checkpoint it continues from.
 struct RunStart {
   RunLock lock;  // held for the life of the run: one writer per folder
@@ -121,12 +131,15 @@ RunStart open_run_folder(RunConfig cfg, const RunOptions& opt, const RunFolder& 
   if (const int n = remove_stale_temporaries(opt.out_dir))
     std::fprintf(stderr, "tdgr: removed %d temporary file%s left by a writer that was stopped mid-write\n", n,
                  n == 1 ? "" : "s");
-  if (opt.resume) {
+  const bool resume = opt.resume || (opt.continue_run && folder.checkpoint_dir_in_use());
+  if (resume) {
     if (!folder.newest_checkpoint(&start.checkpoint, &start.checkpoint_path))
       throw std::runtime_error(opt.out_dir + ": no checkpoint to resume from");
     // The run continues with the configuration it started with.
-    cfg =
+    RunConfig stored =
         config_from_json(json::parse(start.checkpoint.config_json, start.checkpoint_path + ": config_json"));
+    if (opt.continue_run) require_same_run(stored, cfg, opt.out_dir);
+    cfg = std::move(stored);
   } else {
     validate(cfg);
     // Absolute, so that `tdgr train --resume` finds it from any working directory.
@@ -387,6 +400,15 @@ class TrainingRun {
 }  // namespace
 
 RunMetrics run_training(RunConfig cfg, const RunOptions& opt) {
+  if (opt.continue_run && !opt.out_dir.empty() && fs::exists(RunFolder(opt.out_dir).metrics_path())) {
+    RunMetrics done = load_run_metrics(opt.out_dir);
+    if (done.complete) {
+      require_same_run(config_from_json(json::parse_file(RunFolder(opt.out_dir).config_path())), cfg,
+                       opt.out_dir);
+      std::fprintf(stderr, "tdgr: %s: complete; nothing to do\n", opt.out_dir.c_str());
+      return done;
+    }
+  }
   return TrainingRun(std::move(cfg), opt).run();
 }
 

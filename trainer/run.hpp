@@ -10,9 +10,12 @@ namespace tdgr {
 
 struct RunOptions {
   std::string out_dir;
-  bool resume = false;        // continue after the newest complete checkpoint in out_dir
+  bool resume = false;  // continue after the newest complete checkpoint in out_dir
   bool quiet = false;         // no status line on stderr
   int stop_after_stages = 0;  // > 0: stop (as if killed) once this many stages are done; for tests
+  // Whatever out_dir holds: nothing is started, a stopped run of the same configuration resumed, a
+  // finished one read back (a sweep's command, the same on every attempt: tdgr train --continue).
+  bool continue_run = false;
 };
 
 // Runs (or resumes) a training run and returns what its metrics.json holds at the end. Throws

@@ -35,11 +35,25 @@ struct AblateArgs {
   std::vector<std::string> samplers;
 };
 
+// tdgr sweep [FILE]: the product of the file's axes and the --axis flags, one run folder per point under
+// --out (trainer/sweep.hpp); run locally (--jobs), printed (--print-commands), written as a Slurm array
+// (--slurm, --submit), or only listed (--status).
+struct SweepArgs {
+  std::string file;
+  TrainArgs base;  // --out, --preset and run flags: every point's settings (after the file's)
+  bool preset_given = false;
+  std::vector<std::string> axes;  // "seed=1,2,3"
+  int jobs = 1;
+  bool print_commands = false, slurm = false, submit = false, status = false;
+  std::string time_limit = "04:00:00", partition;
+};
+
 // The resolved configuration of tdgr train's flags (also the base of an ablation's runs).
 RunConfig resolve_run_config(const TrainArgs& a);
 
 int run_collect(CollectArgs args);
 int run_ablate(const AblateArgs& args);
+int run_sweep(const SweepArgs& args);
 int run_train(const TrainArgs& args);
 // format: markdown (default) | csv | latex.
 int run_report(const std::vector<std::string>& runs, const std::string& reference_run,

@@ -75,6 +75,9 @@ int main(int argc, char** argv) {
   tr->add_option("--preset", train.preset, "smoke | quick | default | paper");
   add_run_flags(tr, train, train_flags);
   tr->add_flag("--resume", train.run.resume, "continue the run in --out from its newest checkpoint");
+  tr->add_flag("--continue", train.run.continue_run,
+               "start the run, or resume it if --out holds a stopped one of this configuration, or read it "
+               "back if complete (the same command for every attempt: tdgr sweep's)");
   tr->add_flag("--quiet", train.run.quiet, "no progress line");
 
   tdgr::AblateArgs ablate;
@@ -92,6 +95,27 @@ int main(int argc, char** argv) {
       ->delimiter(',');
   add_run_flags(ab, ablate.base, ablate_flags);
   ab->add_flag("--quiet", ablate.base.run.quiet, "no progress line");
+
+  tdgr::SweepArgs sweep;
+  CLI::App* sw = app.add_subcommand(
+      "sweep", "run every combination of a sweep's axes, each in a run folder of its own (local, or Slurm)");
+  std::vector<CLI::Option*> sweep_flags;
+  sw->add_option("FILE", sweep.file, "sweep file (JSON: preset, settings, axes); optional with --axis");
+  sw->add_option("--out", sweep.base.run.out_dir,
+                 "directory of the sweep: runs/NAME, logs/NAME.log (required)");
+  CLI::Option* sweep_preset =
+      sw->add_option("--preset", sweep.base.preset, "smoke | quick | default | paper");
+  sw->add_option("--axis", sweep.axes, "FLAG=V1,V2,...: one more axis (after the file's), e.g. seed=1,2,3");
+  add_run_flags(sw, sweep.base, sweep_flags);  // every point's settings; --threads: see its help below
+  sw->add_option("--jobs", sweep.jobs, "runs at a time, locally; --threads is split between them")
+      ->check(CLI::Range(1, 256));
+  sw->add_flag("--print-commands", sweep.print_commands,
+               "print one shell command per run, for any scheduler");
+  sw->add_flag("--slurm", sweep.slurm, "write OUT/sweep.sbatch, a job array of the runs not yet complete");
+  sw->add_flag("--submit", sweep.submit, "with --slurm: submit it with sbatch");
+  sw->add_option("--time", sweep.time_limit, "with --slurm: each task's time limit (requeued before it)");
+  sw->add_option("--partition", sweep.partition, "with --slurm: the partition");
+  sw->add_flag("--status", sweep.status, "print each run's state and stop");
 
   std::vector<std::string> report_runs;
   std::string report_reference;
@@ -155,8 +179,17 @@ int main(int argc, char** argv) {
   if (*info && info_path.empty()) return usage_error("data-info: a dataset FILE is required");
   if (*rep && report_runs.empty()) return usage_error("report: at least one RUN directory is required");
   if (*tr && train.run.out_dir.empty()) return usage_error("train: --out DIR is required");
+  if (*tr && train.run.resume && train.run.continue_run)
+    return usage_error("train: --resume and --continue exclude each other");
   if (*ty && toy.out.empty()) return usage_error("toy: --out DIR is required");
   if (*ab && ablate.base.run.out_dir.empty()) return usage_error("ablate: --out DIR is required");
+  if (*sw && sweep.base.run.out_dir.empty()) return usage_error("sweep: --out DIR is required");
+  if (*sw && sweep.submit && !sweep.slurm) return usage_error("sweep: --submit goes with --slurm");
+  if (*sw && sweep.print_commands + sweep.slurm + sweep.status > 1)
+    return usage_error("sweep: --print-commands, --slurm and --status exclude each other");
+  sweep.preset_given = sweep_preset->count() > 0;
+  for (CLI::Option* o : sweep_flags)
+    if (o->count()) sweep.base.overrides.push_back(o->get_name());
   if (*ex && exp.run_dir.empty()) return usage_error("export: --run DIR is required");
   if (*fid && fidelity_run.empty()) return usage_error("fidelity: --run DIR is required");
   for (CLI::Option* o : ablate_flags)
@@ -169,6 +202,7 @@ int main(int argc, char** argv) {
     if (*tr) return tdgr::run_train(train);
     if (*ty) return tdgr::run_toy(toy);
     if (*ab) return tdgr::run_ablate(ablate);
+    if (*sw) return tdgr::run_sweep(sweep);
     if (*rep) return tdgr::run_report(report_runs, report_reference, report_format);
     if (*ex) return tdgr::run_export(exp);
     if (*fid) return tdgr::run_fidelity(fidelity_run, fidelity_stage);

@@ -1,0 +1,223 @@
+#include "trainer/sweep.hpp"
+
+#include <filesystem>
+#include <set>
+#include <stdexcept>
+#include <type_traits>
+#include <variant>
+
+#include "trainer/config_fields.hpp"
+#include "trainer/run_folder.hpp"
+#include "trainer/run_metrics.hpp"
+
+namespace fs = std::filesystem;
+
+namespace tdgr {
+
+namespace {
+
+std::string flag_of(const std::string& key) { return key.rfind("--", 0) == 0 ? key : "--" + key; }
+
+bool is_text_field(const ConfigField& f) {
+  return std::holds_alternative<std::string RunConfig::*>(f.member);
+}
+
+bool is_path_flag(const std::string& flag) { return flag == "--data" || flag == "--reference"; }
+
+const ConfigField& field_of(const std::string& flag, const std::string& where) {
+  if (flag == "--threads")
+    throw std::runtime_error(where +
+                             ": --threads is the sweep's to split between its runs (tdgr sweep --threads)");
+  const ConfigField* f = config_field_by_flag(flag);
+  if (!f) throw std::runtime_error(where + ": '" + flag + "' is not a flag of tdgr train");
+  return *f;
+}
+
+// The value as the command line writes it.
+std::string flag_text(const json::Value& v) { return v.is_string() ? v.as_string() : json::dump(v, 0); }
+
+// A folder-name piece: letters, digits, '.' and '-' kept, anything else '-'.
+std::string name_piece(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    const bool keep =
+        (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '.' || c == '-';
+    out += keep ? c : '-';
+  }
+  return out.empty() ? "empty" : out;
+}
+
+}  // namespace
+
+SweepSetting make_setting(const std::string& key, const json::Value& value, const std::string& where) {
+  const std::string flag = flag_of(key);
+  const ConfigField& f = field_of(flag, where);
+  const bool text = is_text_field(f);
+  if (text ? !value.is_string() : !value.is_number())
+    throw std::runtime_error(where + ": " + flag + " expects " + (text ? "a string" : "a number") +
+                             ", found " + json::dump(value, 0));
+  SweepSetting s{flag, value};
+  if (is_path_flag(flag) && !value.as_string().empty())
+    s.value = json::Value(fs::absolute(value.as_string()).lexically_normal().string());
+  RunConfig scratch;
+  try {
+    set_field(f, value, scratch);
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(where + ": " + flag + ": " + e.what());
+  }
+  return s;
+}
+
+SweepAxis parse_axis(const std::string& text) {
+  const std::string where = "--axis " + text;
+  const size_t eq = text.find('=');
+  if (eq == std::string::npos || eq == 0 || eq + 1 == text.size())
+    throw std::runtime_error(where + ": expected FLAG=VALUE,VALUE,... (e.g. seed=1,2,3)");
+  SweepAxis axis;
+  axis.flag = flag_of(text.substr(0, eq));
+  const bool as_text = is_text_field(field_of(axis.flag, where));
+  const std::string list = text.substr(eq + 1);
+  size_t start = 0;
+  while (start <= list.size()) {
+    const size_t comma = std::min(list.find(',', start), list.size());
+    const std::string piece = list.substr(start, comma - start);
+    json::Value v;
+    if (as_text) {
+      v = json::Value(piece);
+    } else {
+      try {
+        v = json::parse(piece, where);
+      } catch (const std::runtime_error&) {
+        throw std::runtime_error(where + ": '" + piece + "' is not a number");
+      }
+    }
+    axis.values.push_back(make_setting(axis.flag, v, where).value);
+    start = comma + 1;
+  }
+  return axis;
+}
+
+SweepSpec load_sweep_file(const std::string& path) {
+  const json::Value root = json::parse_file(path);
+  if (!root.is_object()) throw std::runtime_error(path + ": expected a JSON object");
+  SweepSpec spec;
+  for (const auto& [key, value] : root.as_object()) {
+    const std::string where = path + ": " + key;
+    if (key == "preset") {
+      spec.preset = value.as_string();
+    } else if (key == "settings") {
+      for (const auto& [flag, v] : value.as_object())
+        spec.settings.push_back(make_setting(flag, v, where + "." + flag));
+    } else if (key == "axes") {
+      for (const auto& [flag, vs] : value.as_object()) {
+        SweepAxis axis{flag_of(flag), {}};
+        if (!vs.is_array() || vs.as_array().empty())
+          throw std::runtime_error(where + "." + flag + ": expected a non-empty array of values");
+        for (size_t i = 0; i < vs.as_array().size(); ++i)
+          axis.values.push_back(
+              make_setting(flag, vs.as_array()[i], where + "." + flag + "[" + std::to_string(i) + "]").value);
+        spec.axes.push_back(std::move(axis));
+      }
+    } else {
+      throw std::runtime_error(where + ": unknown key; expected preset, settings and axes");
+    }
+  }
+  return spec;
+}
+
+std::vector<SweepPoint> expand_sweep(const SweepSpec& spec) {
+  std::set<std::string> axis_flags;
+  for (const SweepAxis& a : spec.axes)
+    if (!axis_flags.insert(a.flag).second)
+      throw std::runtime_error("sweep: the axis " + a.flag + " is given twice");
+  size_t total = 1;
+  for (const SweepAxis& a : spec.axes) total *= a.values.size();
+  std::vector<SweepPoint> points;
+  std::set<std::string> names;
+  for (size_t index = 0; index < total; ++index) {
+    SweepPoint p;
+    for (const SweepSetting& s : spec.settings)
+      if (!axis_flags.count(s.flag)) p.settings.push_back(s);
+    // index in mixed radix, the first axis slowest
+    size_t rest = index, stride = total;
+    for (const SweepAxis& a : spec.axes) {
+      stride /= a.values.size();
+      const json::Value& v = a.values[rest / stride];
+      rest %= stride;
+      p.settings.push_back({a.flag, v});
+      p.name += (p.name.empty() ? "" : "_") + a.flag.substr(2) + "-" + name_piece(flag_text(v));
+    }
+    if (p.name.empty()) p.name = "run";
+    if (!names.insert(p.name).second)
+      throw std::runtime_error("sweep: two points are both named '" + p.name +
+                               "' (values that differ only in characters a folder name cannot hold)");
+    p.config = preset_config(spec.preset);
+    for (const SweepSetting& s : p.settings) set_field(*config_field_by_flag(s.flag), s.value, p.config);
+    try {
+      validate(p.config);
+    } catch (const std::exception& e) {
+      throw std::runtime_error("sweep: point " + p.name + ": " + e.what());
+    }
+    points.push_back(std::move(p));
+  }
+  return points;
+}
+
+std::vector<std::string> train_arguments(const SweepSpec& spec, const SweepPoint& point,
+                                         const std::string& run_dir, int threads) {
+  std::vector<std::string> args{"train", "--continue", "--out", run_dir, "--preset", spec.preset};
+  for (const SweepSetting& s : point.settings) {
+    args.push_back(s.flag);
+    args.push_back(flag_text(s.value));
+  }
+  if (threads > 0) {
+    args.push_back("--threads");
+    args.push_back(std::to_string(threads));
+  }
+  args.push_back("--quiet");
+  return args;
+}
+
+std::string shell_quote(const std::string& word) {
+  bool plain = !word.empty();
+  for (char c : word)
+    plain = plain && ((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                      std::string("-_./=:,+@%").find(c) != std::string::npos);
+  if (plain) return word;
+  std::string out = "'";
+  for (char c : word) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+RunStatus run_status(const std::string& run_dir) {
+  const RunFolder folder(run_dir);
+  RunStatus st;
+  if (fs::exists(folder.metrics_path())) {
+    try {
+      const RunMetrics m = load_run_metrics(run_dir);
+      st.state = m.complete ? RunState::complete : RunState::stopped;
+      st.stages_done = m.stages_done();
+      st.stages = static_cast<int>(m.stages.size());
+      st.average_success = m.summary.average_success;
+      return st;
+    } catch (const std::exception&) {
+      // unreadable: the run resumes from its checkpoints and rewrites it
+    }
+  }
+  if (fs::is_directory(run_dir) && folder.checkpoint_dir_in_use()) st.state = RunState::stopped;
+  return st;
+}
+
+const char* run_state_name(RunState s) {
+  switch (s) {
+    case RunState::not_started:
+      return "not started";
+    case RunState::stopped:
+      return "stopped";
+    case RunState::complete:
+      return "complete";
+  }
+  return "?";
+}
+
+}  // namespace tdgr
