@@ -92,7 +92,9 @@ const std::vector<ConfigField> kFields = {
     F{"replay", "window_norm", &R::window_norm, "--window-norm",
       "generator windows: task (standardised per task and channel) | none", "\"none\""},
     F{"replay", "source", &R::replay_source, "--replay",
-      "tdgr, dgr: generator | oracle (stored real trajectories; a diagnostic)", "\"generator\""},
+      "tdgr, dgr: generator | oracle (stored real trajectories; a diagnostic) | buffer (the oracle's "
+      "replay from a buffer of copies of every past stage's data: the memory a replay buffer takes)",
+      "\"generator\""},
     F{"replay", "generator", &R::generator, "--generator",
       "tdgr, dgr, cril: diffusion | gan (WGAN-GP over single states)", "\"diffusion\""},
     F{"replay", "gan_hidden", &R::gan_hidden, nullptr, nullptr, "[256, 512, 1024, 2048]"},

@@ -82,8 +82,8 @@ std::vector<StageWork> stage_work(const RunConfig& cfg, const Method& method,
       w.generator_steps = static_cast<double>(stage_generator_steps(cfg, static_cast<int>(s)));
     w.eval_episodes = static_cast<double>(cfg.eval_episodes) *
                       static_cast<double>(method.eval_tasks(stages, static_cast<int>(s)).size());
-    // the oracle's replay is a copy, not a sampler: no replay time to speak of
-    if (cfg.replay_source == "oracle") w.replay_states = 0;
+    // stored replay is a copy, not a sampler: no replay time to speak of
+    if (cfg.replay_source != "generator") w.replay_states = 0;
     work.push_back(w);
   }
   return work;

@@ -137,20 +137,21 @@ void validate(const RunConfig& c) {
   if (c.window_norm != "task" && c.window_norm != "none")
     throw std::runtime_error("--window-norm: unknown normalisation '" + c.window_norm +
                              "'; valid: task, none");
-  if (c.replay_source != "generator" && c.replay_source != "oracle")
+  const bool stored_replay = c.replay_source == "oracle" || c.replay_source == "buffer";
+  if (c.replay_source != "generator" && !stored_replay)
     throw std::runtime_error("--replay: unknown replay source '" + c.replay_source +
-                             "'; valid: generator, oracle");
+                             "'; valid: generator, oracle, buffer");
   if (c.generator != "diffusion" && c.generator != "gan")
     throw std::runtime_error("--generator: unknown generator '" + c.generator + "'; valid: diffusion, gan");
   if (c.generator == "gan" && !method.generator)
     throw std::runtime_error("--generator gan: only for a method with a generator (tdgr, dgr, cril); " +
                              c.method + " has none");
-  if (c.generator == "gan" && c.replay_source == "oracle")
-    throw std::runtime_error(
-        "--replay oracle: with --generator diffusion only (it stands in for the windows)");
-  if (c.replay_source == "oracle" && !method.window_replay)
-    throw std::runtime_error(
-        "--replay oracle: only for --method tdgr or dgr (it replays through their budget)");
+  if (c.generator == "gan" && stored_replay)
+    throw std::runtime_error("--replay " + c.replay_source +
+                             ": with --generator diffusion only (it stands in for the windows)");
+  if (stored_replay && !method.window_replay)
+    throw std::runtime_error("--replay " + c.replay_source +
+                             ": only for --method tdgr or dgr (it replays through their budget)");
   positive("--horizon", c.horizon);
   positive("--gen-steps", c.gen_steps);
   if (c.gen_warmup_steps < 0) throw std::runtime_error("--gen-warmup-steps: expected 0 or more");

@@ -15,6 +15,9 @@
 //            every frame is a learner sample.
 //   oracle   (--replay oracle, a diagnostic) stored real trajectories of the same tasks through the
 //            same budget and labelling (replay/oracle_replay.hpp); the generator is not trained.
+//   buffer   (--replay buffer) the oracle's replay, drawn from a buffer that holds a copy of every past
+//            stage's trajectories, as a method that stores real data must: the same results as the
+//            oracle, with the memory a growing replay buffer takes (the bounded-memory contrast).
 // Generated windows (with their starts) join the generator's training set for the stage, beside the
 // real windows of the stage's own data.
 #include <array>
@@ -41,7 +44,8 @@ class WindowReplay final : public Method {
   WindowReplay(const RunConfig& cfg, bool time_conditioned)
       : gen_(make_unet_generator(cfg.unet, cfg.horizon, time_conditioned, replay_generator_training(cfg),
                                  derive_seed(cfg.seed, "generator"))),
-        oracle_(cfg.replay_source == "oracle"),
+        oracle_(cfg.replay_source != "generator"),
+        buffered_(cfg.replay_source == "buffer"),
         fidelity_sampling_(replay_sample_options(cfg, 0)) {
     fidelity_sampling_.seed = kProbeSeed;  // the same noise after every stage, so the rows compare
   }
@@ -123,6 +127,12 @@ class WindowReplay final : public Method {
     const RunConfig& cfg = ctx.config;
     const long long share =
         replay_samples_per_task(cfg.replay_ratio, real, static_cast<int>(replayed.size()));
+    if (buffered_) {
+      fill_buffer(ctx);
+      return label_with_learner(ctx.learner,
+                                oracle_replay_inputs(buffer_, buffer_stages_, ctx.stage, replayed, share,
+                                                     stage_seed(cfg, ctx.stage, "replay/oracle")));
+    }
     if (oracle_)
       return label_with_learner(ctx.learner,
                                 oracle_replay_inputs(ctx.data, ctx.stages, ctx.stage, replayed, share,
@@ -132,8 +142,27 @@ class WindowReplay final : public Method {
     return label_with_learner(ctx.learner, planned_inputs(out, plan));
   }
 
+  // Copies every stage before ctx.stage into the buffer (after a resume, all of them at once), keeping the
+  // stages' order, so that the oracle's draw from it is the oracle's draw from the dataset.
+  void fill_buffer(const StageContext& ctx) {
+    buffer_.tasks = ctx.data.tasks;
+    while (static_cast<int>(buffer_stages_.size()) < ctx.stage) {
+      const Stage& from = ctx.stages[buffer_stages_.size()];
+      Stage copy = from;
+      copy.trajectories.clear();
+      for (int t : from.trajectories) {
+        copy.trajectories.push_back(static_cast<int>(buffer_.trajectories.size()));
+        buffer_.trajectories.push_back(ctx.data.trajectories[static_cast<size_t>(t)]);
+      }
+      buffer_stages_.push_back(std::move(copy));
+    }
+  }
+
   WindowGenerator gen_;
-  bool oracle_;
+  bool oracle_;  // stored replay, from the dataset or the buffer; the generator is not trained
+  bool buffered_;
+  Dataset buffer_;
+  std::vector<Stage> buffer_stages_;
   std::vector<WindowSet> probe_;
   diffusion::SampleOptions fidelity_sampling_;
   std::array<std::unique_ptr<FidelityProbe>, kNumTasks> fidelity_probe_;
