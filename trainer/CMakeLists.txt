@@ -33,6 +33,7 @@ add_library(tdgr_trainer STATIC
   parallel.cpp
   build_info.cpp
   figures.cpp
+  svg.cpp
   replay/windows.cpp
   replay/replay_budget.cpp
   replay/replay_plan.cpp

@@ -3,87 +3,180 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <limits>
 #include <string>
 #include <vector>
+
+#include "trainer/svg.hpp"
 
 namespace tdgr {
 
 namespace {
-// Ten distinguishable colours (the task lines, in one-hot order).
-const char* kColours[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd",
-                          "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"};
 
-std::string fmt(const char* f, double a, double b = 0, double c = 0, double d = 0) {
-  char buf[256];
-  std::snprintf(buf, sizeof buf, f, a, b, c, d);
+std::string run_title(const RunMetrics& m) {
+  return m.benchmark + " " + m.method + ", seed " + std::to_string(m.seed) + ", preset " + m.preset;
+}
+
+// Stage numbers as x ticks, and the stage names as wrapped note lines ("stages: 1 hammer, 2 push-wall, ...").
+void stage_axis(const RunMetrics& m, svg::LineChart& c) {
+  const int S = static_cast<int>(m.stages.size());
+  const int every = S > 12 ? 2 : 1;  // CW20: every other number, so the labels never touch
+  for (int s = 0; s < S; ++s)
+    if (s % every == 0 || s + 1 == S) c.x_ticks.push_back({s + 1.0, std::to_string(s + 1)});
+  std::string line = "stages:";
+  for (int s = 0; s < S; ++s) {
+    const std::string item = " " + std::to_string(s + 1) + " " + m.stages[s] + (s + 1 < S ? "," : "");
+    if (line.size() + item.size() > 100) c.notes.push_back(line), line = "       ";
+    line += item;
+  }
+  c.notes.push_back(line);
+}
+
+std::string percent(double v) {
+  char buf[16];
+  std::snprintf(buf, sizeof buf, "%.0f", 100 * v);
   return buf;
 }
+
 }  // namespace
 
 std::string generator_loss_svg(const RunMetrics& m) {
   if (!m.generator_loss_matrix || m.generator_loss_matrix->empty()) return "";
   const SuccessMatrix& rows = *m.generator_loss_matrix;
-  const std::vector<std::string>& tasks = m.tasks;
-  const std::vector<std::string>& stage_names = m.stages;
-  const int S = static_cast<int>(stage_names.size()), done = static_cast<int>(rows.size());
-  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-  for (const std::vector<double>& r : rows)
-    for (double x : r)
-      if (std::isfinite(x)) lo = std::min(lo, x), hi = std::max(hi, x);
-  if (!(hi >= lo)) return "";
-  const double pad = std::max(1e-3, 0.08 * (hi - lo));
-  lo -= pad;
-  hi += pad;
-  const double W = 760, H = 460, L = 70, R = 170, T = 40, B = 110;
-  auto X = [&](int s) { return L + (S > 1 ? (W - L - R) * s / (S - 1) : 0.0); };
-  auto Y = [&](double v) { return T + (H - T - B) * (hi - v) / (hi - lo); };
-  std::string svg =
-      fmt("<svg xmlns='http://www.w3.org/2000/svg' width='%.0f' height='%.0f' font-family='sans-serif' "
-          "font-size='12'>\n",
-          W, H);
-  svg += "<rect width='100%' height='100%' fill='white'/>\n";
-  svg += "<text x='" + fmt("%.0f", L) +
-         "' y='16' font-size='15'>Generator loss on each task's real data after each stage (" + m.benchmark +
-         " " + m.method + ", seed " + std::to_string(m.seed) + ")</text>\n";
-  svg += fmt("<line x1='%.1f' y1='%.1f' x2='%.1f' y2='%.1f' stroke='black'/>\n", L, H - B, W - R, H - B);
-  svg += fmt("<line x1='%.1f' y1='%.1f' x2='%.1f' y2='%.1f' stroke='black'/>\n", L, T, L, H - B);
-  for (int k = 0; k <= 4; ++k) {
-    const double v = lo + (hi - lo) * k / 4;
-    svg += fmt("<text x='%.1f' y='%.1f' text-anchor='end'>%.4g</text>\n", L - 6, Y(v) + 4, v);
-    svg += fmt("<line x1='%.1f' y1='%.1f' x2='%.1f' y2='%.1f' stroke='#ddd'/>\n", L, Y(v), W - R, Y(v));
+  svg::LineChart c;
+  c.title = "Generator loss on each task's real data after each stage (" + run_title(m) + ")";
+  c.x_label = "stage";
+  c.y_label = "diffusion loss";
+  stage_axis(m, c);
+  bool any = false;
+  for (size_t t = 0; t < m.tasks.size(); ++t) {
+    svg::Series s{m.tasks[t], {}, svg::colour(static_cast<int>(t)), svg::line_dash(static_cast<int>(t))};
+    for (size_t st = 0; st < rows.size(); ++st)
+      if (t < rows[st].size() && std::isfinite(rows[st][t])) s.points.push_back({st + 1.0, rows[st][t]});
+    any = any || !s.points.empty();
+    c.series.push_back(std::move(s));
   }
-  for (int s = 0; s < S; ++s)
-    svg += fmt("<text x='%.1f' y='%.1f' text-anchor='middle'>%.0f</text>\n", X(s), H - B + 16, s + 1.0);
-  // Stage names below the axis, in rows (no rotated text: not every SVG renderer draws it).
-  std::vector<std::string> lines{"stages:"};
+  return any ? svg::render(c) : "";
+}
+
+std::string task_success_svg(const RunMetrics& m) {
+  if (m.success_matrix.empty()) return "";
+  svg::LineChart c;
+  c.title = "Success of each task after each stage (" + run_title(m) + ")";
+  c.x_label = "stage";
+  c.y_label = "success %";
+  c.y_min = 0;
+  c.y_max = 100;
+  stage_axis(m, c);
+  c.notes.push_back(std::to_string(m.episodes_per_task) + " evaluation episodes a task after every stage");
+  for (size_t t = 0; t < m.tasks.size(); ++t) {
+    svg::Series s{m.tasks[t], {}, svg::colour(static_cast<int>(t)), svg::line_dash(static_cast<int>(t))};
+    for (size_t st = 0; st < m.success_matrix.size(); ++st)
+      if (t < m.success_matrix[st].size() && std::isfinite(m.success_matrix[st][t]))
+        s.points.push_back({st + 1.0, 100 * m.success_matrix[st][t]});
+    c.series.push_back(std::move(s));
+  }
+  return svg::render(c);
+}
+
+std::string success_heatmap_svg(const RunMetrics& m) {
+  if (m.success_matrix.empty()) return "";
+  const int S = static_cast<int>(m.stages.size()), done = static_cast<int>(m.success_matrix.size());
+  const int K = static_cast<int>(m.tasks.size());
+  double name_w = 0;
+  for (const std::string& t : m.tasks) name_w = std::max(name_w, svg::text_width(t, 12));
+  const double cell_w = S > 12 ? 34 : 46, cell_h = 26, L = 24 + name_w, T = 70;
+  const double grid_w = cell_w * S, grid_h = cell_h * K;
+  std::vector<std::string> notes{
+      "cell: the task's success (%) after the stage, " + std::to_string(m.episodes_per_task) +
+      " episodes; outlined: the task's own stage; blank: not evaluated or not yet run"};
+  std::string line = "stages:";
   for (int s = 0; s < S; ++s) {
-    const std::string item = " " + std::to_string(s + 1) + " " + stage_names[s] + (s + 1 < S ? "," : "");
-    if (lines.back().size() + item.size() > 90) lines.emplace_back("       ");
-    lines.back() += item;
+    const std::string item = " " + std::to_string(s + 1) + " " + m.stages[s] + (s + 1 < S ? "," : "");
+    if (line.size() + item.size() > 100) notes.push_back(line), line = "       ";
+    line += item;
   }
-  for (size_t i = 0; i < lines.size(); ++i)
-    svg += fmt("<text x='%.1f' y='%.1f' font-size='11'>", L, H - B + 40 + 14.0 * i) + lines[i] + "</text>\n";
-  svg += fmt("<text x='%.1f' y='%.1f'>diffusion loss</text>\n", 8, T - 8);
-  for (size_t t = 0; t < tasks.size() && t < 10; ++t) {
-    std::string pts, marks;
-    int n = 0;
-    for (int s = 0; s < done; ++s) {
-      if (t >= rows[s].size() || !std::isfinite(rows[s][t])) continue;
-      const double x = rows[s][t];
-      pts += fmt("%.1f,%.1f ", X(s), Y(x));
-      marks += fmt("<circle cx='%.1f' cy='%.1f' r='3' fill='", X(s), Y(x)) + kColours[t] + "'/>\n";
-      ++n;
+  notes.push_back(line);
+  double W = L + grid_w + 24 + 70;
+  for (const std::string& n : notes) W = std::max(W, 16 + svg::text_width(n, 10.5) + 16);
+  const std::string title = "Success matrix (" + run_title(m) + ")";
+  W = std::max(W, 16 + svg::text_width(title, 14) + 16);
+  const double H = T + grid_h + 24 + 18.0 * static_cast<double>(notes.size()) + 10;
+  svg::Document d(W, H);
+  d.text(16, 24, title, {14, "start", "#111", true});
+  d.text(L + grid_w / 2, T - 30, "stage", {11, "middle", "#444"});
+  // white (0 %) to dark green (100 %); text turns white on the dark half
+  auto fill = [](double v) {
+    const double a = std::clamp(v, 0.0, 1.0);
+    char buf[16];
+    std::snprintf(buf, sizeof buf, "#%02x%02x%02x", static_cast<int>(247 - a * (247 - 0)),
+                  static_cast<int>(252 - a * (252 - 104)), static_cast<int>(245 - a * (245 - 55)));
+    return std::string(buf);
+  };
+  for (int s = 0; s < S; ++s)
+    d.text(L + cell_w * (s + 0.5), T - 10, std::to_string(s + 1), {11, "middle", "#333"});
+  for (int k = 0; k < K; ++k) {
+    const double y = T + cell_h * k;
+    d.text(L - 8, y + cell_h / 2 + 4, m.tasks[k], {12, "end", "#222"});
+    for (int s = 0; s < S; ++s) {
+      const double x = L + cell_w * s;
+      const double v =
+          s < done && k < static_cast<int>(m.success_matrix[s].size()) ? m.success_matrix[s][k] : NAN;
+      d.rect(x, y, cell_w, cell_h, std::isfinite(v) ? fill(v) : "#ffffff", "#e0e0e0");
+      if (std::isfinite(v))
+        d.text(x + cell_w / 2, y + cell_h / 2 + 4, percent(v), {11, "middle", v > 0.55 ? "#ffffff" : "#222"});
     }
-    if (n == 0) continue;
-    svg += std::string("<polyline fill='none' stroke-width='2' stroke='") + kColours[t] + "' points='" + pts +
-           "'/>\n" + marks;
-    svg += fmt("<rect x='%.1f' y='%.1f' width='12' height='3' fill='", W - R + 14, T + 18 * t + 6) +
-           kColours[t] + "'/>" + fmt("<text x='%.1f' y='%.1f'>", W - R + 32, T + 18 * t + 12) + tasks[t] +
-           "</text>\n";
   }
-  svg += "</svg>\n";
-  return svg;
+  // each task's own stage(s), outlined
+  for (int s = 0; s < S; ++s) {
+    const std::string& name = m.stages[s];
+    for (int k = 0; k < K; ++k)
+      if (m.tasks[k] == name) {
+        const double x = L + cell_w * s, y = T + cell_h * k;
+        d.line(x, y, x + cell_w, y, "#222", 1.5);
+        d.line(x, y + cell_h, x + cell_w, y + cell_h, "#222", 1.5);
+        d.line(x, y, x, y + cell_h, "#222", 1.5);
+        d.line(x + cell_w, y, x + cell_w, y + cell_h, "#222", 1.5);
+      }
+  }
+  // colour scale
+  const double sx = L + grid_w + 24;
+  for (int i = 0; i <= 10; ++i)
+    d.rect(sx, T + grid_h - (i + 1) * grid_h / 11, 16, grid_h / 11, fill(i / 10.0));
+  d.text(sx + 22, T + 10, "100 %", {10.5, "start", "#333"});
+  d.text(sx + 22, T + grid_h, "0 %", {10.5, "start", "#333"});
+  for (size_t i = 0; i < notes.size(); ++i)
+    d.text(16, T + grid_h + 28 + 18.0 * static_cast<double>(i), notes[i], {10.5, "start", "#555"});
+  return d.str();
+}
+
+std::string stage_memory_svg(const std::vector<RunMetrics>& runs, const std::vector<std::string>& labels) {
+  svg::LineChart c;
+  c.title = "Peak resident memory of the trainer in each stage";
+  c.x_label = "stage";
+  c.y_label = "peak RSS (MiB)";
+  c.y_min = 0;
+  size_t stages = 0;
+  for (size_t i = 0; i < runs.size(); ++i) {
+    const std::vector<long long>& rss = runs[i].per_stage_peak_rss_bytes;
+    if (rss.empty()) continue;
+    svg::Series s{labels[i], {}, svg::colour(static_cast<int>(c.series.size())), ""};
+    for (size_t st = 0; st < rss.size(); ++st)
+      s.points.push_back({st + 1.0, static_cast<double>(rss[st]) / (1 << 20)});
+    stages = std::max(stages, rss.size());
+    char note[200];
+    std::snprintf(note, sizeof note, "%s: stage %zu %.1f MiB, stage 2 %.1f MiB (%+.1f %%)", labels[i].c_str(),
+                  rss.size(), rss.back() / 1048576.0, rss.size() > 1 ? rss[1] / 1048576.0 : NAN,
+                  rss.size() > 1 ? 100.0 * (static_cast<double>(rss.back()) / rss[1] - 1) : NAN);
+    c.notes.push_back(note);
+    c.series.push_back(std::move(s));
+  }
+  if (c.series.empty()) return "";
+  for (size_t s = 0; s < stages; ++s)
+    if (stages <= 12 || s % 2 == 0 || s + 1 == stages) c.x_ticks.push_back({s + 1.0, std::to_string(s + 1)});
+  c.notes.push_back(
+      "the high-water mark is reset at each stage's start (/proc/self/clear_refs), so a stage's peak");
+  c.notes.push_back("includes what earlier stages left allocated");
+  return svg::render(c);
 }
 
 }  // namespace tdgr

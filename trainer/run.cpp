@@ -366,6 +366,8 @@ class TrainingRun {
     json::write_file(folder_.metrics_path(), metrics);
     const std::string figure = generator_loss_svg(m);
     if (!figure.empty()) write_file_atomic(folder_.generator_loss_figure_path(), figure);
+    write_file_atomic(folder_.success_heatmap_path(), success_heatmap_svg(m));
+    write_file_atomic(folder_.task_success_figure_path(), task_success_svg(m));
     folder_.prune_checkpoints(cfg_.keep_checkpoints);
   }
 

@@ -4,6 +4,8 @@
 //   metrics.json      results so far (docs: run-format), rewritten after every stage
 //   progress.jsonl    one line per event
 //   generator_loss.svg  the paper's figure 4 (runs with a diffusion generator)
+//   success_matrix.svg  the success matrix as a heatmap (task x stage)
+//   task_success.svg    each task's success after each stage
 //   demos.tdgrd       the demonstrations, when the run collected its own
 //   checkpoints/stage-NNN.tdgrc   the state after NNN stages
 //   export/           policy.tdgrp and generator.tdgrg (tdgr export)
@@ -25,6 +27,8 @@ class RunFolder {
   std::string metrics_path() const { return dir_ + "/metrics.json"; }
   std::string progress_path() const { return dir_ + "/progress.jsonl"; }
   std::string generator_loss_figure_path() const { return dir_ + "/generator_loss.svg"; }
+  std::string success_heatmap_path() const { return dir_ + "/success_matrix.svg"; }
+  std::string task_success_figure_path() const { return dir_ + "/task_success.svg"; }
   std::string demos_path() const { return dir_ + "/demos.tdgrd"; }
   std::string checkpoint_dir() const { return dir_ + "/checkpoints"; }
   std::string export_dir() const { return dir_ + "/export"; }
