@@ -14,6 +14,7 @@
 #include "trainer/nn/adam.hpp"
 #include "trainer/nn/linear.hpp"
 #include "trainer/nn/losses.hpp"
+#include "trainer/svg.hpp"
 
 namespace tdgr {
 
@@ -412,122 +413,105 @@ json::Value ToyResult::to_json(const ToyOptions& opt) const {
 // -----------------------------------------------------------------------------------------------------
 
 std::string toy_svg(const ToyResult& r, const ToyOptions& opt) {
-  const double panel = 330, margin = 20, title_h = 54, legend_h = 70;
+  const double panel = 330, margin = 20, title_h = 54;
   const int panels = 3;
-  const double width = panels * panel + (panels + 1) * margin, height = title_h + panel + legend_h + margin;
+  const double width = panels * panel + (panels + 1) * margin;
   const double lo = -1.0, hi = 1.0, inner = panel - 20;
-  std::string s;
-  char buf[512];
-  auto add = [&](const char* fmt, auto... args) {
-    std::snprintf(buf, sizeof buf, fmt, args...);
-    s += buf;
-  };
-  add("<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%.0f\" height=\"%.0f\" viewBox=\"0 0 %.0f %.0f\" "
-      "font-family=\"Helvetica, Arial, sans-serif\">\n",
-      width, height, width, height);
-  s += "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
+  const double px_per_unit = inner / (hi - lo);
   const char* colours[3] = {"#d62728", "#1f77b4", "#2ca02c"};
+  auto gray = [](int g) {
+    char buf[24];
+    std::snprintf(buf, sizeof buf, "rgb(%d,%d,%d)", g, g, g);
+    return std::string(buf);
+  };
+  auto fixed = [](const char* f, double a, double b = 0, double c = 0) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, f, a, b, c);
+    return std::string(buf);
+  };
+
+  // The legend: items of a swatch and a label, laid out in rows that wrap inside the picture's width.
+  struct Item {
+    int swatch;  // 0 path, 1 demonstrations, 2 uncovered, 3 + k method k
+    std::string label;
+  };
+  std::vector<Item> items{
+      {0, "ground truth path (dark = start, light = end)"},
+      {1, "noisy demonstrations (" + std::to_string(r.demos_shown.size()) + " of " +
+              std::to_string(opt.demos) + " shown)"},
+      {2, "true timestep not covered (no generated point within r = " + fixed("%.3g", opt.radius) + ")"},
+      {3, "CRIL: start-state diffusion + dynamics MLP rollout (joined in time order)"},
+      {4, "DGR: i.i.d. samples of an unconditional diffusion model"},
+      {5, "t-DGR: one sample per timestep t (joined in time order)"}};
+  const double swatch_w = 46, gap = 26, row_h = 24, font = 12;
+  std::vector<std::pair<double, double>> at;  // each item's (x, row)
+  double x = margin + 10, row = 0;
+  for (const Item& it : items) {
+    const double w = swatch_w + svg::text_width(it.label, font);
+    if (x > margin + 10 && x + w > width - margin) x = margin + 10, row += 1;
+    at.push_back({x, row});
+    x += w + gap;
+  }
+  const double legend_top = title_h + panel + 26;
+  const double height = legend_top + row_h * (row + 1) + 24;
+
+  svg::Document d(width, height);
   for (int k = 0; k < panels; ++k) {
     const ToyMethodResult& m = r.methods[static_cast<size_t>(k)];
     const double x0 = margin + k * (panel + margin), y0 = title_h;
-    auto X = [&](double v) { return x0 + 10 + (v - lo) / (hi - lo) * inner; };
-    auto Y = [&](double v) { return y0 + 10 + (hi - v) / (hi - lo) * inner; };
-    const double px_per_unit = inner / (hi - lo);
-    add("<rect x=\"%.1f\" y=\"%.1f\" width=\"%.1f\" height=\"%.1f\" fill=\"#fafafa\" stroke=\"#999\"/>\n", x0,
-        y0, panel, panel);
-    add("<text x=\"%.1f\" y=\"%.1f\" font-size=\"15\" font-weight=\"bold\" text-anchor=\"middle\" "
-        "fill=\"%s\">%s</text>\n",
-        x0 + panel / 2, y0 - 30, colours[k], m.label.c_str());
-    if (m.time_dist >= 0)
-      add("<text x=\"%.1f\" y=\"%.1f\" font-size=\"11.5\" text-anchor=\"middle\" fill=\"#333\">path dist "
-          "%.3f, "
-          "time dist %.3f, uncovered %.0f%%</text>\n",
-          x0 + panel / 2, y0 - 12, m.path_dist, m.time_dist, 100 * m.uncovered);
-    else
-      add("<text x=\"%.1f\" y=\"%.1f\" font-size=\"11.5\" text-anchor=\"middle\" fill=\"#333\">path dist "
-          "%.3f, "
-          "uncovered %.0f%% (longest gap %.1f)</text>\n",
-          x0 + panel / 2, y0 - 12, m.path_dist, 100 * m.uncovered, m.longest_gap);
-    // demonstrations: faint dots
-    for (const auto& d : r.demos_shown)
-      for (const Point& p : d)
-        add("<circle cx=\"%.1f\" cy=\"%.1f\" r=\"1.1\" fill=\"#c8c8c8\" stroke=\"none\"/>\n", X(p[0]),
-            Y(p[1]));
+    auto X = [&](double v) { return x0 + 10 + (std::clamp(v, -1.05, 1.05) - lo) / (hi - lo) * inner; };
+    auto Y = [&](double v) { return y0 + 10 + (hi - std::clamp(v, -1.05, 1.05)) / (hi - lo) * inner; };
+    d.rect(x0, y0, panel, panel, "#fafafa", "#999");
+    d.text(x0 + panel / 2, y0 - 30, m.label, {15, "middle", colours[k], true});
+    const std::string metrics = m.time_dist >= 0
+                                    ? fixed("path dist %.3f, time dist %.3f, uncovered %.0f%%", m.path_dist,
+                                            m.time_dist, 100 * m.uncovered)
+                                    : fixed("path dist %.3f, uncovered %.0f%% (longest gap %.1f)",
+                                            m.path_dist, 100 * m.uncovered, m.longest_gap);
+    d.text(x0 + panel / 2, y0 - 12, metrics, {11.5, "middle", "#333"});
+    for (const auto& demo : r.demos_shown)
+      for (const Point& p : demo) d.circle(X(p[0]), Y(p[1]), 1.1, "#c8c8c8");
     // the true path, dark (start) to light (end)
     const size_t n = r.truth.size();
-    for (size_t i = 0; i + 1 < n; ++i) {
-      const int g = static_cast<int>(25 + 190.0 * static_cast<double>(i) / static_cast<double>(n - 2));
-      add("<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"rgb(%d,%d,%d)\" stroke-width=\"4\" "
-          "stroke-linecap=\"round\"/>\n",
-          X(r.truth[i][0]), Y(r.truth[i][1]), X(r.truth[i + 1][0]), Y(r.truth[i + 1][1]), g, g, g);
-    }
+    for (size_t i = 0; i + 1 < n; ++i)
+      d.line(X(r.truth[i][0]), Y(r.truth[i][1]), X(r.truth[i + 1][0]), Y(r.truth[i + 1][1]),
+             gray(static_cast<int>(25 + 190.0 * static_cast<double>(i) / static_cast<double>(n - 2))), 4);
     // uncovered true timesteps of the shown replay: dashed circles of radius r
     for (const Point& p : r.truth) {
       bool covered = false;
       for (const Point& q : m.shown) covered = covered || dist(p, q) <= opt.radius;
-      if (!covered)
-        add("<circle cx=\"%.1f\" cy=\"%.1f\" r=\"%.1f\" fill=\"none\" stroke=\"#ff7f0e\" "
-            "stroke-width=\"1.3\" "
-            "stroke-dasharray=\"2.5,2\"/>\n",
-            X(p[0]), Y(p[1]), opt.radius * px_per_unit);
+      if (!covered) d.circle(X(p[0]), Y(p[1]), opt.radius * px_per_unit, "none", "#ff7f0e", 1.3, "2.5,2");
     }
     // generated points (replay 0); time-indexed ones joined in time order
-    if (m.time_dist >= 0) {
-      s += "<polyline fill=\"none\" stroke=\"";
-      s += colours[k];
-      s += "\" stroke-width=\"1.4\" stroke-opacity=\"0.8\" points=\"";
-      for (const Point& p : m.shown)
-        add("%.1f,%.1f ", X(std::clamp(p[0], -1.05, 1.05)), Y(std::clamp(p[1], -1.05, 1.05)));
-      s += "\"/>\n";
+    std::vector<std::pair<double, double>> pts;
+    for (const Point& p : m.shown) pts.push_back({X(p[0]), Y(p[1])});
+    if (m.time_dist >= 0) d.polyline(pts, colours[k], 1.4, "", 0.8);
+    for (const auto& [px, py] : pts) d.circle(px, py, 2.6, colours[k], "none", 1, "", 0.9);
+  }
+  for (size_t i = 0; i < items.size(); ++i) {
+    const double lx = at[i].first, ly = legend_top + row_h * at[i].second;
+    switch (items[i].swatch) {
+      case 0:
+        for (int j = 0; j < 3; ++j) d.line(lx + 14 * j, ly, lx + 14 * (j + 1), ly, gray(25 + 95 * j), 4);
+        break;
+      case 1:
+        d.circle(lx + 14, ly, 2, "#c8c8c8");
+        d.circle(lx + 24, ly - 2, 2, "#c8c8c8");
+        break;
+      case 2:
+        d.circle(lx + 20, ly, opt.radius * px_per_unit, "none", "#ff7f0e", 1.3, "2.5,2");
+        break;
+      default:
+        d.circle(lx + 20, ly, 3, colours[items[i].swatch - 3]);
     }
-    for (const Point& p : m.shown)
-      add("<circle cx=\"%.1f\" cy=\"%.1f\" r=\"2.6\" fill=\"%s\" fill-opacity=\"0.9\" stroke=\"none\"/>\n",
-          X(std::clamp(p[0], -1.05, 1.05)), Y(std::clamp(p[1], -1.05, 1.05)), colours[k]);
+    d.text(lx + swatch_w, ly + 4, items[i].label, {font});
   }
-  // legend
-  const double ly = title_h + panel + 26;
-  double lx = margin + 10;
-  add("<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"rgb(25,25,25)\" stroke-width=\"4\"/>",
-      lx, ly, lx + 14, ly);
-  add("<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"rgb(120,120,120)\" "
-      "stroke-width=\"4\"/>",
-      lx + 14, ly, lx + 28, ly);
-  add("<line x1=\"%.1f\" y1=\"%.1f\" x2=\"%.1f\" y2=\"%.1f\" stroke=\"rgb(215,215,215)\" "
-      "stroke-width=\"4\"/>\n",
-      lx + 28, ly, lx + 42, ly);
-  add("<text x=\"%.1f\" y=\"%.1f\" font-size=\"12\">ground truth path (dark = start, light = end)</text>\n",
-      lx + 50, ly + 4);
-  lx += 320;
-  add("<circle cx=\"%.1f\" cy=\"%.1f\" r=\"2\" fill=\"#c8c8c8\" stroke=\"none\"/><circle cx=\"%.1f\" "
-      "cy=\"%.1f\" r=\"2\" fill=\"#c8c8c8\" stroke=\"none\"/>\n",
-      lx, ly, lx + 8, ly - 2);
-  add("<text x=\"%.1f\" y=\"%.1f\" font-size=\"12\">noisy demonstrations (%zu of %d shown)</text>\n", lx + 18,
-      ly + 4, r.demos_shown.size(), opt.demos);
-  lx += 270;
-  add("<circle cx=\"%.1f\" cy=\"%.1f\" r=\"%.1f\" fill=\"none\" stroke=\"#ff7f0e\" stroke-width=\"1.3\" "
-      "stroke-dasharray=\"2.5,2\"/>\n",
-      lx, ly, opt.radius * inner / (hi - lo));
-  add("<text x=\"%.1f\" y=\"%.1f\" font-size=\"12\">true timestep not covered (no generated point within r = "
-      "%.3g)"
-      "</text>\n",
-      lx + 14, ly + 4, opt.radius);
-  const double ly2 = ly + 26;
-  lx = margin + 10;
-  const char* what[3] = {"CRIL: start-state diffusion + dynamics MLP rollout (joined in time order)",
-                         "DGR: i.i.d. samples of an unconditional diffusion model",
-                         "t-DGR: one sample per timestep t (joined in time order)"};
-  for (int k = 0; k < 3; ++k) {
-    add("<circle cx=\"%.1f\" cy=\"%.1f\" r=\"3\" fill=\"%s\" stroke=\"none\"/>", lx, ly2, colours[k]);
-    add("<text x=\"%.1f\" y=\"%.1f\" font-size=\"11.5\">%s</text>\n", lx + 8, ly2 + 4, what[k]);
-    lx += k == 0 ? 420 : 300;
-  }
-  add("<text x=\"%.1f\" y=\"%.1f\" font-size=\"10\" fill=\"#666\">%d timesteps, %d demonstrations, noise sd "
-      "%.3g; "
-      "metrics averaged over %d replays, the first one drawn; seed %llu</text>\n",
-      margin, height - 8, opt.timesteps, opt.demos, opt.noise, opt.replays,
-      static_cast<unsigned long long>(opt.seed));
-  s += "</svg>\n";
-  return s;
+  d.text(margin, height - 8,
+         std::to_string(opt.timesteps) + " timesteps, " + std::to_string(opt.demos) +
+             " demonstrations, noise sd " + fixed("%.3g", opt.noise) + "; metrics averaged over " +
+             std::to_string(opt.replays) + " replays, the first one drawn; seed " + std::to_string(opt.seed),
+         {10, "start", "#666"});
+  return d.str();
 }
 
 }  // namespace tdgr
