@@ -97,6 +97,25 @@ SweepAxis parse_axis(const std::string& text) {
   return axis;
 }
 
+namespace {
+
+// One axis value as the settings it makes, and its piece of the folder name.
+std::vector<SweepSetting> axis_settings(const SweepAxis& a, const json::Value& v) {
+  if (!v.is_object()) return {{a.flag, v}};
+  std::vector<SweepSetting> out;
+  for (const auto& [flag, x] : v.as_object()) out.push_back({flag_of(flag), x});
+  return out;
+}
+
+std::string axis_name_piece(const SweepAxis& a, const json::Value& v) {
+  std::string piece;
+  for (const SweepSetting& s : axis_settings(a, v))
+    piece += (piece.empty() ? "" : "-") + name_piece(flag_text(s.value));
+  return a.flag.substr(2) + "-" + piece;
+}
+
+}  // namespace
+
 SweepSpec load_sweep_file(const std::string& path) {
   const json::Value root = json::parse_file(path);
   if (!root.is_object()) throw std::runtime_error(path + ": expected a JSON object");
@@ -113,9 +132,19 @@ SweepSpec load_sweep_file(const std::string& path) {
         SweepAxis axis{flag_of(flag), {}};
         if (!vs.is_array() || vs.as_array().empty())
           throw std::runtime_error(where + "." + flag + ": expected a non-empty array of values");
-        for (size_t i = 0; i < vs.as_array().size(); ++i)
-          axis.values.push_back(
-              make_setting(flag, vs.as_array()[i], where + "." + flag + "[" + std::to_string(i) + "]").value);
+        for (size_t i = 0; i < vs.as_array().size(); ++i) {
+          const json::Value& v = vs.as_array()[i];
+          const std::string at = where + "." + flag + "[" + std::to_string(i) + "]";
+          if (!v.is_object()) {
+            axis.values.push_back(make_setting(flag, v, at).value);
+            continue;
+          }
+          if (v.as_object().empty()) throw std::runtime_error(at + ": expected flags and their values");
+          json::Value checked = json::Value::object();
+          for (const auto& [f, x] : v.as_object())
+            checked.set(flag_of(f), make_setting(f, x, at + "." + f).value);
+          axis.values.push_back(std::move(checked));
+        }
         spec.axes.push_back(std::move(axis));
       }
     } else {
@@ -126,10 +155,16 @@ SweepSpec load_sweep_file(const std::string& path) {
 }
 
 std::vector<SweepPoint> expand_sweep(const SweepSpec& spec) {
-  std::set<std::string> axis_flags;
-  for (const SweepAxis& a : spec.axes)
-    if (!axis_flags.insert(a.flag).second)
+  std::set<std::string> axis_flags, axis_names;
+  for (const SweepAxis& a : spec.axes) {
+    if (!axis_names.insert(a.flag).second)
       throw std::runtime_error("sweep: the axis " + a.flag + " is given twice");
+    std::set<std::string> own;
+    for (const json::Value& v : a.values)
+      for (const SweepSetting& s : axis_settings(a, v)) own.insert(s.flag);
+    for (const std::string& f : own)
+      if (!axis_flags.insert(f).second) throw std::runtime_error("sweep: two axes set " + f);
+  }
   size_t total = 1;
   for (const SweepAxis& a : spec.axes) total *= a.values.size();
   std::vector<SweepPoint> points;
@@ -144,8 +179,8 @@ std::vector<SweepPoint> expand_sweep(const SweepSpec& spec) {
       stride /= a.values.size();
       const json::Value& v = a.values[rest / stride];
       rest %= stride;
-      p.settings.push_back({a.flag, v});
-      p.name += (p.name.empty() ? "" : "_") + a.flag.substr(2) + "-" + name_piece(flag_text(v));
+      for (const SweepSetting& s : axis_settings(a, v)) p.settings.push_back(s);
+      p.name += (p.name.empty() ? "" : "_") + axis_name_piece(a, v);
     }
     if (p.name.empty()) p.name = "run";
     if (!names.insert(p.name).second)

@@ -6,6 +6,8 @@
 //    "settings": {"data": "runs/cw10.tdgrd", "eval-episodes": 1},     every run's flags
 //    "axes": {"method": ["tdgr", "dgr"], "seed": [1, 2, 3]}}         one run per combination
 // Keys are `tdgr train`'s flags (with or without the leading "--"); values as config.json holds them.
+// An axis value may also set several flags at once, an object of flags: "sampler": [{"sampler": "ddpm"},
+// {"sampler": "ddim", "ddim-steps": 10}] (the axis's key is then only its name: "sampler-ddim-10").
 // Relative paths (--data, --reference) are taken from the working directory and stored absolute.
 // Every point runs as `tdgr train --continue --out OUT/runs/NAME ...`: the same command starts it,
 // resumes it after a kill or a requeue, and does nothing once it is complete (trainer/sweep_runner.hpp).
@@ -23,8 +25,8 @@ struct SweepSetting {
 };
 
 struct SweepAxis {
-  std::string flag;
-  std::vector<json::Value> values;
+  std::string flag;                 // the flag each value sets; for object values, the axis's name
+  std::vector<json::Value> values;  // a flag's value, or an object of flags and values
 };
 
 struct SweepSpec {

@@ -129,7 +129,7 @@ std::vector<std::string> sweep_commands(const SweepSpec& spec, const std::vector
 }
 
 int run_sweep_locally(const SweepSpec& spec, const std::vector<SweepPoint>& points, const SweepLayout& layout,
-                      const std::string& binary, int jobs, int threads) {
+                      const std::string& binary, int jobs, int threads, std::FILE* table) {
   fs::create_directories(layout.out + "/logs");
   fs::create_directories(layout.out + "/runs");
   std::vector<size_t> todo;
@@ -186,7 +186,7 @@ int run_sweep_locally(const SweepSpec& spec, const std::vector<SweepPoint>& poin
   if (g_stop_signal)
     std::fprintf(stderr, "tdgr sweep: stopped by signal %d; the same command resumes the sweep\n",
                  static_cast<int>(g_stop_signal));
-  print_sweep_status(points, layout);
+  print_sweep_status(points, layout, table);
   int unfinished = 0;
   for (const SweepPoint& p : points) unfinished += run_status(layout.run_dir(p)).state != RunState::complete;
   return unfinished;
@@ -255,17 +255,18 @@ int write_slurm_script(const SweepSpec& spec, const std::vector<SweepPoint>& poi
   return static_cast<int>(todo.size());
 }
 
-void print_sweep_status(const std::vector<SweepPoint>& points, const SweepLayout& layout) {
+void print_sweep_status(const std::vector<SweepPoint>& points, const SweepLayout& layout, std::FILE* to) {
   size_t width = 4;
   for (const SweepPoint& p : points) width = std::max(width, p.name.size());
-  std::printf("%-*s  %s\n", static_cast<int>(width), "run", "state");
+  std::fprintf(to, "%-*s  %s\n", static_cast<int>(width), "run", "state");
   int complete = 0;
   for (const SweepPoint& p : points) {
     const RunStatus st = run_status(layout.run_dir(p));
     complete += st.state == RunState::complete;
-    std::printf("%-*s  %s\n", static_cast<int>(width), p.name.c_str(), status_text(st).c_str());
+    std::fprintf(to, "%-*s  %s\n", static_cast<int>(width), p.name.c_str(), status_text(st).c_str());
   }
-  std::printf("%d of %zu complete; tdgr report %s/runs/*\n", complete, points.size(), layout.out.c_str());
+  std::fprintf(to, "%d of %zu complete; tdgr report %s/runs/*\n", complete, points.size(),
+               layout.out.c_str());
 }
 
 }  // namespace tdgr

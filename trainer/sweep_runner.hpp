@@ -6,6 +6,7 @@
 //  - as a Slurm job array (OUT/sweep.sbatch) whose task id picks the point, listing only the points
 //    not yet complete, so writing and submitting it again resubmits what is unfinished. Near the time
 //    limit a task stops its run and requeues itself; the requeued task resumes from the newest checkpoint.
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -28,9 +29,9 @@ std::vector<std::string> sweep_commands(const SweepSpec& spec, const std::vector
                                         const SweepLayout& layout, const std::string& binary, int threads);
 
 // Runs the points not complete, `jobs` at a time with `threads` each; prints a line as each starts and
-// ends, and a table at the end. Returns how many are not complete afterwards.
+// ends (stderr), and the status table at the end (to `table`). Returns how many are not complete afterwards.
 int run_sweep_locally(const SweepSpec& spec, const std::vector<SweepPoint>& points, const SweepLayout& layout,
-                      const std::string& binary, int jobs, int threads);
+                      const std::string& binary, int jobs, int threads, std::FILE* table = stdout);
 
 struct SlurmOptions {
   std::string time_limit = "04:00:00";
@@ -45,6 +46,7 @@ int write_slurm_script(const SweepSpec& spec, const std::vector<SweepPoint>& poi
                        const SlurmOptions& slurm);
 
 // The status table of every point (folder, state, stages, success).
-void print_sweep_status(const std::vector<SweepPoint>& points, const SweepLayout& layout);
+void print_sweep_status(const std::vector<SweepPoint>& points, const SweepLayout& layout,
+                        std::FILE* to = stdout);
 
 }  // namespace tdgr

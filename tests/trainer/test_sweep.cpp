@@ -49,7 +49,7 @@ TEST_CASE("sweep: the product of the axes, first axis slowest, each point named 
   CHECK(args == want);
 }
 
-TEST_CASE("sweep: a value added to an axis keeps the other points' names; an axis overrides a setting") {
+TEST_CASE("sweep: a value added to an axis keeps the other points' names, and an axis overrides a setting") {
   SweepSpec spec;
   spec.preset = "smoke";
   spec.settings.push_back(make_setting("seed", json::Value(9), "test"));
@@ -69,7 +69,31 @@ TEST_CASE("sweep: a value added to an axis keeps the other points' names; an axi
   CHECK(expand_sweep(none).at(0).name == "run");
 }
 
-TEST_CASE("sweep: paths are made absolute; a string flag keeps its text") {
+TEST_CASE("sweep: an axis value that sets several flags at once (the sampler study's ddim:K)") {
+  const SweepSpec spec = load_sweep_file(write_sweep("compound.json", R"({"preset": "smoke",
+      "axes": {"sampler": [{"sampler": "ddpm"}, {"sampler": "ddim", "ddim-steps": 10}], "seed": [4]}})"));
+  const std::vector<SweepPoint> points = expand_sweep(spec);
+  REQUIRE(points.size() == 2);
+  CHECK(points[0].name == "sampler-ddpm_seed-4");
+  CHECK(points[1].name == "sampler-ddim-10_seed-4");
+  CHECK(points[1].config.sampler == "ddim");
+  CHECK(points[1].config.ddim_steps == 10);
+  CHECK(points[1].config.seed == 4);
+  auto refused = [](const std::string& text, const std::string& message) {
+    try {
+      expand_sweep(load_sweep_file(write_sweep("compound-bad.json", text)));
+      FAIL("accepted: " << text);
+    } catch (const std::runtime_error& e) {
+      CHECK_MESSAGE(std::string(e.what()).find(message) != std::string::npos, std::string(e.what()));
+    }
+  };
+  refused(R"({"axes": {"s": [{"ddim-steps": "ten"}]}})",
+          "axes.s[0].ddim-steps: --ddim-steps expects a number");
+  refused(R"({"axes": {"s": [{}]}})", "axes.s[0]: expected flags and their values");
+  refused(R"({"axes": {"s": [{"seed": 1}], "seed": [2]}})", "two axes set --seed");
+}
+
+TEST_CASE("sweep: paths are made absolute, and a string flag keeps its text") {
   const SweepAxis a = parse_axis("data=relative/demos.tdgrd");
   REQUIRE(a.values.size() == 1);
   CHECK(fs::path(a.values[0].as_string()).is_absolute());

@@ -1,19 +1,23 @@
-// tdgr ablate: a study of several training runs and its table. Each run has its own directory under
-// --out, so a study that is stopped resumes where it was: finished runs are read back, stopped ones
-// resumed from their newest checkpoint, and the rest started. All runs share one dataset (--data, or
-// one collected into OUT/demos.tdgrd).
+// tdgr ablate: a study of several training runs and its table, run as a sweep (trainer/sweep.hpp) under
+// --out: OUT/runs/NAME a run, OUT/logs/NAME.log its output, so a study that is stopped resumes where it
+// was (finished runs are read back, stopped ones resumed) and `--jobs` runs several at once. All runs
+// share one dataset (--data, or one collected into OUT/demos.tdgrd).
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <stdexcept>
+#include <thread>
 
 #include "trainer/atomic_file.hpp"
 #include "trainer/cli/commands.hpp"
 #include "trainer/collect.hpp"
+#include "trainer/config_fields.hpp"
 #include "trainer/methods/method_registry.hpp"
 #include "trainer/metrics.hpp"
-#include "trainer/run_folder.hpp"
 #include "trainer/run_metrics.hpp"
+#include "trainer/svg.hpp"
+#include "trainer/sweep.hpp"
+#include "trainer/sweep_runner.hpp"
 
 namespace fs = std::filesystem;
 
@@ -21,43 +25,18 @@ namespace tdgr {
 
 namespace {
 
-struct Setting {
-  std::string name;  // the run's directory under --out
-  RunConfig cfg;
-};
-
-RunMetrics run_or_reuse(const Setting& s, const std::string& dir, bool quiet) {
-  const RunFolder folder(dir);
-  if (fs::exists(folder.metrics_path())) {
-    RunMetrics m = load_run_metrics(dir);
-    if (m.complete) return m;
-  }
-  RunOptions o;
-  o.out_dir = dir;
-  o.quiet = quiet;
-  o.resume = folder.checkpoint_dir_in_use();
-  return run_training(o.resume ? RunConfig{} : s.cfg, o);
-}
-
 std::string method_label(const std::string& m) {
   const MethodInfo* info = find_method_info(m);
   return info ? info->label : m;
 }
 
-// "ddpm", "ddim:K" -> the config's sampler fields; throws for anything else.
-void apply_sampler(const std::string& spec, RunConfig& c) {
-  if (spec == "ddpm") {
-    c.sampler = "ddpm";
-    return;
-  }
+// "ddpm", "ddim:K" -> an axis value setting the sampler's flags; throws for anything else.
+json::Value sampler_value(const std::string& spec) {
+  if (spec == "ddpm") return json::Value::object({{"--sampler", "ddpm"}});
   if (spec.rfind("ddim:", 0) == 0) {
-    try {
-      c.ddim_steps = std::stoi(spec.substr(5));
-    } catch (const std::exception&) {
-      throw std::runtime_error("--samplers: '" + spec + "': expected ddim:K with a whole number K");
-    }
-    c.sampler = "ddim";
-    return;
+    const std::string k = spec.substr(5);
+    if (!k.empty() && k.find_first_not_of("0123456789") == std::string::npos && k.size() < 7)
+      return json::Value::object({{"--sampler", "ddim"}, {"--ddim-steps", std::stoi(k)}});
   }
   throw std::runtime_error("--samplers: unknown sampler '" + spec + "'; expected ddpm or ddim:K");
 }
@@ -82,53 +61,95 @@ std::string shared_settings(const RunConfig& c) {
   return buf;
 }
 
+// The paper's table (d) as a picture: success against r, a line per method.
+std::string replay_ratio_svg(const std::vector<double>& ratios, const std::vector<std::string>& methods,
+                             const std::vector<RunMetrics>& results, const std::string& title,
+                             const std::string& note) {
+  svg::LineChart c;
+  c.title = title;
+  c.x_label = "replay ratio r";
+  c.y_label = "average success %";
+  c.y_min = 0;
+  c.y_max = 100;
+  for (double r : ratios) c.x_ticks.push_back({r, ratio_label(r)});
+  for (size_t k = 0; k < methods.size(); ++k) {
+    svg::Series s{method_label(methods[k]), {}, svg::colour(static_cast<int>(k)), ""};
+    for (size_t i = 0; i < ratios.size(); ++i)
+      s.points.push_back({ratios[i], 100 * results[i * methods.size() + k].summary.average_success});
+    c.series.push_back(std::move(s));
+  }
+  c.notes.push_back(note);
+  return svg::render(c);
+}
+
 }  // namespace
 
 int run_ablate(const AblateArgs& args) {
   if (args.study != "replay-ratio" && args.study != "sampler")
     throw std::runtime_error("ablate: unknown study '" + args.study + "'; valid: replay-ratio, sampler");
-  const std::string out = args.base.run.out_dir;
-  RunConfig base = resolve_run_config(args.base);
+  const std::string out = fs::absolute(args.base.run.out_dir).lexically_normal().string();
+  const RunConfig base = resolve_run_config(args.base);
   fs::create_directories(out);
+  SweepSpec spec;
+  spec.preset = args.base.preset;
+  int threads = 0;
+  for (const std::string& flag : args.base.overrides) {
+    if (flag == "--threads") {
+      threads = base.threads;
+      continue;
+    }
+    spec.settings.push_back(
+        make_setting(flag, field_value(*config_field_by_flag(flag), args.base.given), flag));
+  }
   if (base.data_path.empty()) {
-    base.data_path = out + "/demos.tdgrd";
-    if (!fs::exists(base.data_path)) {
+    const std::string demos = out + "/demos.tdgrd";
+    if (!fs::exists(demos)) {
       std::fprintf(stderr, "tdgr ablate: collecting %d demonstrations per task into %s\n",
-                   base.demos_per_task, base.data_path.c_str());
+                   base.demos_per_task, demos.c_str());
       CollectOptions co;
       co.per_task = base.demos_per_task;
       co.seed = base.data_seed;
       co.threads = base.threads;
-      save_dataset(base.data_path, collect_demonstrations(co, nullptr));
+      save_dataset(demos, collect_demonstrations(co, nullptr));
     }
+    spec.settings.push_back(make_setting("--data", json::Value(demos), "--data"));
   }
 
-  std::vector<Setting> settings;
-  std::string table;
+  std::vector<double> ratios;
+  std::vector<std::string> methods, samplers;
   if (args.study == "replay-ratio") {
-    const std::vector<double> ratios =
-        args.ratios.empty() ? std::vector<double>{0.5, 0.6, 0.7, 0.8, 0.9} : args.ratios;
-    const std::vector<std::string> methods =
-        args.methods.empty() ? std::vector<std::string>{"tdgr", "dgr"} : args.methods;
-    for (double r : ratios)
-      for (const std::string& m : methods) {
-        Setting s;
-        s.cfg = base;
-        s.cfg.method = m;
-        s.cfg.replay_ratio = r;
-        s.name = m + "-r" + ratio_label(r);
-        validate(s.cfg);
-        settings.push_back(s);
-      }
-    std::vector<RunMetrics> results;
-    for (size_t i = 0; i < settings.size(); ++i) {
-      std::fprintf(stderr, "tdgr ablate: run %zu/%zu: %s\n", i + 1, settings.size(),
-                   settings[i].name.c_str());
-      results.push_back(run_or_reuse(settings[i], out + "/" + settings[i].name, args.base.run.quiet));
-    }
-    table = "Average success (%) by replay ratio r, " + base.benchmark + ", preset " + base.preset +
-            ", seed " + std::to_string(base.seed) + " (the paper's table d)\n" + shared_settings(base) +
-            "\n\n| r |";
+    ratios = args.ratios.empty() ? std::vector<double>{0.5, 0.6, 0.7, 0.8, 0.9} : args.ratios;
+    methods = args.methods.empty() ? std::vector<std::string>{"tdgr", "dgr"} : args.methods;
+    SweepAxis r{"--replay-ratio", {}}, m{"--method", {}};
+    for (double x : ratios)
+      r.values.push_back(make_setting("--replay-ratio", json::Value(x), "--ratios").value);
+    for (const std::string& x : methods) m.values.push_back(json::Value(x));
+    spec.axes = {r, m};
+  } else {
+    samplers = args.samplers.empty() ? std::vector<std::string>{"ddpm", "ddim:10", "ddim:50", "ddim:100"}
+                                     : args.samplers;
+    methods = {args.methods.empty() ? "tdgr" : args.methods.front()};
+    SweepAxis m{"--method", {json::Value(methods[0])}}, sm{"--sampler", {}};
+    for (const std::string& x : samplers) sm.values.push_back(sampler_value(x));
+    spec.axes = {m, sm};
+  }
+  const std::vector<SweepPoint> points = expand_sweep(spec);
+  SweepLayout layout{out};
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int jobs = std::min<int>(std::max(1, args.jobs), static_cast<int>(points.size()));
+  const int per_run = std::max(1, (threads > 0 ? threads : cores) / jobs);
+  if (run_sweep_locally(spec, points, layout, own_binary(), jobs, per_run, stderr) != 0)
+    throw std::runtime_error("ablate: not every run completed; see " + out +
+                             "/logs (the same command resumes)");
+  std::vector<RunMetrics> results;
+  for (const SweepPoint& p : points) results.push_back(load_run_metrics(layout.run_dir(p)));
+
+  std::string table;
+  const std::string header =
+      base.benchmark + ", preset " + base.preset + ", seed " + std::to_string(base.seed);
+  if (args.study == "replay-ratio") {
+    table = "Average success (%) by replay ratio r, " + header + " (the paper's table d)\n" +
+            shared_settings(base) + "\n\n| r |";
     for (const std::string& m : methods) table += " " + method_label(m) + " |";
     table += "\n|---|";
     for (size_t k = 0; k < methods.size(); ++k) table += "---|";
@@ -139,35 +160,22 @@ int run_ablate(const AblateArgs& args) {
         table += " " + percent_text(results[i * methods.size() + k].summary.average_success) + " |";
       table += "\n";
     }
+    write_file_atomic(
+        out + "/replay-ratio.svg",
+        replay_ratio_svg(ratios, methods, results, "Average success by replay ratio (" + header + ")",
+                         shared_settings(base)));
   } else {
-    const std::vector<std::string> samplers =
-        args.samplers.empty() ? std::vector<std::string>{"ddpm", "ddim:10", "ddim:50", "ddim:100"}
-                              : args.samplers;
-    const std::string method = args.methods.empty() ? "tdgr" : args.methods.front();
-    for (const std::string& sp : samplers) {
-      Setting s;
-      s.cfg = base;
-      s.cfg.method = method;
-      apply_sampler(sp, s.cfg);
-      s.name = method + "-" +
-               (s.cfg.sampler == "ddpm" ? std::string("ddpm") : "ddim" + std::to_string(s.cfg.ddim_steps));
-      validate(s.cfg);
-      settings.push_back(s);
-    }
     table =
-        method_label(method) + " by replay sampler, " + base.benchmark + ", preset " + base.preset +
-        ", seed " + std::to_string(base.seed) + "\n" + shared_settings(base) + ", replay ratio " +
-        ratio_label(base.replay_ratio) +
+        method_label(methods[0]) + " by replay sampler, " + header + "\n" + shared_settings(base) +
+        ", replay ratio " + ratio_label(base.replay_ratio) +
         "\n\n| sampler | network evaluations per window | success % | forgetting % | replay s | total s |\n"
         "|---|---|---|---|---|---|\n";
-    for (size_t i = 0; i < settings.size(); ++i) {
-      std::fprintf(stderr, "tdgr ablate: run %zu/%zu: %s\n", i + 1, settings.size(),
-                   settings[i].name.c_str());
-      const RunMetrics m = run_or_reuse(settings[i], out + "/" + settings[i].name, args.base.run.quiet);
-      const RunConfig& c = settings[i].cfg;
+    for (size_t i = 0; i < points.size(); ++i) {
+      const RunMetrics& m = results[i];
+      const RunConfig& c = points[i].config;
       const int evals = c.sampler == "ddpm" ? c.diffusion_steps : c.ddim_steps;
       char row[256];
-      std::snprintf(row, sizeof row, "| %s | %d | %s | %s | %.0f | %.0f |\n", settings[i].name.c_str(), evals,
+      std::snprintf(row, sizeof row, "| %s | %d | %s | %s | %.0f | %.0f |\n", samplers[i].c_str(), evals,
                     percent_text(m.summary.average_success).c_str(),
                     percent_text(m.summary.forgetting).c_str(), m.timing.replay, m.timing.total);
       table += row;

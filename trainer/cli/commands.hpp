@@ -23,8 +23,8 @@ struct TrainArgs {
   RunOptions run;
 };
 
-// tdgr ablate STUDY: one run per setting under --out (finished runs are reused, stopped ones resumed),
-// then the study's table, printed and written to OUT/STUDY.md.
+// tdgr ablate STUDY: a sweep of one run per setting under --out (finished runs are reused, stopped ones
+// resumed), then the study's table, printed and written to OUT/STUDY.md (and OUT/replay-ratio.svg).
 //  replay-ratio: methods (default tdgr, dgr) x ratios (default 0.5 .. 0.9); the paper's table (d).
 //  sampler:      t-DGR with each sampler (default ddpm, ddim:10, ddim:50, ddim:100): success and replay time.
 struct AblateArgs {
@@ -33,6 +33,7 @@ struct AblateArgs {
   std::vector<double> ratios;
   std::vector<std::string> methods;
   std::vector<std::string> samplers;
+  int jobs = 1;  // runs at a time
 };
 
 // tdgr sweep [FILE]: the product of the file's axes and the --axis flags, one run folder per point under

@@ -94,6 +94,8 @@ int main(int argc, char** argv) {
   ab->add_option("--samplers", ablate.samplers, "samplers (sampler), e.g. ddpm,ddim:10,ddim:50")
       ->delimiter(',');
   add_run_flags(ab, ablate.base, ablate_flags);
+  ab->add_option("--jobs", ablate.jobs, "runs at a time; --threads is split between them")
+      ->check(CLI::Range(1, 256));
   ab->add_flag("--quiet", ablate.base.run.quiet, "no progress line");
 
   tdgr::SweepArgs sweep;
