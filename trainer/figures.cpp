@@ -156,26 +156,32 @@ std::string stage_memory_svg(const std::vector<RunMetrics>& runs, const std::vec
   c.y_label = "peak RSS (MiB)";
   c.y_min = 0;
   size_t stages = 0;
-  for (size_t i = 0; i < runs.size(); ++i) {
-    const std::vector<long long>& rss = runs[i].per_stage_peak_rss_bytes;
-    if (rss.empty()) continue;
-    svg::Series s{labels[i], {}, svg::colour(static_cast<int>(c.series.size())), ""};
+  // A run's curve: a stage's peak, or (dashed) its learning's alone.
+  auto add = [&](const std::vector<long long>& rss, const std::string& label, int colour, bool dashed) {
+    if (rss.empty()) return;
+    svg::Series s{label, {}, svg::colour(colour), dashed ? "6,3" : ""};
     for (size_t st = 0; st < rss.size(); ++st)
       s.points.push_back({st + 1.0, static_cast<double>(rss[st]) / (1 << 20)});
     stages = std::max(stages, rss.size());
-    char note[200];
-    std::snprintf(note, sizeof note, "%s: stage %zu %.1f MiB, stage 2 %.1f MiB (%+.1f %%)", labels[i].c_str(),
+    char note[240];
+    std::snprintf(note, sizeof note, "%s: stage %zu %.1f MiB, stage 2 %.1f MiB (%+.1f %%)", label.c_str(),
                   rss.size(), rss.back() / 1048576.0, rss.size() > 1 ? rss[1] / 1048576.0 : NAN,
                   rss.size() > 1 ? 100.0 * (static_cast<double>(rss.back()) / rss[1] - 1) : NAN);
     c.notes.push_back(note);
     c.series.push_back(std::move(s));
+  };
+  for (size_t i = 0; i < runs.size(); ++i) {
+    add(runs[i].per_stage_peak_rss_bytes, labels[i], static_cast<int>(i), false);
+    add(runs[i].per_stage_learning_peak_rss_bytes, labels[i] + ", learning only", static_cast<int>(i), true);
   }
   if (c.series.empty()) return "";
   for (size_t s = 0; s < stages; ++s)
     if (stages <= 12 || s % 2 == 0 || s + 1 == stages) c.x_ticks.push_back({s + 1.0, std::to_string(s + 1)});
   c.notes.push_back(
-      "the high-water mark is reset at each stage's start (/proc/self/clear_refs), so a stage's peak");
-  c.notes.push_back("includes what earlier stages left allocated");
+      "solid: the whole stage; dashed: its learning (replay, learner, generator) before the evaluation");
+  c.notes.push_back(
+      "and replay measures; the high-water mark is reset at each part's start (/proc/self/clear_refs),");
+  c.notes.push_back("so a peak includes what earlier stages left allocated");
   return svg::render(c);
 }
 

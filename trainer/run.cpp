@@ -227,6 +227,7 @@ class TrainingRun {
     if (method_->measures_fidelity() && saved.replay_fidelity)
       metrics_.replay_fidelity = saved.replay_fidelity;
     metrics_.per_stage_peak_rss_bytes = saved.per_stage_peak_rss_bytes;
+    metrics_.per_stage_learning_peak_rss_bytes = saved.per_stage_learning_peak_rss_bytes;
     metrics_.timing = saved.timing;
     previous_sessions_s_ = saved.timing.total;
     first_stage_ = static_cast<int>(ck.stages_done);
@@ -310,6 +311,10 @@ class TrainingRun {
     eo.max_steps = cfg_.eval_max_steps;
     eo.seed = cfg_.seed;
     std::vector<double> row(kNumTasks, kNaN);
+    // the learning's peak (the stage's reset is at its start), then the evaluation's on its own
+    const long long learning_peak = peak_rss_bytes();
+    metrics_.per_stage_learning_peak_rss_bytes.push_back(learning_peak);
+    reset_peak_rss();
     const double t0 = log_.elapsed_s();
     const PolicyMasks masks = method_->policy_masks();
     eo.owner_limit = masks.task_owner_limit;
@@ -334,7 +339,7 @@ class TrainingRun {
       f.set("replay_fidelity", stage_fidelity_to_json(fid));
       fidelity_text = fidelity_summary(fid);
     }
-    metrics_.per_stage_peak_rss_bytes.push_back(peak_rss_bytes());
+    metrics_.per_stage_peak_rss_bytes.push_back(std::max(learning_peak, peak_rss_bytes()));
     log_.record(s, "eval", f);
     double sum = 0;
     int evaluated = 0;

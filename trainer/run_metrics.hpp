@@ -41,6 +41,9 @@ struct RunMetrics {
   std::optional<std::vector<StageFidelity>> replay_fidelity;
   RunTiming timing;
   std::vector<long long> per_stage_peak_rss_bytes;
+  // The same peak over the stage's learning alone (replay, learner, generator), before its evaluation and
+  // measures, whose share grows with the tasks evaluated; empty in runs from before it.
+  std::vector<long long> per_stage_learning_peak_rss_bytes;
   json::Value binary;  // build_info's binary_info() of the binary that wrote the file
 
   int stages_done() const { return static_cast<int>(success_matrix.size()); }

@@ -10,7 +10,9 @@
 #include <stdexcept>
 
 #include "runtime/task_registry.hpp"
+#include "trainer/atomic_file.hpp"
 #include "trainer/cli/commands.hpp"
+#include "trainer/figures.hpp"
 #include "trainer/methods/method_registry.hpp"
 #include "trainer/methods/replay_common.hpp"
 #include "trainer/metrics.hpp"
@@ -115,9 +117,22 @@ const std::string* find_setting(const Settings& s, const std::string& key) {
 }  // namespace
 
 int run_report(const std::vector<std::string>& runs, const std::string& reference_run,
-               const std::string& format) {
+               const std::string& format, const std::string& memory_svg) {
   if (format != "markdown" && format != "csv" && format != "latex")
     throw std::runtime_error("--format: unknown format '" + format + "'; valid: markdown, csv, latex");
+  if (!memory_svg.empty()) {  // the runs' per-stage memory, labelled by their folders' names
+    std::vector<RunMetrics> all;
+    std::vector<std::string> labels;
+    for (const std::string& dir : runs) {
+      all.push_back(load_run_metrics(dir));
+      labels.push_back(fs::path(dir).lexically_normal().filename().string().empty()
+                           ? fs::path(dir).lexically_normal().parent_path().filename().string()
+                           : fs::path(dir).lexically_normal().filename().string());
+    }
+    const std::string svg = stage_memory_svg(all, labels);
+    if (svg.empty()) throw std::runtime_error("--memory-svg: no run recorded its memory per stage");
+    write_file_atomic(memory_svg, svg);
+  }
   const std::vector<double> reference =
       reference_run.empty() ? std::vector<double>{} : load_reference_success(reference_run);
   struct Row {

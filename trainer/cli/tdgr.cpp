@@ -127,6 +127,9 @@ int main(int argc, char** argv) {
   rep->add_option("--reference", report_reference, "a --method single run: the s_ref of forward transfer");
   std::string report_format = "markdown";
   rep->add_option("--format", report_format, "markdown (with Welch's t-tests between rows) | csv | latex");
+  std::string report_memory_svg;
+  rep->add_option("--memory-svg", report_memory_svg,
+                  "also draw the runs' peak memory in each stage into this SVG file");
 
   std::string info_path;
   CLI::App* info = app.add_subcommand("data-info", "verify a dataset file and print what it holds");
@@ -205,7 +208,7 @@ int main(int argc, char** argv) {
     if (*ty) return tdgr::run_toy(toy);
     if (*ab) return tdgr::run_ablate(ablate);
     if (*sw) return tdgr::run_sweep(sweep);
-    if (*rep) return tdgr::run_report(report_runs, report_reference, report_format);
+    if (*rep) return tdgr::run_report(report_runs, report_reference, report_format, report_memory_svg);
     if (*ex) return tdgr::run_export(exp);
     if (*fid) return tdgr::run_fidelity(fidelity_run, fidelity_stage);
   } catch (const std::exception& e) {
