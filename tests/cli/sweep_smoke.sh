@@ -71,4 +71,11 @@ if "$tdgr" train --continue --out out/runs/seed-1_method-finetune --preset smoke
      --method finetune --seed 7 > /dev/null 2> other.err; then fail "another configuration accepted"; fi
 grep -q "holds a run of another configuration (seed 1 vs 7); use another --out" other.err || fail "$(cat other.err)"
 [ "$(wc -l < other.err)" -eq 1 ] || fail "more than one line: $(cat other.err)"
+# the report over the sweep's folders, with the runs' pictures and their memory curve
+"$tdgr" report out/runs/* --memory-svg mem.svg --figures figs > report.md || fail "report failed"
+grep -qE '^\| cw10 finetune \| 2 \| ' report.md || fail "report: $(cat report.md)"
+grep -q "seed-1_method-finetune: stage 10 " mem.svg || fail "memory curve: no line for seed 1"
+for f in success_matrix task_success; do
+  grep -q "</svg>" "figs/seed-2_method-finetune.$f.svg" || fail "no $f picture"
+done
 echo "sweep_smoke: OK"

@@ -57,9 +57,11 @@ int run_ablate(const AblateArgs& args);
 int run_sweep(const SweepArgs& args);
 int run_train(const TrainArgs& args);
 // format: markdown (default) | csv | latex.
-// memory_svg: also draw the runs' per-stage peak memory into this file ("": not).
+// memory_svg: also draw the runs' per-stage peak memory into this file; figures_dir: also draw each run's
+// pictures (heatmap, per-task success, figure 4) into DIR/RUN.*.svg ("": not).
 int run_report(const std::vector<std::string>& runs, const std::string& reference_run,
-               const std::string& format = "markdown", const std::string& memory_svg = "");
+               const std::string& format = "markdown", const std::string& memory_svg = "",
+               const std::string& figures_dir = "");
 int run_data_info(const std::string& path);
 // tdgr fidelity: the replay-fidelity table of a run's checkpoints (all, or the one after `stage` stages).
 int run_fidelity(const std::string& run_dir, int stage);

@@ -116,8 +116,29 @@ const std::string* find_setting(const Settings& s, const std::string& key) {
 
 }  // namespace
 
+namespace {
+
+// A run's folder name, for labels and file names ("runs/tdgr-s1/" -> "tdgr-s1").
+std::string run_name(const std::string& dir) {
+  const fs::path p = fs::path(dir).lexically_normal();
+  return p.filename().empty() ? p.parent_path().filename().string() : p.filename().string();
+}
+
+}  // namespace
+
 int run_report(const std::vector<std::string>& runs, const std::string& reference_run,
-               const std::string& format, const std::string& memory_svg) {
+               const std::string& format, const std::string& memory_svg, const std::string& figures_dir) {
+  if (!figures_dir.empty()) {  // every run's pictures, drawn again from its metrics.json
+    fs::create_directories(figures_dir);
+    for (const std::string& dir : runs) {
+      const RunMetrics m = load_run_metrics(dir);
+      const std::string base = figures_dir + "/" + run_name(dir) + ".";
+      write_file_atomic(base + "success_matrix.svg", success_heatmap_svg(m));
+      write_file_atomic(base + "task_success.svg", task_success_svg(m));
+      if (const std::string loss = generator_loss_svg(m); !loss.empty())
+        write_file_atomic(base + "generator_loss.svg", loss);
+    }
+  }
   if (format != "markdown" && format != "csv" && format != "latex")
     throw std::runtime_error("--format: unknown format '" + format + "'; valid: markdown, csv, latex");
   if (!memory_svg.empty()) {  // the runs' per-stage memory, labelled by their folders' names
@@ -125,9 +146,7 @@ int run_report(const std::vector<std::string>& runs, const std::string& referenc
     std::vector<std::string> labels;
     for (const std::string& dir : runs) {
       all.push_back(load_run_metrics(dir));
-      labels.push_back(fs::path(dir).lexically_normal().filename().string().empty()
-                           ? fs::path(dir).lexically_normal().parent_path().filename().string()
-                           : fs::path(dir).lexically_normal().filename().string());
+      labels.push_back(run_name(dir));
     }
     const std::string svg = stage_memory_svg(all, labels);
     if (svg.empty()) throw std::runtime_error("--memory-svg: no run recorded its memory per stage");

@@ -130,6 +130,9 @@ int main(int argc, char** argv) {
   std::string report_memory_svg;
   rep->add_option("--memory-svg", report_memory_svg,
                   "also draw the runs' peak memory in each stage into this SVG file");
+  std::string report_figures;
+  rep->add_option("--figures", report_figures,
+                  "also draw each run's success heatmap, per-task success and figure 4 into DIR/RUN.*.svg");
 
   std::string info_path;
   CLI::App* info = app.add_subcommand("data-info", "verify a dataset file and print what it holds");
@@ -208,7 +211,9 @@ int main(int argc, char** argv) {
     if (*ty) return tdgr::run_toy(toy);
     if (*ab) return tdgr::run_ablate(ablate);
     if (*sw) return tdgr::run_sweep(sweep);
-    if (*rep) return tdgr::run_report(report_runs, report_reference, report_format, report_memory_svg);
+    if (*rep)
+      return tdgr::run_report(report_runs, report_reference, report_format, report_memory_svg,
+                              report_figures);
     if (*ex) return tdgr::run_export(exp);
     if (*fid) return tdgr::run_fidelity(fidelity_run, fidelity_stage);
   } catch (const std::exception& e) {
