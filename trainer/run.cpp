@@ -104,9 +104,8 @@ std::vector<double> load_reference_success(const std::string& run_dir) {
 namespace {
 
 // tdgr train --continue: the folder's run must be the one asked for.
-void require_same_run(const RunConfig& stored, RunConfig given, const std::string& dir) {
-  if (!given.data_path.empty()) given.data_path = fs::absolute(given.data_path).lexically_normal().string();
-  const std::string differs = config_difference(stored, given);
+void require_same_run(const RunConfig& stored, const RunConfig& given, const std::string& dir) {
+  const std::string differs = run_configuration_difference(stored, given, dir);
   if (!differs.empty())
     throw std::runtime_error(dir + ": holds a run of another configuration (" + differs +
                              "); use another --out");
@@ -405,6 +404,14 @@ class TrainingRun {
 };
 
 }  // namespace
+
+std::string run_configuration_difference(const RunConfig& stored, RunConfig given, const std::string& dir) {
+  if (!given.data_path.empty()) given.data_path = fs::absolute(given.data_path).lexically_normal().string();
+  const std::string own = fs::absolute(RunFolder(dir).demos_path()).lexically_normal().string();
+  if (given.data_path.empty() && fs::absolute(stored.data_path).lexically_normal().string() == own)
+    given.data_path = stored.data_path;
+  return config_difference(stored, given);
+}
 
 RunMetrics run_training(RunConfig cfg, const RunOptions& opt) {
   if (opt.continue_run && !opt.out_dir.empty() && fs::exists(RunFolder(opt.out_dir).metrics_path())) {

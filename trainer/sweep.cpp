@@ -7,6 +7,7 @@
 #include <variant>
 
 #include "trainer/config_fields.hpp"
+#include "trainer/run.hpp"
 #include "trainer/run_folder.hpp"
 #include "trainer/run_metrics.hpp"
 
@@ -241,6 +242,17 @@ RunStatus run_status(const std::string& run_dir) {
   }
   if (fs::is_directory(run_dir) && folder.checkpoint_dir_in_use()) st.state = RunState::stopped;
   return st;
+}
+
+std::string other_configuration(const SweepPoint& point, const std::string& run_dir) {
+  const RunFolder folder(run_dir);
+  if (!fs::exists(folder.config_path())) return "";
+  try {
+    return run_configuration_difference(config_from_json(json::parse_file(folder.config_path())),
+                                        point.config, run_dir);
+  } catch (const std::exception& e) {
+    return e.what();
+  }
 }
 
 const char* run_state_name(RunState s) {

@@ -133,12 +133,19 @@ int run_sweep_locally(const SweepSpec& spec, const std::vector<SweepPoint>& poin
   fs::create_directories(layout.out + "/logs");
   fs::create_directories(layout.out + "/runs");
   std::vector<size_t> todo;
+  int refused = 0;
   for (size_t i = 0; i < points.size(); ++i) {
+    if (const std::string other = other_configuration(points[i], layout.run_dir(points[i])); !other.empty()) {
+      std::fprintf(stderr, "tdgr sweep: %s: holds a run of another configuration (%s); not run\n",
+                   layout.run_dir(points[i]).c_str(), other.c_str());
+      ++refused;
+      continue;
+    }
     if (run_status(layout.run_dir(points[i])).state == RunState::complete) continue;
     todo.push_back(i);
   }
   std::fprintf(stderr, "tdgr sweep: %zu runs, %zu complete, %zu to run (%d at a time, %d thread%s each)\n",
-               points.size(), points.size() - todo.size(), todo.size(), jobs, threads,
+               points.size(), points.size() - todo.size() - refused, todo.size(), jobs, threads,
                threads == 1 ? "" : "s");
   struct Running {
     size_t point;
@@ -187,8 +194,10 @@ int run_sweep_locally(const SweepSpec& spec, const std::vector<SweepPoint>& poin
     std::fprintf(stderr, "tdgr sweep: stopped by signal %d; the same command resumes the sweep\n",
                  static_cast<int>(g_stop_signal));
   print_sweep_status(points, layout, table);
-  int unfinished = 0;
-  for (const SweepPoint& p : points) unfinished += run_status(layout.run_dir(p)).state != RunState::complete;
+  int unfinished = refused;
+  for (const SweepPoint& p : points)
+    unfinished += other_configuration(p, layout.run_dir(p)).empty() &&
+                  run_status(layout.run_dir(p)).state != RunState::complete;
   return unfinished;
 }
 
@@ -196,8 +205,12 @@ int write_slurm_script(const SweepSpec& spec, const std::vector<SweepPoint>& poi
                        const SweepLayout& layout, const std::string& binary, int threads,
                        const SlurmOptions& slurm) {
   std::vector<size_t> todo;
-  for (size_t i = 0; i < points.size(); ++i)
+  for (size_t i = 0; i < points.size(); ++i) {
+    if (const std::string other = other_configuration(points[i], layout.run_dir(points[i])); !other.empty())
+      throw std::runtime_error(layout.run_dir(points[i]) + ": holds a run of another configuration (" +
+                               other + "); move it away or sweep into another --out");
     if (run_status(layout.run_dir(points[i])).state != RunState::complete) todo.push_back(i);
+  }
   if (todo.empty()) {
     std::error_code ec;
     fs::remove(layout.slurm_script(), ec);  // a stale script would rerun finished points' tasks
@@ -262,8 +275,10 @@ void print_sweep_status(const std::vector<SweepPoint>& points, const SweepLayout
   int complete = 0;
   for (const SweepPoint& p : points) {
     const RunStatus st = run_status(layout.run_dir(p));
-    complete += st.state == RunState::complete;
-    std::fprintf(to, "%-*s  %s\n", static_cast<int>(width), p.name.c_str(), status_text(st).c_str());
+    const std::string other = other_configuration(p, layout.run_dir(p));
+    complete += st.state == RunState::complete && other.empty();
+    std::fprintf(to, "%-*s  %s\n", static_cast<int>(width), p.name.c_str(),
+                 other.empty() ? status_text(st).c_str() : ("another configuration: " + other).c_str());
   }
   std::fprintf(to, "%d of %zu complete; tdgr report %s/runs/*\n", complete, points.size(),
                layout.out.c_str());

@@ -26,6 +26,13 @@ before=$(cat out/runs/*/progress.jsonl | wc -l)
 grep -q "2 runs, 2 complete, 0 to run" again.err || fail "second call: $(head -1 again.err)"
 [ "$(cat out/runs/*/progress.jsonl | wc -l)" -eq "$before" ] || fail "the second call trained again"
 
+# a sweep whose settings changed does not take the old runs for its points
+if "$tdgr" sweep sweep.json --out out --axis method=finetune --eval-episodes 2 > changed.out 2> changed.err; then
+  fail "a changed sweep took the old runs"
+fi
+grep -q "seed-1_method-finetune: holds a run of another configuration (eval.episodes 1 vs 2); not run" changed.err \
+  || fail "changed sweep: $(cat changed.err)"
+
 # stopped by a signal: the runs stop with it, and the same command resumes them
 "$tdgr" sweep sweep.json --out stop --axis method=finetune --jobs 2 --threads 2 > stop.out 2> stop.err &
 sweep=$!
