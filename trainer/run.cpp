@@ -1,5 +1,7 @@
 #include "trainer/run.hpp"
 
+#include <malloc.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -260,6 +262,9 @@ class TrainingRun {
   }
 
   void run_stage(int s, RunEta& eta_model) {
+    // Freed heap the allocator still holds would count as this stage's memory: hand it back first, so
+    // that a stage's peak is what it holds live, not the fragments earlier stages left.
+    malloc_trim(0);
     reset_peak_rss();
     const double stage_start = log_.elapsed_s();
     eta_model.stage_started();
@@ -313,6 +318,7 @@ class TrainingRun {
     // the learning's peak (the stage's reset is at its start), then the evaluation's on its own
     const long long learning_peak = peak_rss_bytes();
     metrics_.per_stage_learning_peak_rss_bytes.push_back(learning_peak);
+    malloc_trim(0);
     reset_peak_rss();
     const double t0 = log_.elapsed_s();
     const PolicyMasks masks = method_->policy_masks();
