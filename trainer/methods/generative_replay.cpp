@@ -93,8 +93,15 @@ class WindowReplay final : public Method {
   std::vector<double> generator_losses(const Dataset& data) override {
     if (oracle_) return {};
     if (probe_.empty()) {
-      const WindowSet every = make_windows(data, every_trajectory(data), gen_.horizon());
-      for (int k = 0; k < kNumTasks; ++k) probe_.push_back(select_task_windows(every, k, kProbeWindows));
+      // Task by task: every window of every trajectory at once is hundreds of MB at 100 demonstrations a
+      // task, for a selection of kProbeWindows each (the same rows, in the same order, either way).
+      const std::vector<int> task_of = trajectory_task_indices(data);
+      for (int k = 0; k < kNumTasks; ++k) {
+        std::vector<int> own;
+        for (size_t t = 0; t < task_of.size(); ++t)
+          if (task_of[t] == k) own.push_back(static_cast<int>(t));
+        probe_.push_back(select_task_windows(make_windows(data, own, gen_.horizon()), k, kProbeWindows));
+      }
     }
     std::vector<double> loss(kNumTasks, std::numeric_limits<double>::quiet_NaN());
     for (int k : gen_.seen_tasks())
