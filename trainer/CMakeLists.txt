@@ -34,6 +34,7 @@ add_library(tdgr_trainer STATIC
   build_info.cpp
   figures.cpp
   svg.cpp
+  choices.cpp
   replay/windows.cpp
   replay/replay_budget.cpp
   replay/replay_plan.cpp

@@ -6,6 +6,7 @@
 #include <type_traits>
 
 #include "runtime/version.hpp"
+#include "trainer/choices.hpp"
 #include "trainer/methods/method_registry.hpp"
 #include "trainer/replay/window_generator.hpp"
 
@@ -28,12 +29,21 @@ bool section_may_be_absent(const char* section) {
          std::strcmp(section, "packnet") == 0;
 }
 
+std::string benchmark_names() { return choice_names(benchmark_choices()); }
+std::string sampler_names() { return choice_names(sampler_choices()); }
+std::string prediction_names() { return choice_names(prediction_choices()); }
+std::string window_norm_names() { return choice_names(window_norm_choices()); }
+std::string lr_schedule_names() { return choice_names(lr_schedule_choices()); }
+std::string replay_source_names() { return choice_names(replay_source_choices()); }
+std::string generator_names() { return choice_names(generator_choices()); }
+std::string packnet_eval_names() { return choice_names(packnet_eval_choices()); }
+
 using R = RunConfig;
 using F = ConfigField;
 using C = FlagCheck;
 
 const std::vector<ConfigField> kFields = {
-    F{"", "benchmark", &R::benchmark, "--benchmark", "cw10 | cw20 | bb10"},
+    F{"", "benchmark", &R::benchmark, "--benchmark", "benchmark", nullptr, C::none, false, &benchmark_names},
     F{"", "method", &R::method, "--method", "continual-learning method", nullptr, C::none, false,
       &method_name_list},
     F{"", "generator", &generator_text},
@@ -48,8 +58,8 @@ const std::vector<ConfigField> kFields = {
     F{"learner", "hidden", &R::hidden},
     F{"learner", "lr", &R::lr, "--lr", "learner learning rate"},
     F{"learner", "batch_size", &R::batch_size, "--batch-size", "learner batch size"},
-    F{"learner", "lr_schedule", &R::lr_schedule, "--lr-schedule",
-      "learner lr over each stage: constant | cosine (to 0)", "\"constant\""},
+    F{"learner", "lr_schedule", &R::lr_schedule, "--lr-schedule", "learner lr over each stage (cosine: to 0)",
+      "\"constant\"", C::none, false, &lr_schedule_names},
     F{"learner", "epochs_per_stage", &R::epochs_per_stage, "--epochs", "learner epochs per stage"},
     F{"learner", "multitask_epochs", &R::multitask_epochs, "--multitask-epochs",
       "epochs of the multitask learner"},
@@ -66,8 +76,8 @@ const std::vector<ConfigField> kFields = {
     F{"packnet", "retrain_epochs", &R::packnet_retrain_epochs, "--packnet-retrain-epochs",
       "packnet: epochs retraining a stage's kept weights (-1: half of --epochs)"},
     F{"packnet", "eval", &R::packnet_eval, "--packnet-eval",
-      "packnet: the weights a task acts with: task (its stages') | whole (all: the reference's quirk)",
-      "\"task\""},
+      "packnet: the weights a task acts with (task: its stages'; whole: all, the reference's quirk)",
+      "\"task\"", C::none, false, &packnet_eval_names},
     F{"", "keep_checkpoints", &R::keep_checkpoints, "--keep-checkpoints",
       "keep only the N newest stage checkpoints (0: all)", "0"},
     F{"eval", "episodes", &R::eval_episodes, "--eval-episodes", "evaluation episodes per task"},
@@ -83,20 +93,24 @@ const std::vector<ConfigField> kFields = {
     F{"replay", "gen_batch_size", &R::gen_batch_size, "--gen-batch-size", "generator batch size"},
     F{"replay", "gen_lr", &R::gen_lr, "--gen-lr", "generator learning rate"},
     F{"replay", "diffusion_steps", &R::diffusion_steps, "--diffusion-steps", "diffusion steps T"},
-    F{"replay", "sampler", &R::sampler, "--sampler", "replay sampler: ddpm | ddim"},
+    F{"replay", "sampler", &R::sampler, "--sampler", "replay sampler", nullptr, C::none, false,
+      &sampler_names},
     F{"replay", "ddim_steps", &R::ddim_steps, "--ddim-steps", "DDIM steps K (--sampler ddim)"},
     // the reference's target, which every run before the option had
-    F{"replay", "prediction", &R::prediction, "--prediction", "generator target: epsilon | x0 | v",
-      "\"epsilon\""},
+    F{"replay", "prediction", &R::prediction, "--prediction", "generator target", "\"epsilon\"", C::none,
+      false, &prediction_names},
     // runs before the option replayed raw generated windows
     F{"replay", "window_norm", &R::window_norm, "--window-norm",
-      "generator windows: task (standardised per task and channel) | none", "\"none\""},
+      "generator windows (task: standardised per task and channel; none: raw)", "\"none\"", C::none, false,
+      &window_norm_names},
     F{"replay", "source", &R::replay_source, "--replay",
-      "tdgr, dgr: generator | oracle (stored real trajectories; a diagnostic) | buffer (the oracle's "
-      "replay from a buffer of copies of every past stage's data: the memory a replay buffer takes)",
-      "\"generator\""},
+      "tdgr, dgr: the replay (oracle: stored real trajectories, a diagnostic; buffer: the oracle's replay "
+      "from "
+      "a buffer of copies of every past stage's data, the memory a replay buffer takes)",
+      "\"generator\"", C::none, false, &replay_source_names},
     F{"replay", "generator", &R::generator, "--generator",
-      "tdgr, dgr, cril: diffusion | gan (WGAN-GP over single states)", "\"diffusion\""},
+      "tdgr, dgr, cril: the generator (gan: WGAN-GP over single states)", "\"diffusion\"", C::none, false,
+      &generator_names},
     F{"replay", "gan_hidden", &R::gan_hidden, nullptr, nullptr, "[256, 512, 1024, 2048]"},
     F{"", "reference_run", &R::reference_run, "--reference",
       "a --method single run directory: the s_ref of forward transfer", nullptr, C::none, true},

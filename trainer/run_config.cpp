@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "trainer/choices.hpp"
 #include "trainer/methods/method_registry.hpp"
 #include "trainer/replay/window_generator.hpp"
 
@@ -93,8 +94,7 @@ void validate(const RunConfig& c) {
       throw std::runtime_error(std::string(field) + ": expected a positive number, found " +
                                std::to_string(v));
   };
-  if (c.benchmark != "cw10" && c.benchmark != "cw20" && c.benchmark != "bb10")
-    throw std::runtime_error("--benchmark: unknown benchmark '" + c.benchmark + "'; valid: cw10, cw20, bb10");
+  require_choice(benchmark_choices(), c.benchmark);
   const MethodInfo& method = method_info(c.method);  // throws for an unknown name
   positive("--batch-size", c.batch_size);
   positive("--epochs", c.epochs_per_stage);
@@ -121,8 +121,7 @@ void validate(const RunConfig& c) {
   if (!(c.packnet_prune >= 0 && c.packnet_prune < 1))
     throw std::runtime_error("--packnet-prune: expected a share in [0, 1), found " +
                              std::to_string(c.packnet_prune));
-  if (c.packnet_eval != "task" && c.packnet_eval != "whole")
-    throw std::runtime_error("--packnet-eval: unknown choice '" + c.packnet_eval + "'; valid: task, whole");
+  require_choice(packnet_eval_choices(), c.packnet_eval);
   if (c.packnet_retrain_epochs < -1)
     throw std::runtime_error("--packnet-retrain-epochs: expected -1 (half of --epochs) or more, found " +
                              std::to_string(c.packnet_retrain_epochs));
@@ -130,19 +129,12 @@ void validate(const RunConfig& c) {
     throw std::runtime_error("--replay-ratio: expected a number in (0, 1), found " +
                              std::to_string(c.replay_ratio));
   unet_layout(c.unet);  // throws naming the valid layouts
-  if (c.sampler != "ddpm" && c.sampler != "ddim")
-    throw std::runtime_error("--sampler: unknown sampler '" + c.sampler + "'; valid: ddpm, ddim");
-  if (c.prediction != "epsilon" && c.prediction != "x0" && c.prediction != "v")
-    throw std::runtime_error("--prediction: unknown target '" + c.prediction + "'; valid: epsilon, x0, v");
-  if (c.window_norm != "task" && c.window_norm != "none")
-    throw std::runtime_error("--window-norm: unknown normalisation '" + c.window_norm +
-                             "'; valid: task, none");
-  const bool stored_replay = c.replay_source == "oracle" || c.replay_source == "buffer";
-  if (c.replay_source != "generator" && !stored_replay)
-    throw std::runtime_error("--replay: unknown replay source '" + c.replay_source +
-                             "'; valid: generator, oracle, buffer");
-  if (c.generator != "diffusion" && c.generator != "gan")
-    throw std::runtime_error("--generator: unknown generator '" + c.generator + "'; valid: diffusion, gan");
+  require_choice(sampler_choices(), c.sampler);
+  require_choice(prediction_choices(), c.prediction);
+  require_choice(window_norm_choices(), c.window_norm);
+  require_choice(replay_source_choices(), c.replay_source);
+  const bool stored_replay = c.replay_source != "generator";
+  require_choice(generator_choices(), c.generator);
   if (c.generator == "gan" && !method.generator)
     throw std::runtime_error("--generator gan: only for a method with a generator (tdgr, dgr, cril); " +
                              c.method + " has none");
@@ -163,9 +155,7 @@ void validate(const RunConfig& c) {
                              std::to_string(c.diffusion_steps) + "), found " + std::to_string(c.ddim_steps));
   if (!(c.gen_lr > 0)) throw std::runtime_error("--gen-lr: expected a positive number");
   if (!(c.lr > 0)) throw std::runtime_error("--lr: expected a positive number");
-  if (c.lr_schedule != "constant" && c.lr_schedule != "cosine")
-    throw std::runtime_error("--lr-schedule: unknown schedule '" + c.lr_schedule +
-                             "'; valid: constant, cosine");
+  require_choice(lr_schedule_choices(), c.lr_schedule);
   if (c.hidden.empty()) throw std::runtime_error("learner.hidden: expected at least one layer");
   if (c.gan_hidden.empty() || *std::min_element(c.gan_hidden.begin(), c.gan_hidden.end()) < 1)
     throw std::runtime_error("replay.gan_hidden: expected at least one positive width");

@@ -1,4 +1,5 @@
 #include "trainer/train_loop.hpp"
+#include "trainer/choices.hpp"
 
 #include <cmath>
 #include <numeric>
@@ -12,7 +13,8 @@ namespace tdgr {
 LrSchedule lr_schedule_from_name(const std::string& name) {
   if (name == "constant") return LrSchedule::Constant;
   if (name == "cosine") return LrSchedule::Cosine;
-  throw std::runtime_error("--lr-schedule: unknown schedule '" + name + "'; valid: constant, cosine");
+  require_choice(lr_schedule_choices(), name);  // throws: the name is not a schedule
+  throw std::logic_error("lr_schedule_from_name: '" + name + "' is a choice without a schedule");
 }
 
 double scheduled_lr(LrSchedule schedule, double base, long step, long total) {

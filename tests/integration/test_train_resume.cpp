@@ -53,6 +53,7 @@ json::Value comparable(json::Value m) {
   m.set("timing_s", nullptr);
   m.set("peak_rss_bytes", nullptr);
   m.set("per_stage_peak_rss_bytes", nullptr);
+  m.set("per_stage_learning_peak_rss_bytes", nullptr);
   return m;
 }
 }  // namespace
