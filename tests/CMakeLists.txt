@@ -163,13 +163,16 @@ tdgr_cli_error_test(tdgr-ablate-unknown-study "unknown study 'bogus'" $<TARGET_F
                     --out "${TDGR_CLI_TMP}/never-ablate")
 tdgr_cli_error_test(tdgr-ablate-bad-sampler "--samplers: unknown sampler 'dpm'" $<TARGET_FILE:tdgr> ablate sampler
                     --samplers dpm --data "${TDGR_CLI_TMP}/missing.tdgrd" --out "${TDGR_CLI_TMP}/never-ablate")
+# The two CLI smokes train in child processes (tdgr sweep, and tdgr ablate on top of it): label
+# subprocess-training, left out of the sanitizer preset, where each child's training takes 15 times as long
+# (10 minutes of the CI's 30 for code the in-process integration tests already run under the sanitizers).
 add_test(NAME cli/tdgr-sweep-smoke COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/sweep_smoke.sh"
                                      $<TARGET_FILE:tdgr> "${TDGR_CLI_TMP}")
-set_tests_properties(cli/tdgr-sweep-smoke PROPERTIES LABELS integration
+set_tests_properties(cli/tdgr-sweep-smoke PROPERTIES LABELS "integration;subprocess-training"
                      ENVIRONMENT "TDGR_MODELS_DIR=${TDGR_MODELS_DIR}")
 add_test(NAME cli/tdgr-ablate-smoke COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/cli/ablate_smoke.sh"
                                       $<TARGET_FILE:tdgr> "${TDGR_CLI_TMP}")
-set_tests_properties(cli/tdgr-ablate-smoke PROPERTIES LABELS integration
+set_tests_properties(cli/tdgr-ablate-smoke PROPERTIES LABELS "integration;subprocess-training"
                      ENVIRONMENT "TDGR_MODELS_DIR=${TDGR_MODELS_DIR}")
 
 # Exported models: tdgr export and tdgr-run --model / inspect.
