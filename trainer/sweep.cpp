@@ -255,16 +255,4 @@ std::string other_configuration(const SweepPoint& point, const std::string& run_
   }
 }
 
-const char* run_state_name(RunState s) {
-  switch (s) {
-    case RunState::not_started:
-      return "not started";
-    case RunState::stopped:
-      return "stopped";
-    case RunState::complete:
-      return "complete";
-  }
-  return "?";
-}
-
 }  // namespace tdgr

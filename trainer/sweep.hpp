@@ -71,6 +71,5 @@ RunStatus run_status(const std::string& run_dir);
 // "" when run_dir holds no run or a run of the point's configuration; otherwise what differs ("seed 1 vs 2"):
 // a sweep whose settings changed must not take its old runs for finished points.
 std::string other_configuration(const SweepPoint& point, const std::string& run_dir);
-const char* run_state_name(RunState s);
 
 }  // namespace tdgr

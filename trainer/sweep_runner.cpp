@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <csignal>
@@ -14,6 +15,7 @@
 #include <fstream>
 #include <map>
 #include <stdexcept>
+#include <thread>
 
 #include "trainer/atomic_file.hpp"
 #include "trainer/metrics.hpp"
@@ -108,6 +110,18 @@ class SignalForwarding {
 };
 
 }  // namespace
+
+SweepLayout SweepLayout::at(const std::string& dir) {
+  SweepLayout l{fs::absolute(dir).lexically_normal().string()};
+  while (l.out.size() > 1 && l.out.back() == '/') l.out.pop_back();
+  return l;
+}
+
+int threads_per_run(int threads, int jobs) {
+  const int total =
+      threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  return std::max(1, total / std::max(1, jobs));
+}
 
 std::string own_binary() {
   std::error_code ec;

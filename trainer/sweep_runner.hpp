@@ -15,11 +15,15 @@
 namespace tdgr {
 
 struct SweepLayout {
-  std::string out;  // absolute
+  std::string out;  // absolute, no trailing '/'
+  static SweepLayout at(const std::string& dir);
   std::string run_dir(const SweepPoint& p) const { return out + "/runs/" + p.name; }
   std::string log_path(const SweepPoint& p) const { return out + "/logs/" + p.name + ".log"; }
   std::string slurm_script() const { return out + "/sweep.sbatch"; }
 };
+
+// Threads for each of `jobs` runs at a time out of `threads` (0: every core), at least one.
+int threads_per_run(int threads, int jobs);
 
 // The running binary (/proc/self/exe), so that every point runs the sweep's own tdgr.
 std::string own_binary();

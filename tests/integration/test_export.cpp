@@ -78,6 +78,20 @@ struct File {
   }
 };
 
+// A byte's offset in a file's buffer, for a pointer into the verified FlatBuffer.
+std::ptrdiff_t offset_in(const File& file, const void* p) {
+  return reinterpret_cast<const char*>(p) - reinterpret_cast<const char*>(file.words.data());
+}
+
+// The generator loader's message for the file with n bytes at `at` replaced (and the footer resealed).
+std::string generator_refusal(const File& file, std::ptrdiff_t at, const void* bytes, std::size_t n) {
+  File broken = file;
+  std::memcpy(broken.bytes() + at, bytes, n);
+  broken.reseal();
+  GeneratorInfo gb;
+  return load_generator(broken.words.data(), broken.size, &gb).what();
+}
+
 }  // namespace
 
 TEST_CASE("export: a finished run exports its policy, which reaches the trainer's success in the runtime") {
@@ -193,14 +207,8 @@ TEST_CASE("export: a t-DGR run exports its generator's EMA weights with its layo
   CHECK(g.root->schedule()->clip_range() == doctest::Approx(5.0));
   // Well-formed but wrong: a seen task's scale zeroed, or an unseen task given one, is refused.
   for (unsigned at : {0u * 39 + 3, 5u * 39 + 1}) {
-    File broken = file;
-    const std::ptrdiff_t offset =
-        reinterpret_cast<const char*>(scale->data() + at) - reinterpret_cast<const char*>(file.words.data());
     const float v = at < 39 ? 0.0f : 0.5f;
-    std::memcpy(broken.bytes() + offset, &v, sizeof v);
-    broken.reseal();
-    GeneratorInfo gb;
-    CHECK_MESSAGE(std::string(load_generator(broken.words.data(), broken.size, &gb).what())
+    CHECK_MESSAGE(generator_refusal(file, offset_in(file, scale->data() + at), &v, sizeof v)
                           .find("standardization: task") != std::string::npos,
                   "entry " << at);
   }
@@ -208,27 +216,15 @@ TEST_CASE("export: a t-DGR run exports its generator's EMA weights with its layo
   for (const auto& [text, message] : {std::pair<const flatbuffers::String*, const char*>{
                                           g.root->schedule()->sampler(), "schedule.sampler: expected"},
                                       {g.root->schedule()->prediction(), "schedule.prediction: expected"}}) {
-    File broken = file;
-    const std::ptrdiff_t offset =
-        reinterpret_cast<const char*>(text->c_str()) - reinterpret_cast<const char*>(file.words.data());
-    broken.bytes()[offset] = 'Q';
-    broken.reseal();
-    GeneratorInfo gb;
-    CHECK_MESSAGE(std::string(load_generator(broken.words.data(), broken.size, &gb).what()).find(message) !=
-                      std::string::npos,
-                  message);
+    CHECK_MESSAGE(
+        generator_refusal(file, offset_in(file, text->c_str()), "Q", 1).find(message) != std::string::npos,
+        message);
   }
   // Well-formed and not this net: a renamed tensor, a wider level than the tensors hold, an unknown layout
   // name (issue 22, case 7: "tensors that do not fit the U-net").
-  auto offset_of = [&](const void* p) {
-    return reinterpret_cast<const char*>(p) - reinterpret_cast<const char*>(file.words.data());
-  };
+  auto offset_of = [&](const void* p) { return offset_in(file, p); };
   auto refused = [&](std::ptrdiff_t at, const void* bytes, std::size_t n, const std::string& message) {
-    File broken = file;
-    std::memcpy(broken.bytes() + at, bytes, n);
-    broken.reseal();
-    GeneratorInfo gb;
-    const std::string what = load_generator(broken.words.data(), broken.size, &gb).what();
+    const std::string what = generator_refusal(file, at, bytes, n);
     CHECK_MESSAGE(what.find(message) != std::string::npos, what);
   };
   const fb::GeneratorTensor* t7 = g.root->weights()->Get(7);
@@ -328,15 +324,9 @@ TEST_CASE(
   CHECK(g.root->training_steps() == cfg.gen_warmup_steps + 2 * cfg.gen_steps);  // critic steps
 
   // Well-formed but wrong: a renamed tensor, a negative running variance, a foreign architecture.
-  auto offset_of = [&](const void* p) {
-    return reinterpret_cast<const char*>(p) - reinterpret_cast<const char*>(file.words.data());
-  };
-  auto refused = [&](std::ptrdiff_t at, const void* bytes, std::size_t n, const char* message) {
-    File broken = file;
-    std::memcpy(broken.bytes() + at, bytes, n);
-    broken.reseal();
-    GeneratorInfo gb;
-    const std::string what = load_generator(broken.words.data(), broken.size, &gb).what();
+  auto offset_of = [&](const void* p) { return offset_in(file, p); };
+  auto refused = [&](std::ptrdiff_t at, const void* bytes, std::size_t n, const std::string& message) {
+    const std::string what = generator_refusal(file, at, bytes, n);
     CHECK_MESSAGE(what.find(message) != std::string::npos, what);
   };
   const auto* ws = g.root->weights();

@@ -6,12 +6,10 @@
 #include <cstdio>
 #include <filesystem>
 #include <stdexcept>
-#include <thread>
 
 #include "trainer/atomic_file.hpp"
 #include "trainer/cli/commands.hpp"
 #include "trainer/collect.hpp"
-#include "trainer/config_fields.hpp"
 #include "trainer/methods/method_registry.hpp"
 #include "trainer/metrics.hpp"
 #include "trainer/run_metrics.hpp"
@@ -87,20 +85,13 @@ std::string replay_ratio_svg(const std::vector<double>& ratios, const std::vecto
 int run_ablate(const AblateArgs& args) {
   if (args.study != "replay-ratio" && args.study != "sampler")
     throw std::runtime_error("ablate: unknown study '" + args.study + "'; valid: replay-ratio, sampler");
-  const std::string out = fs::absolute(args.base.run.out_dir).lexically_normal().string();
+  const SweepLayout layout = SweepLayout::at(args.base.run.out_dir);
+  const std::string& out = layout.out;
   const RunConfig base = resolve_run_config(args.base);
   fs::create_directories(out);
   SweepSpec spec;
   spec.preset = args.base.preset;
-  int threads = 0;
-  for (const std::string& flag : args.base.overrides) {
-    if (flag == "--threads") {
-      threads = base.threads;
-      continue;
-    }
-    spec.settings.push_back(
-        make_setting(flag, field_value(*config_field_by_flag(flag), args.base.given), flag));
-  }
+  const int threads = add_flag_settings(args.base, spec);
   if (base.data_path.empty()) {
     const std::string demos = out + "/demos.tdgrd";
     if (!fs::exists(demos)) {
@@ -134,11 +125,9 @@ int run_ablate(const AblateArgs& args) {
     spec.axes = {m, sm};
   }
   const std::vector<SweepPoint> points = expand_sweep(spec);
-  SweepLayout layout{out};
-  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const int jobs = std::min<int>(std::max(1, args.jobs), static_cast<int>(points.size()));
-  const int per_run = std::max(1, (threads > 0 ? threads : cores) / jobs);
-  if (run_sweep_locally(spec, points, layout, own_binary(), jobs, per_run, stderr) != 0)
+  if (run_sweep_locally(spec, points, layout, own_binary(), jobs, threads_per_run(threads, jobs), stderr) !=
+      0)
     throw std::runtime_error("ablate: not every run completed; see " + out +
                              "/logs (the same command resumes)");
   std::vector<RunMetrics> results;

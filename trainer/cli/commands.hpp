@@ -5,6 +5,7 @@
 #include "trainer/collect.hpp"
 #include "trainer/run.hpp"
 #include "trainer/run_config.hpp"
+#include "trainer/sweep.hpp"
 #include "trainer/toy.hpp"
 
 namespace tdgr {
@@ -55,6 +56,9 @@ RunConfig resolve_run_config(const TrainArgs& a);
 int run_collect(CollectArgs args);
 int run_ablate(const AblateArgs& args);
 int run_sweep(const SweepArgs& args);
+// The run flags given on the command line as settings of spec (replacing a setting of the same flag);
+// returns --threads if given (the sweep's to split, not a setting), else 0.
+int add_flag_settings(const TrainArgs& args, SweepSpec& spec);
 int run_train(const TrainArgs& args);
 // format: markdown (default) | csv | latex.
 // memory_svg: also draw the runs' per-stage peak memory into this file; figures_dir: also draw each run's

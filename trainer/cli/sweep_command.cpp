@@ -4,7 +4,6 @@
 #include <cstdlib>
 #include <filesystem>
 #include <stdexcept>
-#include <thread>
 
 #include "trainer/cli/commands.hpp"
 #include "trainer/config_fields.hpp"
@@ -15,28 +14,32 @@ namespace fs = std::filesystem;
 
 namespace tdgr {
 
-int run_sweep(const SweepArgs& args) {
-  SweepSpec spec;
-  if (!args.file.empty()) spec = load_sweep_file(args.file);
-  if (args.preset_given || args.file.empty()) spec.preset = args.base.preset;
-  int threads = 0;  // 0: not given
-  for (const std::string& flag : args.base.overrides) {
+int add_flag_settings(const TrainArgs& args, SweepSpec& spec) {
+  int threads = 0;
+  for (const std::string& flag : args.overrides) {
     const ConfigField* f = config_field_by_flag(flag);
     if (!f) throw std::logic_error("unhandled flag " + flag);
     if (flag == "--threads") {
-      threads = args.base.given.threads;
+      threads = args.given.threads;
       continue;
     }
-    const SweepSetting s = make_setting(flag, field_value(*f, args.base.given), "the command line");
+    const SweepSetting s = make_setting(flag, field_value(*f, args.given), "the command line");
     bool replaced = false;
     for (SweepSetting& old : spec.settings)
       if (old.flag == s.flag) old = s, replaced = true;
     if (!replaced) spec.settings.push_back(s);
   }
+  return threads;
+}
+
+int run_sweep(const SweepArgs& args) {
+  SweepSpec spec;
+  if (!args.file.empty()) spec = load_sweep_file(args.file);
+  if (args.preset_given || args.file.empty()) spec.preset = args.base.preset;
+  const int threads = add_flag_settings(args.base, spec);  // 0: not given
   for (const std::string& a : args.axes) spec.axes.push_back(parse_axis(a));
   const std::vector<SweepPoint> points = expand_sweep(spec);
-  SweepLayout layout{fs::absolute(args.base.run.out_dir).lexically_normal().string()};
-  while (layout.out.size() > 1 && layout.out.back() == '/') layout.out.pop_back();
+  const SweepLayout layout = SweepLayout::at(args.base.run.out_dir);
   const std::string binary = own_binary();
 
   if (args.status) {
@@ -66,11 +69,8 @@ int run_sweep(const SweepArgs& args) {
     if (rc != 0) throw std::runtime_error("sweep: `" + cmd + "` failed (status " + std::to_string(rc) + ")");
     return 0;
   }
-  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  const int total = threads > 0 ? threads : cores;
   const int jobs = std::min<int>(args.jobs, static_cast<int>(std::max<size_t>(1, points.size())));
-  const int per_run = std::max(1, total / jobs);
-  return run_sweep_locally(spec, points, layout, binary, jobs, per_run) == 0 ? 0 : 1;
+  return run_sweep_locally(spec, points, layout, binary, jobs, threads_per_run(threads, jobs)) == 0 ? 0 : 1;
 }
 
 }  // namespace tdgr
