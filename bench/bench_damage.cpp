@@ -14,10 +14,10 @@
 #include <vector>
 
 #include "bench/bench_cli.hpp"
-#include "runtime/checksum.hpp"
-#include "runtime/generator_file.hpp"
-#include "runtime/policy_model.hpp"
-#include "runtime/rng.hpp"
+#include "tdgr/checksum.hpp"
+#include "tdgr/generator_file.hpp"
+#include "tdgr/policy_model.hpp"
+#include "tdgr/rng.hpp"
 #include "schema/generator_generated.h"
 #include "trainer/atomic_file.hpp"
 #include "trainer/checkpoint.hpp"

@@ -8,9 +8,9 @@
 #include <cstdlib>
 
 #include "bench/bench_cli.hpp"
-#include "runtime/control_loop.hpp"
-#include "runtime/rng.hpp"
-#include "runtime/task_registry.hpp"
+#include "tdgr/control_loop.hpp"
+#include "tdgr/rng.hpp"
+#include "tdgr/task_registry.hpp"
 
 namespace {
 using Clock = std::chrono::steady_clock;

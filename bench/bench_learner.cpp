@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "bench/bench_cli.hpp"
-#include "runtime/rng.hpp"
+#include "tdgr/rng.hpp"
 #include "trainer/learner.hpp"
 
 // Heap calls, counted through the C allocator (Eigen allocates with malloc, operator new ends there too).

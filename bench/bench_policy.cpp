@@ -26,9 +26,9 @@
 #endif
 
 #include "bench/bench_cli.hpp"
-#include "runtime/checksum.hpp"
-#include "runtime/policy_model.hpp"
-#include "runtime/rng.hpp"
+#include "tdgr/checksum.hpp"
+#include "tdgr/policy_model.hpp"
+#include "tdgr/rng.hpp"
 #include "trainer/export.hpp"
 #include "trainer/learner.hpp"
 

@@ -21,7 +21,7 @@
 #include <vector>
 
 #include "bench/bench_cli.hpp"
-#include "runtime/task_registry.hpp"
+#include "tdgr/task_registry.hpp"
 #include "trainer/dataset.hpp"
 #include "trainer/evaluate.hpp"
 #include "trainer/learner.hpp"

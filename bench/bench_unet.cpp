@@ -37,7 +37,7 @@
 #include <vector>
 
 #include "bench/bench_cli.hpp"
-#include "runtime/rng.hpp"
+#include "tdgr/rng.hpp"
 #include "trainer/diffusion/gaussian_diffusion.hpp"
 #include "trainer/diffusion/temporal_unet.hpp"
 #include "trainer/nn/adam.hpp"

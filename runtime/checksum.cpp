@@ -1,7 +1,7 @@
-#include "runtime/checksum.hpp"
+#include "tdgr/checksum.hpp"
+#include "tdgr/text_format.hpp"
 
 #include <array>
-#include <cstdio>
 #include <cstring>
 
 namespace tdgr {
@@ -96,12 +96,12 @@ Status check_model_bytes(const std::uint8_t* bytes, std::size_t size, const char
 
 void describe_checksum(const ChecksumCheck& check, char* out, std::size_t capacity) {
   if (check.state == ChecksumCheck::verified)
-    std::snprintf(out, capacity, "crc32c %08x (verified)", static_cast<unsigned>(check.computed));
+    format_text(out, capacity, "crc32c %08x (verified)", static_cast<unsigned>(check.computed));
   else if (check.state == ChecksumCheck::mismatch)
-    std::snprintf(out, capacity, "crc32c %08x, computed %08x (MISMATCH)", static_cast<unsigned>(check.stored),
-                  static_cast<unsigned>(check.computed));
+    format_text(out, capacity, "crc32c %08x, computed %08x (MISMATCH)", static_cast<unsigned>(check.stored),
+                static_cast<unsigned>(check.computed));
   else
-    std::snprintf(out, capacity, "none (written before checksums; loaded unverified)");
+    format_text(out, capacity, "none (written before checksums; loaded unverified)");
 }
 
 }  // namespace tdgr

@@ -1,14 +1,14 @@
-#include "runtime/generator_file.hpp"
+#include "tdgr/generator_file.hpp"
 
 #include <cmath>
 #include <cstdint>
-#include <cstdio>
 #include <cstring>
 #include <string_view>
 
-#include "runtime/checksum.hpp"
-#include "runtime/unet_layout.hpp"
 #include "schema/generator_generated.h"
+#include "tdgr/checksum.hpp"
+#include "tdgr/text_format.hpp"
+#include "tdgr/unet_layout.hpp"
 
 namespace tdgr {
 
@@ -65,20 +65,20 @@ Status check_gan(const fb::Generator* g) {
     if (out < 1) return Status::error(bad, "gan.hidden[%u]: expected a positive width", i);
     const char* layer = i < n ? "linear" : "";
     if (i < n)
-      std::snprintf(name, sizeof name, "generator.%u.%s.weight", i, layer);
+      format_text(name, sizeof name, "generator.%u.%s.weight", i, layer);
     else
-      std::snprintf(name, sizeof name, "generator.out.weight");
+      format_text(name, sizeof name, "generator.out.weight");
     Status s = expect(out, in);
     if (!s) return s;
     if (i < n)
-      std::snprintf(name, sizeof name, "generator.%u.%s.bias", i, layer);
+      format_text(name, sizeof name, "generator.%u.%s.bias", i, layer);
     else
-      std::snprintf(name, sizeof name, "generator.out.bias");
+      format_text(name, sizeof name, "generator.out.bias");
     if (!(s = expect(1, out))) return s;
     if (i > 0 && i < n) {
-      std::snprintf(name, sizeof name, "generator.%u.norm.weight", i);
+      format_text(name, sizeof name, "generator.%u.norm.weight", i);
       if (!(s = expect(1, out))) return s;
-      std::snprintf(name, sizeof name, "generator.%u.norm.bias", i);
+      format_text(name, sizeof name, "generator.%u.norm.bias", i);
       if (!(s = expect(1, out))) return s;
     }
     in = out;
@@ -86,16 +86,16 @@ Status check_gan(const fb::Generator* g) {
   if (c->time_conditioned()) {
     const std::uint32_t dims[2][2] = {{c->time_hidden(), c->time_dim()}, {c->time_dim(), c->time_hidden()}};
     for (int l = 0; l < 2; ++l) {
-      std::snprintf(name, sizeof name, "generator.time.%d.weight", 2 * l);
+      format_text(name, sizeof name, "generator.time.%d.weight", 2 * l);
       Status s = expect(dims[l][0], dims[l][1]);
       if (!s) return s;
-      std::snprintf(name, sizeof name, "generator.time.%d.bias", 2 * l);
+      format_text(name, sizeof name, "generator.time.%d.bias", 2 * l);
       if (!(s = expect(1, dims[l][0]))) return s;
     }
   }
   for (std::uint32_t i = 1; i < n; ++i) {
     for (const char* stat : {"running_mean", "running_var"}) {
-      std::snprintf(name, sizeof name, "generator.%u.norm.%s", i, stat);
+      format_text(name, sizeof name, "generator.%u.norm.%s", i, stat);
       Status s = expect(1, c->hidden()->Get(i));
       if (!s) return s;
     }

@@ -1,4 +1,4 @@
-#include "runtime/mlp.hpp"
+#include "tdgr/mlp.hpp"
 
 #include <Eigen/Core>
 #include <algorithm>

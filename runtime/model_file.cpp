@@ -1,6 +1,6 @@
-#include "runtime/model_file.hpp"
+#include "tdgr/model_file.hpp"
 
-#include "runtime/checksum.hpp"
+#include "tdgr/checksum.hpp"
 
 #include <sys/stat.h>
 

@@ -1,4 +1,4 @@
-#include "runtime/policy_inference.hpp"
+#include "tdgr/policy_inference.hpp"
 
 #include <algorithm>
 #include <cmath>

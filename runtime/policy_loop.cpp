@@ -1,4 +1,4 @@
-#include "runtime/policy_loop.hpp"
+#include "tdgr/policy_loop.hpp"
 
 #include <mujoco/mjxmacro.h>
 
@@ -8,7 +8,7 @@
 #include <string_view>
 #include <thread>
 
-#include "runtime/rng.hpp"
+#include "tdgr/rng.hpp"
 
 namespace tdgr {
 

@@ -1,12 +1,12 @@
-#include "runtime/policy_model.hpp"
+#include "tdgr/policy_model.hpp"
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <string_view>
 
-#include "runtime/checksum.hpp"
 #include "schema/policy_generated.h"
+#include "tdgr/checksum.hpp"
+#include "tdgr/text_format.hpp"
 
 namespace tdgr {
 
@@ -28,7 +28,7 @@ Status invalid(const char* fmt, ...) {
   s.code = StatusCode::invalid_model;
   va_list args;
   va_start(args, fmt);
-  std::vsnprintf(s.message, sizeof s.message, fmt, args);
+  format_text_v(s.message, sizeof s.message, fmt, args);
   va_end(args);
   return s;
 }
@@ -48,10 +48,10 @@ Status check_floats(const FloatVec* v, std::uint64_t n, const char* field) {
 Status check_affine(const fb::Affine* a, long n, const char* field) {
   if (!a) return Status::success();
   char name[64];
-  std::snprintf(name, sizeof name, "%s.scale", field);
+  format_text(name, sizeof name, "%s.scale", field);
   Status s = check_floats(a->scale(), n, name);
   if (!s) return s;
-  std::snprintf(name, sizeof name, "%s.offset", field);
+  format_text(name, sizeof name, "%s.offset", field);
   return check_floats(a->offset(), n, name);
 }
 
@@ -172,7 +172,7 @@ Status load_policy(const void* data, std::size_t size, PolicyModel* out) {
   for (flatbuffers::uoffset_t i = 0; i < tasks->size(); ++i) {
     if (!tasks->Get(i) || tasks->Get(i)->size() == 0) return invalid("tasks[%u]: empty name", i);
     char field[32];
-    std::snprintf(field, sizeof field, "tasks[%u]", i);
+    format_text(field, sizeof field, "tasks[%u]", i);
     if (Status s = check_text(tasks->Get(i), field); !s) return s;
     for (flatbuffers::uoffset_t j = 0; j < i; ++j)  // the loop would silently act for the first one
       if (tasks->Get(j)->string_view() == tasks->Get(i)->string_view())
@@ -218,10 +218,10 @@ Status load_policy(const void* data, std::size_t size, PolicyModel* out) {
     const auto act = l->activation();
     if (act != fb::Activation::none && act != fb::Activation::relu && act != fb::Activation::tanh)
       return invalid("layers[%u].activation: unknown value %d", i, static_cast<int>(act));
-    std::snprintf(field, sizeof field, "layers[%u].weight", i);
+    format_text(field, sizeof field, "layers[%u].weight", i);
     Status s = check_floats(l->weight(), static_cast<std::uint64_t>(l->in_dim()) * l->out_dim(), field);
     if (!s) return s;
-    std::snprintf(field, sizeof field, "layers[%u].bias", i);
+    format_text(field, sizeof field, "layers[%u].bias", i);
     s = check_floats(l->bias(), l->out_dim(), field);
     if (!s) return s;
     if (const auto* owner = l->owner()) {

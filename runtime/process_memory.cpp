@@ -1,4 +1,4 @@
-#include "runtime/process_memory.hpp"
+#include "tdgr/process_memory.hpp"
 
 #include <cstdio>
 #include <cstdlib>

@@ -1,18 +1,24 @@
-#include "runtime/scene.hpp"
+#include "tdgr/scene.hpp"
 
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 
-#ifndef TDGR_MODELS_DIR
-#error "TDGR_MODELS_DIR must be defined by the build"
+#include <sys/stat.h>
+
+#if !defined(TDGR_MODELS_DIR) || !defined(TDGR_INSTALLED_MODELS_DIR)
+#error "TDGR_MODELS_DIR and TDGR_INSTALLED_MODELS_DIR must be defined by the build"
 #endif
 
 namespace tdgr {
 
 const char* models_dir() {
   const char* env = std::getenv("TDGR_MODELS_DIR");
-  return (env && *env) ? env : TDGR_MODELS_DIR;
+  if (env && *env) return env;
+  // The source tree's scenes while it exists (a build tree), else those `cmake --install` copied.
+  struct stat st;
+  if (::stat(TDGR_MODELS_DIR, &st) == 0 && S_ISDIR(st.st_mode)) return TDGR_MODELS_DIR;
+  return TDGR_INSTALLED_MODELS_DIR;
 }
 
 namespace {

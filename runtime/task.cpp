@@ -1,4 +1,4 @@
-#include "runtime/task.hpp"
+#include "tdgr/task.hpp"
 
 #include <algorithm>
 #include <cmath>

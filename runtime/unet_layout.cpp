@@ -1,4 +1,4 @@
-#include "runtime/unet_layout.hpp"
+#include "tdgr/unet_layout.hpp"
 
 #include <cstddef>
 #include <cstring>

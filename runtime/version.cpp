@@ -1,4 +1,4 @@
-#include "runtime/version.hpp"
+#include "tdgr/version.hpp"
 
 #include <flatbuffers/base.h>
 #include <mujoco/mujoco.h>

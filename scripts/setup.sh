@@ -4,6 +4,8 @@
 #   scripts/setup.sh --cross   also the aarch64 and 32-bit Arm cross compilers and qemu (toolchains/;
 #                              scripts/test.sh)
 #   scripts/setup.sh --armhf   the 32-bit Arm cross compiler and qemu alone
+#   scripts/setup.sh --embedded the bare-metal Arm toolchain (arm-none-eabi, newlib) and qemu-system-arm
+#                              (scripts/embedded-example.sh)
 set -euo pipefail
 
 packages=(build-essential cmake pkg-config libmujoco-dev libeigen3-dev libflatbuffers-dev flatbuffers-compiler
@@ -12,7 +14,9 @@ for arg in "$@"; do
   case "$arg" in
     --cross) packages+=(g++-aarch64-linux-gnu g++-arm-linux-gnueabihf qemu-user) ;;
     --armhf) packages+=(g++-arm-linux-gnueabihf qemu-user) ;;
-    *) echo "setup: error: unknown option '$arg' (expected --cross or --armhf)" >&2; exit 2 ;;
+    --embedded) packages+=(gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib
+                           qemu-system-arm) ;;
+    *) echo "setup: error: unknown option '$arg' (expected --cross, --armhf or --embedded)" >&2; exit 2 ;;
   esac
 done
 missing=()

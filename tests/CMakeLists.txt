@@ -100,6 +100,25 @@ add_test(NAME cli/tdgr-run-huge-file
                  '$<TARGET_FILE:tdgr-run>' inspect '${TDGR_CLI_TMP}/huge.tdgrp'; rc=$?; rm -f '${TDGR_CLI_TMP}/huge.tdgrp'; exit $rc")
 set_tests_properties(cli/tdgr-run-huge-file PROPERTIES LABELS integration TIMEOUT 20)
 tdgr_cli_error_test(tdgr-run-bad-episodes "--episodes" $<TARGET_FILE:tdgr-run> --task push --episodes -3)
+# tdgr-run embed: a policy as C source for flash (tdgr/model_source.hpp); inspect --json for tools.
+set(TDGR_FIXTURE_POLICY "${PROJECT_SOURCE_DIR}/tests/core/fixtures/policy.tdgrp")
+tdgr_cli_error_test(tdgr-run-embed-bad-name "name '9x': expected a C identifier" $<TARGET_FILE:tdgr-run> embed
+                    "${TDGR_FIXTURE_POLICY}" --name 9x --out "${TDGR_CLI_TMP}")
+tdgr_cli_error_test(tdgr-run-embed-foreign "not-a-dataset.tdgrd: not a tdgr policy" $<TARGET_FILE:tdgr-run> embed
+                    "${TDGR_CLI_TMP}/not-a-dataset.tdgrd" --out "${TDGR_CLI_TMP}")
+tdgr_cli_error_test(tdgr-run-embed-no-dir "no-such-dir/p.h.tmp: cannot write" $<TARGET_FILE:tdgr-run> embed
+                    "${TDGR_FIXTURE_POLICY}" --name p --out "${TDGR_CLI_TMP}/no-such-dir")
+# The generated pair compiles as C11 with every warning, and as C++ (a C++ firmware compiles it as such).
+add_test(NAME cli/tdgr-run-embed-compiles
+         COMMAND bash -c "set -e; '$<TARGET_FILE:tdgr-run>' embed '${TDGR_FIXTURE_POLICY}' --name fixture_policy --out '${TDGR_CLI_TMP}'
+                          cc -std=c11 -Wall -Wextra -Wpedantic -Werror -c '${TDGR_CLI_TMP}/fixture_policy.c' -o '${TDGR_CLI_TMP}/fixture_policy_c.o'
+                          c++ -std=c++17 -Wall -Wextra -Wpedantic -Werror -x c++ -c '${TDGR_CLI_TMP}/fixture_policy.c' -o '${TDGR_CLI_TMP}/fixture_policy_cpp.o'
+                          nm '${TDGR_CLI_TMP}/fixture_policy_c.o' | grep -q ' R fixture_policy_words'
+                          nm '${TDGR_CLI_TMP}/fixture_policy_cpp.o' | grep -q ' R fixture_policy_words'")
+add_test(NAME cli/tdgr-run-inspect-json COMMAND tdgr-run inspect --json "${TDGR_FIXTURE_POLICY}")
+set_tests_properties(cli/tdgr-run-embed-compiles cli/tdgr-run-inspect-json PROPERTIES LABELS integration)
+set_tests_properties(cli/tdgr-run-inspect-json PROPERTIES PASS_REGULAR_EXPRESSION
+  "^\\{\"kind\": \"policy\".*\"inference\": \\{\"model_bytes\": 31232, \"model_alignment\": 8, \"arena_bytes\": 784, \"arena_alignment\": 64")
 file(WRITE "${TDGR_CLI_TMP}/empty.tdgrd" "")
 tdgr_cli_error_test(tdgr-train-unknown-method "unknown method 'fintune'" $<TARGET_FILE:tdgr> train --method fintune
                     --out "${TDGR_CLI_TMP}/never")

@@ -66,7 +66,7 @@ add_custom_target(tdgr_git_commit
 add_dependencies(tdgr_trainer tdgr_git_commit)
 target_include_directories(tdgr_trainer PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/generated")
 find_package(Threads REQUIRED)
-target_link_libraries(tdgr_trainer PUBLIC tdgr_runtime tdgr_schema Threads::Threads PRIVATE tdgr_options)
+target_link_libraries(tdgr_trainer PUBLIC tdgr_runtime tdgr_schema Eigen3::Eigen Threads::Threads PRIVATE tdgr_options)
 
 add_executable(tdgr cli/tdgr.cpp)
 target_link_libraries(tdgr PRIVATE tdgr_trainer CLI11::CLI11 tdgr_options)

@@ -6,7 +6,7 @@
 #include <set>
 #include <stdexcept>
 
-#include "runtime/checksum.hpp"
+#include "tdgr/checksum.hpp"
 
 namespace tdgr {
 namespace {

@@ -1,5 +1,5 @@
 #pragma once
-// The trainer's side of runtime/checksum.hpp: every file it writes (dataset, checkpoint, policy,
+// The trainer's side of tdgr/checksum.hpp: every file it writes (dataset, checkpoint, policy,
 // generator) carries the CRC-32C footer, and every one it reads is checked before it is parsed.
 #include <cstddef>
 #include <string>

@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <type_traits>
 
-#include "runtime/version.hpp"
+#include "tdgr/version.hpp"
 #include "trainer/choices.hpp"
 #include "trainer/methods/method_registry.hpp"
 #include "trainer/replay/window_generator.hpp"

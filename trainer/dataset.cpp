@@ -4,8 +4,8 @@
 #include <cstdio>
 #include <stdexcept>
 
-#include "runtime/task.hpp"
-#include "runtime/version.hpp"
+#include "tdgr/task.hpp"
+#include "tdgr/version.hpp"
 #include "schema/dataset_generated.h"
 #include "trainer/atomic_file.hpp"
 #include "trainer/checksummed_file.hpp"

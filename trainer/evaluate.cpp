@@ -2,9 +2,9 @@
 
 #include <stdexcept>
 
-#include "runtime/control_loop.hpp"
-#include "runtime/rng.hpp"
-#include "runtime/task_registry.hpp"
+#include "tdgr/control_loop.hpp"
+#include "tdgr/rng.hpp"
+#include "tdgr/task_registry.hpp"
 #include "trainer/parallel.hpp"
 
 namespace tdgr {

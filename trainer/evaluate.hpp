@@ -6,8 +6,8 @@
 #include <memory>
 #include <vector>
 
-#include "runtime/mlp.hpp"
-#include "runtime/task.hpp"
+#include "tdgr/mlp.hpp"
+#include "tdgr/task.hpp"
 
 namespace tdgr {
 
@@ -16,7 +16,7 @@ struct EvalOptions {
   int max_steps = 200;
   std::uint64_t seed = 1;
   int threads = 2;
-  // PackNet (a policy with owner masks): each CW10 task's owner limit (runtime/mlp.hpp); empty: every
+  // PackNet (a policy with owner masks): each CW10 task's owner limit (tdgr/mlp.hpp); empty: every
   // owned weight for every task.
   std::vector<int> owner_limit;
 };

@@ -6,10 +6,10 @@
 #include <filesystem>
 #include <stdexcept>
 
-#include "runtime/generator_file.hpp"
-#include "runtime/policy_model.hpp"
-#include "runtime/task_registry.hpp"
-#include "runtime/version.hpp"
+#include "tdgr/generator_file.hpp"
+#include "tdgr/policy_model.hpp"
+#include "tdgr/task_registry.hpp"
+#include "tdgr/version.hpp"
 #include "schema/generator_generated.h"
 #include "schema/policy_generated.h"
 #include "trainer/atomic_file.hpp"

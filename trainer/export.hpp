@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "runtime/mlp.hpp"
+#include "tdgr/mlp.hpp"
 
 namespace tdgr {
 

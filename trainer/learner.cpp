@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "runtime/rng.hpp"
+#include "tdgr/rng.hpp"
 #include "trainer/learner/engine.hpp"
 
 namespace tdgr {

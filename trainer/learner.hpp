@@ -16,7 +16,7 @@
 #include <memory>
 #include <vector>
 
-#include "runtime/mlp.hpp"
+#include "tdgr/mlp.hpp"
 #include "trainer/nn/activations.hpp"
 #include "trainer/nn/adam.hpp"
 #include "trainer/nn/linear.hpp"

@@ -4,8 +4,8 @@
 #include <cstdio>
 #include <limits>
 
-#include "runtime/task.hpp"
-#include "runtime/task_registry.hpp"
+#include "tdgr/task.hpp"
+#include "tdgr/task_registry.hpp"
 
 namespace tdgr {
 

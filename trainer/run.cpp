@@ -9,8 +9,8 @@
 #include <limits>
 #include <stdexcept>
 
-#include "runtime/process_memory.hpp"
-#include "runtime/task_registry.hpp"
+#include "tdgr/process_memory.hpp"
+#include "tdgr/task_registry.hpp"
 #include "trainer/atomic_file.hpp"
 #include "trainer/build_info.hpp"
 #include "trainer/checkpoint.hpp"

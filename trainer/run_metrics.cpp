@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <stdexcept>
 
-#include "runtime/task_registry.hpp"
+#include "tdgr/task_registry.hpp"
 #include "trainer/run_folder.hpp"
 
 namespace tdgr {

@@ -2,7 +2,7 @@
 
 #include <stdexcept>
 
-#include "runtime/task.hpp"
+#include "tdgr/task.hpp"
 #include "trainer/stream.hpp"
 
 namespace tdgr {

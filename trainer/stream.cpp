@@ -3,7 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "runtime/task_registry.hpp"
+#include "tdgr/task_registry.hpp"
 
 namespace tdgr {
 

@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <stdexcept>
 
-#include "runtime/rng.hpp"
+#include "tdgr/rng.hpp"
 #include "trainer/diffusion/ema.hpp"
 #include "trainer/diffusion/gaussian_diffusion.hpp"
 #include "trainer/diffusion/mlp_denoiser.hpp"

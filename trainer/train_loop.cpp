@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "runtime/rng.hpp"
+#include "tdgr/rng.hpp"
 
 namespace tdgr {
 

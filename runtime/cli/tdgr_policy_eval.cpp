@@ -10,9 +10,9 @@
 #include <cstring>
 #include <vector>
 
-#include "runtime/model_file.hpp"
-#include "runtime/policy_inference.hpp"
-#include "runtime/rng.hpp"
+#include "tdgr/model_file.hpp"
+#include "tdgr/policy_inference.hpp"
+#include "tdgr/rng.hpp"
 
 namespace {
 

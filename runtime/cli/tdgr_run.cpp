@@ -1,7 +1,8 @@
 // tdgr-run: run a controller on CW10 tasks through the runtime's control loop and report the results.
 //   tdgr-run --tasks cw10 --controller expert --episodes 100     the scripted experts
 //   tdgr-run --model policy.tdgrp --task push --episodes 100     an exported policy, in fixed memory
-//   tdgr-run inspect MODEL                                         what a model file holds and needs
+//   tdgr-run inspect MODEL [--json]                                what a model file holds and needs
+//   tdgr-run embed MODEL --name NAME --out DIR                     a policy as C source (flash data)
 #include <CLI/CLI.hpp>
 
 #include <chrono>
@@ -12,17 +13,18 @@
 #include <string>
 #include <vector>
 
-#include "runtime/control_loop.hpp"
-#include "runtime/generator_file.hpp"
-#include "runtime/model_file.hpp"
-#include "runtime/policy_loop.hpp"
-#include "runtime/policy_model.hpp"
-#include "runtime/process_memory.hpp"
-#include "runtime/rng.hpp"
-#include "runtime/task_registry.hpp"
-#include "runtime/version.hpp"
 #include "schema/generator_generated.h"
 #include "schema/policy_generated.h"
+#include "tdgr/control_loop.hpp"
+#include "tdgr/generator_file.hpp"
+#include "tdgr/model_file.hpp"
+#include "tdgr/model_source.hpp"
+#include "tdgr/policy_loop.hpp"
+#include "tdgr/policy_model.hpp"
+#include "tdgr/process_memory.hpp"
+#include "tdgr/rng.hpp"
+#include "tdgr/task_registry.hpp"
+#include "tdgr/version.hpp"
 
 namespace {
 
@@ -384,7 +386,7 @@ int inspect(const std::string& path) {
     std::printf("  layer %d: %d -> %d, %s\n", i, l.in, l.out, names[static_cast<int>(l.activation)]);
   }
   if (m.masked()) print_masks(m);
-  // Inference alone (runtime/policy_inference.hpp): what a target without MuJoCo reserves. Its bytes do
+  // Inference alone (tdgr/policy_inference.hpp): what a target without MuJoCo reserves. Its bytes do
   // not depend on the target (float32 activations at 64-byte offsets), so this host's numbers hold there.
   tdgr::InferencePlan ip;
   s = tdgr::plan_policy_inference(m, &ip);
@@ -434,6 +436,105 @@ int inspect(const std::string& path) {
   return 0;
 }
 
+// JSON for tools: the string with quotes and escapes.
+std::string json_string(const char* text) {
+  std::string out = "\"";
+  for (const char* p = text ? text : ""; *p; ++p) {
+    const unsigned char c = static_cast<unsigned char>(*p);
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += static_cast<char>(c);
+    } else if (c < 0x20) {
+      char esc[8];
+      std::snprintf(esc, sizeof esc, "\\u%04x", c);
+      out += esc;
+    } else {
+      out += static_cast<char>(c);
+    }
+  }
+  return out + "\"";
+}
+
+const char* checksum_state(const tdgr::ChecksumCheck& c) {
+  return c.state == tdgr::ChecksumCheck::verified   ? "verified"
+         : c.state == tdgr::ChecksumCheck::mismatch ? "mismatch"
+                                                    : "absent";
+}
+
+// `inspect --json`: what a tool needs to size and place a model, one JSON object on stdout.
+int inspect_json(const std::string& path) {
+  Block file;
+  std::size_t size = 0;
+  tdgr::Status s = read_model(path, &file, &size, false);
+  if (!s) return fail(s.what());
+  const auto* bytes = static_cast<const std::uint8_t*>(file.get());
+  if (size >= 12 && tdgr::fb::SizePrefixedGeneratorBufferHasIdentifier(bytes)) {
+    tdgr::GeneratorInfo g;
+    s = tdgr::load_generator(file.get(), size, &g);
+    if (!s) return fail(path + ": " + s.what());
+    std::printf(
+        "{\"kind\": \"generator\", \"file\": %s, \"file_bytes\": %zu, \"checksum\": \"%s\", "
+        "\"producer\": %s, \"architecture\": %s, \"parameters\": %lld, \"tensors\": %d, "
+        "\"weight_bytes\": %zu}\n",
+        json_string(path.c_str()).c_str(), size, checksum_state(g.checksum),
+        json_string(g.root->producer() ? g.root->producer()->c_str() : "").c_str(),
+        json_string(g.root->architecture() ? g.root->architecture()->c_str() : "").c_str(), g.num_params,
+        g.num_tensors, g.weight_bytes);
+    return 0;
+  }
+  tdgr::PolicyModel m;
+  s = tdgr::load_policy(file.get(), size, &m);
+  if (!s) return fail(path + ": " + s.what());
+  tdgr::InferencePlan ip;
+  s = tdgr::plan_policy_inference(m, &ip);
+  if (!s) return fail(s.what());
+  std::string out = "{\"kind\": \"policy\", \"file\": " + json_string(path.c_str());
+  char buf[512];
+  std::snprintf(buf, sizeof buf,
+                ", \"file_bytes\": %zu, \"checksum\": \"%s\", \"producer\": %s, \"parameters\": %lld, "
+                "\"weight_bytes\": %zu, \"obs_dim\": %d, \"action_dim\": %d, \"input_dim\": %d, "
+                "\"clipped\": %s, \"masked\": %s",
+                size, checksum_state(m.checksum), json_string(m.producer()).c_str(), m.num_params,
+                m.weight_bytes, m.obs_dim, m.action_dim, m.input_dim(), m.action_low ? "true" : "false",
+                m.masked() ? "true" : "false");
+  out += buf;
+  out += ", \"tasks\": [";
+  for (int i = 0; i < m.num_tasks; ++i) out += (i ? ", " : "") + json_string(m.task_name(i));
+  out += "], \"layers\": [";
+  for (int i = 0; i < m.mlp.num_layers; ++i) {
+    static const char* names[] = {"linear", "relu", "tanh"};
+    const tdgr::DenseLayerView& l = m.mlp.layers[i];
+    std::snprintf(buf, sizeof buf, "%s{\"in\": %d, \"out\": %d, \"activation\": \"%s\"}", i ? ", " : "", l.in,
+                  l.out, names[static_cast<int>(l.activation)]);
+    out += buf;
+  }
+  std::snprintf(buf, sizeof buf,
+                "], \"inference\": {\"model_bytes\": %zu, \"model_alignment\": %zu, \"arena_bytes\": %zu, "
+                "\"arena_alignment\": %zu, \"parts\": [",
+                ip.model_bytes, ip.model_alignment, ip.arena_bytes, ip.arena_alignment);
+  out += buf;
+  for (int p = 0; p < ip.num_parts; ++p) {
+    std::snprintf(buf, sizeof buf, "%s{\"tag\": %s, \"offset\": %zu, \"bytes\": %zu}", p ? ", " : "",
+                  json_string(ip.parts[p].tag).c_str(), ip.parts[p].offset, ip.parts[p].bytes);
+    out += buf;
+  }
+  out += "]}}";
+  std::printf("%s\n", out.c_str());
+  return 0;
+}
+
+int embed(const std::string& path, const std::string& name, const std::string& dir) {
+  Block file;
+  std::size_t size = 0;
+  tdgr::Status s = read_model(path, &file, &size, true);
+  if (!s) return fail(s.what());
+  s = tdgr::write_model_source(file.get(), size, name.c_str(), dir.c_str(), path.c_str());
+  if (!s) return fail(path + ": " + s.what());
+  std::printf("%s/%s.h, %s/%s.c: %zu model bytes as flash data\n", dir.c_str(), name.c_str(), dir.c_str(),
+              name.c_str(), size);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -462,6 +563,15 @@ int main(int argc, char** argv) {
   CLI::App* ins =
       app.add_subcommand("inspect", "verify a model file and print what it holds and the memory plan");
   ins->add_option("MODEL", inspect_path, "a policy (.tdgrp) or generator (.tdgrg) file")->required();
+  bool inspect_as_json = false;
+  ins->add_flag("--json", inspect_as_json, "one JSON object for tools: sizes, alignments, tasks, layers");
+  std::string embed_path, embed_name = "tdgr_policy", embed_dir = ".";
+  CLI::App* emb = app.add_subcommand(
+      "embed", "write a verified policy as C source (NAME.h with its sizes, NAME.c with the data) for flash");
+  emb->add_option("MODEL", embed_path, "a policy (.tdgrp) file")->required();
+  emb->add_option("--name", embed_name, "C identifier of the array; the macros use it upper-cased")
+      ->capture_default_str();
+  emb->add_option("--out", embed_dir, "directory for NAME.h and NAME.c (must exist)")->capture_default_str();
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {
@@ -470,7 +580,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "tdgr-run: error: %s (see tdgr-run --help)\n", e.what());
     return 2;
   }
-  if (*ins) return inspect(inspect_path);
+  if (*ins) return inspect_as_json ? inspect_json(inspect_path) : inspect(inspect_path);
+  if (*emb) return embed(embed_path, embed_name, embed_dir);
   opt.seed_given = seed_opt->count() > 0;
   // Checked after parsing so that an unknown flag is reported first.
   if (opt.tasks.empty()) {

@@ -4,9 +4,9 @@
 // the rows by id, in CW10 order; adding a task is its file, its scene under models/ and that one id.
 #include <memory>
 
-#include "runtime/expert.hpp"
-#include "runtime/task.hpp"
-#include "runtime/task_registry.hpp"
+#include "tdgr/expert.hpp"
+#include "tdgr/task.hpp"
+#include "tdgr/task_registry.hpp"
 
 namespace tdgr {
 

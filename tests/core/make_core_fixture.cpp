@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "core/core_cases.hpp"
-#include "runtime/policy_inference.hpp"
-#include "runtime/rng.hpp"
+#include "tdgr/policy_inference.hpp"
+#include "tdgr/rng.hpp"
 #include "trainer/export.hpp"
 #include "trainer/learner.hpp"
 

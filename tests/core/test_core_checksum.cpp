@@ -1,4 +1,4 @@
-// The files' CRC-32C (runtime/checksum.hpp) on every target the core builds for (the cross builds run
+// The files' CRC-32C (tdgr/checksum.hpp) on every target the core builds for (the cross builds run
 // this under qemu): the standard check value, the same result at every length and alignment as a
 // bit-at-a-time reference, and a policy whose one flipped bit a FlatBuffers verifier cannot see
 // (a bias turned into ~1e37, issue 22 case 2) refused once the file carries its checksum.
@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "runtime/checksum.hpp"
-#include "runtime/model_file.hpp"
-#include "runtime/policy_model.hpp"
+#include "tdgr/checksum.hpp"
+#include "tdgr/model_file.hpp"
+#include "tdgr/policy_model.hpp"
 
 using namespace tdgr;
 

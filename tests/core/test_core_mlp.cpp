@@ -9,8 +9,8 @@
 #include <cstring>
 #include <vector>
 
-#include "runtime/mlp.hpp"
-#include "runtime/rng.hpp"
+#include "tdgr/mlp.hpp"
+#include "tdgr/rng.hpp"
 
 using namespace tdgr;
 

@@ -11,9 +11,9 @@
 
 #include "aligned_arena.hpp"
 #include "core/core_cases.hpp"
-#include "runtime/model_file.hpp"
-#include "runtime/policy_inference.hpp"
-#include "runtime/policy_model.hpp"
+#include "tdgr/model_file.hpp"
+#include "tdgr/policy_inference.hpp"
+#include "tdgr/policy_model.hpp"
 #include "schema/policy_generated.h"
 
 using namespace tdgr;

@@ -31,7 +31,7 @@ set(heap_regex "^(malloc|calloc|realloc|reallocarray|free|aligned_alloc|posix_me
 # Allowed: C library functions that take no memory of their own, the ELF and Arm EABI helpers, the
 # stack protector, the unwinder's personality routine (cleanups the sanitizers add; it allocates
 # nothing), and the sanitizers' run-time (asan preset; its fake stacks are not the heap).
-set(allowed_regex "^(memcpy|memmove|memset|memcmp|memchr|strlen|strnlen|strcmp|strncmp|strchr|strstr|snprintf|vsnprintf|__snprintf_chk|__vsnprintf_chk|__memcpy_chk|__memset_chk|__stack_chk_fail|__stack_chk_guard|_GLOBAL_OFFSET_TABLE_|__gxx_personality_v0|_Unwind_Resume|__aeabi_.*|__gnu_.*|__asan_.*|__ubsan_.*|__sanitizer_.*|tanhf|expf|fabsf)$")
+set(allowed_regex "^(memcpy|memmove|memset|memcmp|memchr|strlen|strnlen|strcmp|strncmp|strchr|strstr|__memcpy_chk|__memset_chk|__stack_chk_fail|__stack_chk_guard|_GLOBAL_OFFSET_TABLE_|__gxx_personality_v0|_Unwind_Resume|__aeabi_.*|__gnu_.*|__asan_.*|__ubsan_.*|__sanitizer_.*|tanhf|expf|fabsf|log10|pow|floor|nearbyint)$")
 
 set(heap "")
 set(other "")

@@ -16,9 +16,9 @@
 #include "core/core_cases.hpp"
 #include "heapfree/heapfree_fixture.hpp"
 #include "heapfree/heapfree_trap.hpp"
-#include "runtime/generator_file.hpp"
-#include "runtime/policy_inference.hpp"
-#include "runtime/policy_model.hpp"
+#include "tdgr/generator_file.hpp"
+#include "tdgr/policy_inference.hpp"
+#include "tdgr/policy_model.hpp"
 
 namespace {
 

@@ -9,12 +9,12 @@
 #include <stdexcept>
 #include <string>
 
-#include "runtime/checksum.hpp"
-#include "runtime/generator_file.hpp"
-#include "runtime/policy_inference.hpp"
-#include "runtime/policy_loop.hpp"
-#include "runtime/policy_model.hpp"
-#include "runtime/task_registry.hpp"
+#include "tdgr/checksum.hpp"
+#include "tdgr/generator_file.hpp"
+#include "tdgr/policy_inference.hpp"
+#include "tdgr/policy_loop.hpp"
+#include "tdgr/policy_model.hpp"
+#include "tdgr/task_registry.hpp"
 #include "schema/generator_generated.h"
 #include "schema/policy_generated.h"
 #include "trainer/atomic_file.hpp"

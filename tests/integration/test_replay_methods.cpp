@@ -10,7 +10,7 @@
 #include <fstream>
 #include <string>
 
-#include "runtime/task.hpp"
+#include "tdgr/task.hpp"
 #include "trainer/checkpoint.hpp"
 #include "trainer/collect.hpp"
 #include "trainer/json.hpp"

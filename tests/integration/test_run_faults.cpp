@@ -9,9 +9,9 @@
 #include <string>
 
 #include "aligned_arena.hpp"
-#include "runtime/policy_loop.hpp"
+#include "tdgr/policy_loop.hpp"
 #include "runtime/policy_test_util.hpp"
-#include "runtime/task_registry.hpp"
+#include "tdgr/task_registry.hpp"
 #include "trainer/atomic_file.hpp"
 
 using namespace tdgr;

@@ -10,9 +10,9 @@
 
 #include "aligned_arena.hpp"
 #include "memory/alloc_counter.hpp"
-#include "runtime/policy_loop.hpp"
+#include "tdgr/policy_loop.hpp"
 #include "runtime/policy_test_util.hpp"
-#include "runtime/task_registry.hpp"
+#include "tdgr/task_registry.hpp"
 
 using namespace tdgr;
 using tdgr::test::Arena64;

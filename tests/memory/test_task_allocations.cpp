@@ -6,8 +6,8 @@
 #include <vector>
 
 #include "memory/alloc_counter.hpp"
-#include "runtime/control_loop.hpp"
-#include "runtime/task_registry.hpp"
+#include "tdgr/control_loop.hpp"
+#include "tdgr/task_registry.hpp"
 
 using namespace tdgr;
 

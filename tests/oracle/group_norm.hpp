@@ -11,7 +11,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "runtime/rng.hpp"
+#include "tdgr/rng.hpp"
 #include "trainer/nn/param.hpp"
 
 namespace tdgr::nn {

@@ -10,7 +10,7 @@
 #include <cmath>
 #include <string>
 
-#include "runtime/rng.hpp"
+#include "tdgr/rng.hpp"
 #include "trainer/nn/param.hpp"
 
 namespace tdgr::nn {

@@ -6,9 +6,9 @@
 #include <cstring>
 #include <vector>
 
-#include "runtime/generator_file.hpp"
-#include "runtime/mlp.hpp"
-#include "runtime/policy_model.hpp"
+#include "tdgr/generator_file.hpp"
+#include "tdgr/mlp.hpp"
+#include "tdgr/policy_model.hpp"
 
 namespace tdgr::test {
 

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "runtime/policy_model.hpp"
+#include "tdgr/policy_model.hpp"
 #include "trainer/export.hpp"
 #include "trainer/learner.hpp"
 

@@ -4,8 +4,8 @@
 
 #include <memory>
 
-#include "runtime/control_loop.hpp"
-#include "runtime/task_registry.hpp"
+#include "tdgr/control_loop.hpp"
+#include "tdgr/task_registry.hpp"
 
 namespace tdgr::test {
 

@@ -11,7 +11,7 @@
 
 #include "runtime/fuzz_loader.hpp"
 #include "runtime/policy_test_util.hpp"
-#include "runtime/unet_layout.hpp"
+#include "tdgr/unet_layout.hpp"
 #include "schema/generator_generated.h"
 
 using namespace tdgr;

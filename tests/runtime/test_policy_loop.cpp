@@ -9,10 +9,10 @@
 #include <vector>
 
 #include "aligned_arena.hpp"
-#include "runtime/control_loop.hpp"
-#include "runtime/policy_loop.hpp"
+#include "tdgr/control_loop.hpp"
+#include "tdgr/policy_loop.hpp"
 #include "runtime/policy_test_util.hpp"
-#include "runtime/task_registry.hpp"
+#include "tdgr/task_registry.hpp"
 #include "trainer/evaluate.hpp"
 
 using namespace tdgr;

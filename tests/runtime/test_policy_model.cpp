@@ -12,10 +12,10 @@
 #include <string>
 #include <vector>
 
-#include "runtime/model_file.hpp"
-#include "runtime/policy_model.hpp"
+#include "tdgr/model_file.hpp"
+#include "tdgr/policy_model.hpp"
 #include "runtime/policy_test_util.hpp"
-#include "runtime/rng.hpp"
+#include "tdgr/rng.hpp"
 #include "schema/policy_generated.h"
 
 using namespace tdgr;

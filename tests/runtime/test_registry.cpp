@@ -2,7 +2,7 @@
 
 #include <string>
 
-#include "runtime/task_registry.hpp"
+#include "tdgr/task_registry.hpp"
 
 using namespace tdgr;
 

@@ -1,6 +1,6 @@
 #include <doctest/doctest.h>
 
-#include "runtime/rng.hpp"
+#include "tdgr/rng.hpp"
 
 using namespace tdgr;
 

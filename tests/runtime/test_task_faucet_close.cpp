@@ -1,6 +1,6 @@
 #include <cmath>
 
-#include "runtime/task_registry.hpp"
+#include "tdgr/task_registry.hpp"
 #include "runtime/task_test_util.hpp"
 
 using namespace tdgr;

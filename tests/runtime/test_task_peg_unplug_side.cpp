@@ -1,4 +1,4 @@
-#include "runtime/task_registry.hpp"
+#include "tdgr/task_registry.hpp"
 #include "runtime/task_test_util.hpp"
 
 using namespace tdgr;

@@ -4,9 +4,9 @@
 
 #include <string>
 
-#include "runtime/control_loop.hpp"
-#include "runtime/rng.hpp"
-#include "runtime/task_registry.hpp"
+#include "tdgr/control_loop.hpp"
+#include "tdgr/rng.hpp"
+#include "tdgr/task_registry.hpp"
 #include "trainer/expert_reference.hpp"
 
 using namespace tdgr;

@@ -8,7 +8,7 @@
 #include <functional>
 #include <string>
 
-#include "runtime/rng.hpp"
+#include "tdgr/rng.hpp"
 #include "trainer/nn/param.hpp"
 
 namespace tdgr::test {

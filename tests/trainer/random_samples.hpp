@@ -3,7 +3,7 @@
 // small fast learner of the given widths.
 #include <vector>
 
-#include "runtime/rng.hpp"
+#include "tdgr/rng.hpp"
 #include "trainer/learner.hpp"
 #include "trainer/samples.hpp"
 

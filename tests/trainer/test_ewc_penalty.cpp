@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "runtime/rng.hpp"
+#include "tdgr/rng.hpp"
 #include "trainer/random_samples.hpp"
 #include "trainer/regularizers/ewc_penalty.hpp"
 #include "trainer/train_loop.hpp"

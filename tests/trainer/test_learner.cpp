@@ -2,8 +2,8 @@
 // training lowers the loss, and the same seed gives bit-identical weights.
 #include <doctest/doctest.h>
 
-#include "runtime/mlp.hpp"
-#include "runtime/rng.hpp"
+#include "tdgr/mlp.hpp"
+#include "tdgr/rng.hpp"
 #include "trainer/learner.hpp"
 #include "trainer/train_loop.hpp"
 

@@ -9,8 +9,8 @@
 #include <cmath>
 #include <vector>
 
-#include "runtime/mlp.hpp"
-#include "runtime/rng.hpp"
+#include "tdgr/mlp.hpp"
+#include "tdgr/rng.hpp"
 #include "trainer/learner.hpp"
 #include "trainer/nn/activations.hpp"
 #include "trainer/nn/adam.hpp"

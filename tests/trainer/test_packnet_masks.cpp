@@ -7,9 +7,9 @@
 #include <algorithm>
 #include <cmath>
 
-#include "runtime/policy_inference.hpp"
+#include "tdgr/policy_inference.hpp"
 #include "runtime/policy_test_util.hpp"
-#include "runtime/rng.hpp"
+#include "tdgr/rng.hpp"
 #include "schema/policy_generated.h"
 #include "trainer/export.hpp"
 #include "trainer/random_samples.hpp"

@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <set>
 
-#include "runtime/task.hpp"
+#include "tdgr/task.hpp"
 #include "trainer/diffusion/mlp_denoiser.hpp"
 #include "trainer/replay/replay_budget.hpp"
 #include "trainer/replay/replay_plan.hpp"

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <map>
 
-#include "runtime/task.hpp"
+#include "tdgr/task.hpp"
 #include "trainer/collect.hpp"
 #include "trainer/replay/oracle_replay.hpp"
 #include "trainer/replay/replay_fidelity.hpp"

@@ -4,7 +4,7 @@
 #include <limits>
 
 #include "doctest/doctest.h"
-#include "runtime/task_registry.hpp"
+#include "tdgr/task_registry.hpp"
 #include "trainer/run_metrics.hpp"
 
 using namespace tdgr;

@@ -1,4 +1,4 @@
-// The runtime's description of an exported U-net (runtime/unet_layout.hpp) against the trainer's own
+// The runtime's description of an exported U-net (tdgr/unet_layout.hpp) against the trainer's own
 // net: for every layout and both time paths the same tensors, names, shapes and order, so that the
 // generator loader's check cannot drift from what `tdgr export` writes.
 #include <string>
@@ -6,7 +6,7 @@
 
 #include <doctest/doctest.h>
 
-#include "runtime/unet_layout.hpp"
+#include "tdgr/unet_layout.hpp"
 #include "trainer/diffusion/temporal_unet.hpp"
 #include "trainer/replay/window_generator.hpp"
 

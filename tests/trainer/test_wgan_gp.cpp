@@ -6,7 +6,7 @@
 
 #include <cmath>
 
-#include "runtime/rng.hpp"
+#include "tdgr/rng.hpp"
 #include "trainer/gan/wgan_gp.hpp"
 
 using namespace tdgr;

@@ -2,8 +2,8 @@
 #include <cstdio>
 #include <stdexcept>
 
-#include "runtime/checksum.hpp"
-#include "runtime/task_registry.hpp"
+#include "tdgr/checksum.hpp"
+#include "tdgr/task_registry.hpp"
 #include "trainer/atomic_file.hpp"
 
 #include "trainer/cli/commands.hpp"

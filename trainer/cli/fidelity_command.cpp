@@ -7,7 +7,7 @@
 #include <memory>
 #include <stdexcept>
 
-#include "runtime/task_registry.hpp"
+#include "tdgr/task_registry.hpp"
 #include "trainer/checkpoint.hpp"
 #include "trainer/cli/commands.hpp"
 #include "trainer/dataset.hpp"

@@ -9,7 +9,7 @@
 #include <optional>
 #include <stdexcept>
 
-#include "runtime/task_registry.hpp"
+#include "tdgr/task_registry.hpp"
 #include "trainer/atomic_file.hpp"
 #include "trainer/cli/commands.hpp"
 #include "trainer/figures.hpp"

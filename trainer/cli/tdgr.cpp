@@ -8,7 +8,7 @@
 #include <variant>
 #include <vector>
 
-#include "runtime/version.hpp"
+#include "tdgr/version.hpp"
 #include "trainer/build_info.hpp"
 #include "trainer/cli/commands.hpp"
 #include "trainer/config_fields.hpp"

@@ -2,7 +2,7 @@
 #include <cstdio>
 #include <stdexcept>
 
-#include "runtime/task_registry.hpp"
+#include "tdgr/task_registry.hpp"
 #include "trainer/cli/commands.hpp"
 #include "trainer/config_fields.hpp"
 #include "trainer/metrics.hpp"

@@ -26,7 +26,7 @@
 #include <string>
 #include <vector>
 
-#include "runtime/rng.hpp"
+#include "tdgr/rng.hpp"
 #include "trainer/diffusion/denoiser.hpp"
 #include "trainer/json.hpp"
 #include "trainer/nn/adam.hpp"

@@ -13,7 +13,7 @@
 #include <memory>
 #include <vector>
 
-#include "runtime/rng.hpp"
+#include "tdgr/rng.hpp"
 #include "trainer/diffusion/denoiser.hpp"
 #include "trainer/nn/activations.hpp"
 #include "trainer/nn/embedding.hpp"

@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "runtime/rng.hpp"
+#include "tdgr/rng.hpp"
 #include "trainer/nn/embedding.hpp"
 #include "trainer/nn/linear.hpp"
 #include "trainer/nn/linear_attention.hpp"

@@ -25,7 +25,7 @@
 #include <string>
 #include <vector>
 
-#include "runtime/rng.hpp"
+#include "tdgr/rng.hpp"
 #include "trainer/diffusion/denoiser.hpp"
 #include "trainer/nn/init.hpp"
 #include "trainer/nn/tensor.hpp"

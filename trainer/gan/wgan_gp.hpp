@@ -26,7 +26,7 @@
 #include <string>
 #include <vector>
 
-#include "runtime/rng.hpp"
+#include "tdgr/rng.hpp"
 #include "trainer/checkpoint.hpp"
 #include "trainer/dataset.hpp"
 #include "trainer/nn/activations.hpp"

@@ -3,8 +3,8 @@
 // reference runs that forward transfer needs (a fresh learner per task).
 #include <stdexcept>
 
-#include "runtime/rng.hpp"
-#include "runtime/task.hpp"
+#include "tdgr/rng.hpp"
+#include "tdgr/task.hpp"
 #include "trainer/methods/method.hpp"
 #include "trainer/methods/method_registry.hpp"
 #include "trainer/samples.hpp"

@@ -6,7 +6,7 @@
 // every stage is its own, so the second pass has the 25 % of weights the first left free, and less.
 // --packnet-eval whole is the reference's evaluation (its eval(9) masks nothing on CW10): every task acts
 // with all the weights learnt so far, later stages' included.
-#include "runtime/task.hpp"
+#include "tdgr/task.hpp"
 #include "trainer/methods/method.hpp"
 #include "trainer/methods/method_registry.hpp"
 #include "trainer/regularizers/packnet_masks.hpp"

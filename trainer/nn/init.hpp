@@ -3,7 +3,7 @@
 // dynamics carry over): Linear and Conv weights and biases ~ U(-1/sqrt(fan_in), 1/sqrt(fan_in)).
 #include <cmath>
 
-#include "runtime/rng.hpp"
+#include "tdgr/rng.hpp"
 #include "trainer/nn/param.hpp"
 
 namespace tdgr::nn {

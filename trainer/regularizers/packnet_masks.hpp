@@ -8,7 +8,7 @@
 //     them with the smallest |w| are zeroed and stay free for later stages, the rest become the stage's;
 //   - the stage's own weights are then retrained alone (the pruned ones held at zero).
 // Acting for a task uses the weights owned by the stages up to the one that learnt it (its owner limit):
-// weights of later stages count as zero (runtime/mlp.hpp), so a learnt task is never overwritten. The
+// weights of later stages count as zero (tdgr/mlp.hpp), so a learnt task is never overwritten. The
 // reference instead evaluates every task on the whole network (its eval(9) quirk); masking per task is
 // PackNet as published, and what the exported policy carries.
 #include <cstdint>

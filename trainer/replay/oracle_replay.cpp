@@ -4,8 +4,8 @@
 #include <string>
 #include <utility>
 
-#include "runtime/rng.hpp"
-#include "runtime/task.hpp"
+#include "tdgr/rng.hpp"
+#include "tdgr/task.hpp"
 
 namespace tdgr {
 

@@ -6,7 +6,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "runtime/task.hpp"
+#include "tdgr/task.hpp"
 #include "trainer/collect.hpp"
 #include "trainer/replay/window_generator.hpp"
 #include "trainer/stream.hpp"

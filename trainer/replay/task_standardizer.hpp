@@ -17,7 +17,7 @@
 #include <array>
 #include <vector>
 
-#include "runtime/task.hpp"
+#include "tdgr/task.hpp"
 #include "trainer/dataset.hpp"
 #include "trainer/nn/tensor.hpp"
 #include "trainer/replay/windows.hpp"

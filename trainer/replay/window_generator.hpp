@@ -18,7 +18,7 @@
 #include <string>
 #include <vector>
 
-#include "runtime/task.hpp"
+#include "tdgr/task.hpp"
 #include "trainer/checkpoint.hpp"
 #include "trainer/diffusion/ema.hpp"
 #include "trainer/diffusion/gaussian_diffusion.hpp"

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <stdexcept>
 
-#include "runtime/task.hpp"
+#include "tdgr/task.hpp"
 #include "trainer/stream.hpp"
 
 namespace tdgr {

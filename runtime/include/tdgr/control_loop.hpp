@@ -3,9 +3,9 @@
 // An episode succeeds at its first successful step (Meta-World's info['success'] at any step).
 #include <cstdint>
 
-#include "runtime/expert.hpp"
-#include "runtime/mlp.hpp"
-#include "runtime/task.hpp"
+#include "tdgr/expert.hpp"
+#include "tdgr/mlp.hpp"
+#include "tdgr/task.hpp"
 
 namespace tdgr {
 

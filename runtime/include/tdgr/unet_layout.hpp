@@ -6,7 +6,7 @@
 // own net for every layout, so the two cannot drift apart. Heap-free and never throws.
 #include <cstdint>
 
-#include "runtime/status.hpp"
+#include "tdgr/status.hpp"
 
 namespace tdgr {
 

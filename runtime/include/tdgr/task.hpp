@@ -6,9 +6,9 @@
 #include <cstdint>
 #include <memory>
 
-#include "runtime/rng.hpp"
-#include "runtime/scene.hpp"
-#include "runtime/status.hpp"
+#include "tdgr/rng.hpp"
+#include "tdgr/scene.hpp"
+#include "tdgr/status.hpp"
 
 namespace tdgr {
 

@@ -1,10 +1,10 @@
 #pragma once
 // Model files read into caller-owned memory, for hosts with a file system. Not part of the runtime core
-// (runtime/policy_inference.hpp): the core takes a byte buffer, wherever it came from (a file read with
+// (tdgr/policy_inference.hpp): the core takes a byte buffer, wherever it came from (a file read with
 // these, a mapped file, flash, or an array linked into the program).
 #include <cstddef>
 
-#include "runtime/status.hpp"
+#include "tdgr/status.hpp"
 
 namespace tdgr {
 

@@ -4,7 +4,7 @@
 // Experts are stateless functions of the observation.
 #include <cmath>
 
-#include "runtime/task.hpp"
+#include "tdgr/task.hpp"
 
 namespace tdgr {
 

@@ -2,13 +2,13 @@
 // An exported generator (schema/generator.fbs, identifier TDGG), verified from a caller-owned buffer:
 // the FlatBuffers Verifier, the identifier, the schema version, every tensor's shape, finite weights,
 // one trajectory length per task; every tensor's name and shape against the layout its UnetConfig
-// (runtime/unet_layout.hpp) or GanConfig describes. The runtime does not sample from it; verification is here
+// (tdgr/unet_layout.hpp) or GanConfig describes. The runtime does not sample from it; verification is here
 // so that any consumer (tdgr-run inspect, a sampler on another machine) gets the same checks. Never throws.
 #include <cstddef>
 #include <cstdint>
 
-#include "runtime/checksum.hpp"
-#include "runtime/status.hpp"
+#include "tdgr/checksum.hpp"
+#include "tdgr/status.hpp"
 
 namespace tdgr {
 

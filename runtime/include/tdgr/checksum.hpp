@@ -10,7 +10,7 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "runtime/status.hpp"
+#include "tdgr/status.hpp"
 
 namespace tdgr {
 

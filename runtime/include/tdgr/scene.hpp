@@ -3,11 +3,12 @@
 // happens here, once, before the first reset.
 #include <mujoco/mujoco.h>
 
-#include "runtime/status.hpp"
+#include "tdgr/status.hpp"
 
 namespace tdgr {
 
-// Directory of the MJCF files: $TDGR_MODELS_DIR if set, else the path compiled in by the build.
+// Directory of the MJCF files: $TDGR_MODELS_DIR if set, else the source tree's models/ when it exists,
+// else the installed copy (<prefix>/share/tdgr/models).
 const char* models_dir();
 
 // Owns an mjModel and its mjData.

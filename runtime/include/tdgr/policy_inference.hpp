@@ -7,7 +7,7 @@
 //
 // Lifecycle: load_policy (verify the caller's byte buffer) -> plan_policy_inference (the arena's bytes
 // and alignment, nothing reserved) -> the caller provides the arena (a static array is enough) ->
-// PolicyInference::init (lays it out) -> act ... act. The control loop (runtime/policy_loop.hpp) lays
+// PolicyInference::init (lays it out) -> act ... act. The control loop (tdgr/policy_loop.hpp) lays
 // the same activations out after its latency rings and runs the same policy_step.
 //
 // Sizing for a target: the arena holds float32 activations at 64-byte aligned offsets, so its size
@@ -16,9 +16,9 @@
 // tests/core/test_core_policy.cpp checks that the target's plan equals the host's.
 #include <cstddef>
 
-#include "runtime/arena.hpp"
-#include "runtime/policy_model.hpp"
-#include "runtime/status.hpp"
+#include "tdgr/arena.hpp"
+#include "tdgr/policy_model.hpp"
+#include "tdgr/status.hpp"
 
 namespace tdgr {
 

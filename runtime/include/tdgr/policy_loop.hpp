@@ -13,7 +13,7 @@
 //    step): the action is replaced by the last safe action of the episode (zero motion, gripper effort
 //    of the last finite action; all zero before the first), and counted;
 //  - a MuJoCo warning (bad acceleration, contact or constraint buffer full, bad state): the task freezes
-//    the episode (runtime/task.hpp), the loop counts it per kind and ends the episode as a failure; the
+//    the episode (tdgr/task.hpp), the loop counts it per kind and ends the episode as a failure; the
 //    next reset starts clean;
 //  - a deadline miss (the step's compute latency above the deadline, by default the control period):
 //    counted; the late action is still applied (the freshest one there is);
@@ -23,11 +23,11 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "runtime/arena.hpp"
-#include "runtime/control_loop.hpp"
-#include "runtime/policy_inference.hpp"
-#include "runtime/policy_model.hpp"
-#include "runtime/task.hpp"
+#include "tdgr/arena.hpp"
+#include "tdgr/control_loop.hpp"
+#include "tdgr/policy_inference.hpp"
+#include "tdgr/policy_model.hpp"
+#include "tdgr/task.hpp"
 
 namespace tdgr {
 

@@ -1,7 +1,8 @@
 #pragma once
 // A status value for the runtime API: no exceptions cross it, and a message never touches the heap.
 #include <cstdarg>
-#include <cstdio>
+
+#include "tdgr/text_format.hpp"
 
 namespace tdgr {
 
@@ -16,13 +17,13 @@ struct Status {
   const char* what() const { return message; }
 
   static Status success() { return Status{}; }
-  // printf-style message, truncated to fit the fixed buffer.
+  // printf-style message (tdgr/text_format.hpp's conversions), truncated to fit the fixed buffer.
   static Status error(StatusCode code, const char* fmt, ...) __attribute__((format(printf, 2, 3))) {
     Status s;
     s.code = code;
     va_list args;
     va_start(args, fmt);
-    std::vsnprintf(s.message, sizeof s.message, fmt, args);
+    format_text_v(s.message, sizeof s.message, fmt, args);
     va_end(args);
     return s;
   }

@@ -4,8 +4,8 @@
 #include <string>
 #include <string_view>
 
-#include "runtime/expert.hpp"
-#include "runtime/task.hpp"
+#include "tdgr/expert.hpp"
+#include "tdgr/task.hpp"
 
 namespace tdgr {
 

@@ -7,9 +7,9 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "runtime/checksum.hpp"
-#include "runtime/mlp.hpp"
-#include "runtime/status.hpp"
+#include "tdgr/checksum.hpp"
+#include "tdgr/mlp.hpp"
+#include "tdgr/status.hpp"
 
 namespace tdgr {
 
