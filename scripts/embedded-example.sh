@@ -39,6 +39,21 @@ g++ -std=c++17 -O2 examples/embedded/main_host.cpp examples/embedded/policy_demo
 "$out/policy_demo_pc" | cmp - "$out/host.txt"
 echo "pkg-config build: the same output"
 
+echo "== example (host, tdgr as a subproject: add_subdirectory, Debug)"
+cmake -S examples/embedded -B "$out/vendored" -DTDGR_SOURCE_DIR="$root" -DCMAKE_BUILD_TYPE=Debug \
+  -DTDGR_RUN="$prefix/bin/tdgr-run" -DCMAKE_EXPORT_COMPILE_COMMANDS=ON >"$out/vendored-configure.log"
+cmake --build "$out/vendored" -j "$jobs" >"$out/vendored-build.log"
+"$out/vendored/policy_demo" | cmp - "$out/host.txt"
+grep -q "^CMAKE_BUILD_TYPE:STRING=Debug$" "$out/vendored/CMakeCache.txt" ||
+  { echo "embedded-example: error: tdgr as a subproject changed the host's build type" >&2; exit 1; }
+if grep -q -- "-march=native" "$out/vendored/compile_commands.json"; then
+  echo "embedded-example: error: tdgr as a subproject compiled with -march=native" >&2; exit 1
+fi
+if [ -e "$out/vendored/tdgr/tests" ] || [ -e "$out/vendored/tdgr/runtime/tdgr-run" ]; then
+  echo "embedded-example: error: tdgr as a subproject built its tests or tools" >&2; exit 1
+fi
+echo "subproject build: the same output; the host's build type kept, no -march=native, no tests or tools"
+
 echo "== runtime core for Cortex-M4F (preset cortex-m4), installed"
 cmake --preset cortex-m4 >"$out/cortex-m4-configure.log"
 cmake --build --preset cortex-m4 -j "$jobs" >"$out/cortex-m4-build.log"
@@ -48,6 +63,19 @@ cmake -S examples/embedded -B "$out/firmware" --toolchain "$root/toolchains/arm-
   -DCMAKE_PREFIX_PATH="$root/build/cortex-m4/prefix" -DTDGR_RUN="$prefix/bin/tdgr-run" >"$out/firmware-configure.log"
 cmake --build "$out/firmware" -j "$jobs" | grep -E "no allocator|allocator" || true
 elf="$out/firmware/policy_demo.elf"
+test -f "$elf"
+# The check's negative control: the same firmware with one malloc must be refused.
+cmake -S examples/embedded -B "$out/firmware-malloc" --toolchain "$root/toolchains/arm-none-eabi-cortex-m4.cmake" \
+  -DCMAKE_PREFIX_PATH="$root/build/cortex-m4/prefix" -DTDGR_RUN="$prefix/bin/tdgr-run" \
+  -DTDGR_EXAMPLE_DELIBERATE_MALLOC=ON >"$out/firmware-malloc-configure.log"
+if cmake --build "$out/firmware-malloc" -j "$jobs" >"$out/firmware-malloc-build.log" 2>&1; then
+  echo "embedded-example: error: firmware with a malloc passed the allocator check" >&2
+  exit 1
+fi
+grep -q "firmware links an allocator" "$out/firmware-malloc-build.log"
+grep -o "allocator linked: .*" "$out/firmware-malloc-build.log" | head -n 1 |
+  sed 's/^/  negative control (one malloc) refused, /'
+grep -q "allocator linked: .*malloc" "$out/firmware-malloc-build.log"
 arm-none-eabi-size -A "$elf" | awk '$1 ~ /^\.(text|data|bss|vectors)/ {print "  " $1, $2, "bytes"}'
 core_text=$(arm-none-eabi-size -t build/cortex-m4/runtime/libtdgr_runtime_core.a | awk 'END {print $1}')
 echo "  of the image's .text, the core library's objects hold at most $core_text bytes (before --gc-sections)"

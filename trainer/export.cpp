@@ -2,11 +2,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <stdexcept>
+#include <vector>
 
 #include "tdgr/generator_file.hpp"
+#include "tdgr/model_source.hpp"
 #include "tdgr/policy_model.hpp"
 #include "tdgr/task_registry.hpp"
 #include "tdgr/version.hpp"
@@ -305,8 +309,20 @@ ExportResult export_run(const ExportOptions& opt) {
                                            opt.run_dir, r.checkpoint, &r.generator_params);
       check_generator(generator, r.generator_path);
     }
+  if (!opt.c_source_name.empty() && !is_c_identifier(opt.c_source_name.c_str()))
+    throw std::runtime_error("--c-source '" + opt.c_source_name +
+                             "': expected a C identifier (letters, digits and _, not starting with a digit)");
   write_file_atomic(r.policy_path, policy);
   if (!generator.empty()) write_file_atomic(r.generator_path, generator);
+  if (!opt.c_source_name.empty()) {
+    std::vector<std::uint64_t> aligned(policy.size() / 8 + 1);  // load_policy wants 8-byte alignment
+    std::memcpy(aligned.data(), policy.data(), policy.size());
+    const Status s = write_model_source(aligned.data(), policy.size(), opt.c_source_name.c_str(), out.c_str(),
+                                        r.policy_path.c_str());
+    if (!s) throw std::runtime_error(r.policy_path + ": " + s.what());
+    r.c_header_path = out + "/" + opt.c_source_name + ".h";
+    r.c_source_path = out + "/" + opt.c_source_name + ".c";
+  }
   if (!opt.quiet) {
     std::printf("exported stage %d (%s) of %s\n", r.stage, p.stage_name.c_str(), opt.run_dir.c_str());
     std::printf("  %s: policy, %lld parameters, %zu bytes\n", r.policy_path.c_str(), r.policy_params,
@@ -315,6 +331,9 @@ ExportResult export_run(const ExportOptions& opt) {
       std::printf("  %s: generator (%s), %lld parameters, %zu bytes\n", r.generator_path.c_str(),
                   cfg.generator == "gan" ? "WGAN-GP generator with its BatchNorm statistics" : "EMA weights",
                   r.generator_params, generator.size());
+    if (!r.c_header_path.empty())
+      std::printf("  %s, %s: the policy as C source for flash (sizes as #defines)\n", r.c_header_path.c_str(),
+                  r.c_source_path.c_str());
   }
   return r;
 }

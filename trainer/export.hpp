@@ -31,11 +31,14 @@ struct ExportOptions {
   int stage = 0;        // stages done of the checkpoint to export; 0 = the newest complete checkpoint
   std::string out_dir;  // default RUN_DIR/export
   bool quiet = false;   // no summary on stdout
+  // Also the policy as C source for flash (tdgr/model_source.hpp): OUT/NAME.h and OUT/NAME.c; empty: not.
+  std::string c_source_name;
 };
 
 struct ExportResult {
   int stage = 0;
   std::string checkpoint, policy_path, generator_path;  // generator_path empty without a generator
+  std::string c_header_path, c_source_path;             // empty without ExportOptions::c_source_name
   long long policy_params = 0, generator_params = 0;
 };
 

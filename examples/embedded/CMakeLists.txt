@@ -16,7 +16,16 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 
-find_package(tdgr 0.1 REQUIRED)
+# Either the installed package, or tdgr's source tree built inside this project (add_subdirectory:
+# -DTDGR_SOURCE_DIR=...), where tdgr is a guest: it keeps this project's build type and flags, and
+# builds no tests, tools or trainer.
+set(TDGR_SOURCE_DIR "" CACHE PATH "tdgr's source tree, to build it as a subproject instead of find_package")
+if(TDGR_SOURCE_DIR)
+  set(TDGR_CORE_ONLY ON CACHE BOOL "the runtime core alone: this example needs nothing else")
+  add_subdirectory("${TDGR_SOURCE_DIR}" tdgr)
+else()
+  find_package(tdgr 0.1 REQUIRED)
+endif()
 
 set(TDGR_EXAMPLE_MODEL "${CMAKE_CURRENT_SOURCE_DIR}/../../tests/core/fixtures/policy.tdgrp"
     CACHE FILEPATH "the exported policy (.tdgrp) to embed")
@@ -41,6 +50,11 @@ target_include_directories(embedded_policy PUBLIC "${gen}")
 if(CMAKE_SYSTEM_NAME STREQUAL "Generic")  # bare metal: firmware for qemu's mps2-an386 (Cortex-M4F)
   add_executable(policy_demo.elf policy_demo.cpp firmware/main_firmware.cpp firmware/startup.cpp)
   target_include_directories(policy_demo.elf PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+  option(TDGR_EXAMPLE_DELIBERATE_MALLOC "the allocator check's negative control: firmware that calls malloc" OFF)
+  if(TDGR_EXAMPLE_DELIBERATE_MALLOC)
+    target_sources(policy_demo.elf PRIVATE firmware/deliberate_malloc.cpp)
+    target_compile_definitions(policy_demo.elf PRIVATE TDGR_EXAMPLE_DELIBERATE_MALLOC)
+  endif()
   target_link_libraries(policy_demo.elf PRIVATE tdgr::runtime_core embedded_policy)
   target_link_options(policy_demo.elf PRIVATE "-T${CMAKE_CURRENT_SOURCE_DIR}/firmware/mps2-an386.ld"
                       "-Wl,-Map=${CMAKE_CURRENT_BINARY_DIR}/policy_demo.map")

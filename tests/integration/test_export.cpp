@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <map>
 #include <stdexcept>
 #include <string>
@@ -154,6 +156,23 @@ TEST_CASE("export: a finished run exports its policy, which reaches the trainer'
     REQUIRE(load_policy(f.words.data(), f.size, &m3).ok());
     CHECK(m3.root->provenance()->stage_name()->str() == "faucet-close");
     CHECK(m3.trainer_success(2) == doctest::Approx(metrics.at("success_matrix").at(2).at(2).as_double()));
+  }
+  SUBCASE("tdgr export --c-source writes the policy as C source beside it") {
+    ExportOptions eo;
+    eo.run_dir = dir;
+    eo.out_dir = dir + "/flash";
+    eo.quiet = true;
+    eo.c_source_name = "cw10_policy";
+    const ExportResult r = export_run(eo);
+    CHECK(r.c_header_path == dir + "/flash/cw10_policy.h");
+    REQUIRE(fs::exists(r.c_source_path));
+    File f(r.policy_path);
+    std::ifstream in(r.c_header_path);
+    const std::string header((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    CHECK(header.find("#define CW10_POLICY_MODEL_BYTES " + std::to_string(f.size) + "u") != std::string::npos);
+    eo.c_source_name = "not-an-identifier";
+    CHECK_THROWS_WITH_AS(export_run(eo), doctest::Contains("--c-source 'not-an-identifier': expected a C identifier"),
+                         std::runtime_error);
   }
   SUBCASE("clear errors") {
     ExportOptions eo;

@@ -2,4 +2,13 @@
 #include "policy_demo.hpp"
 #include "semihosting.hpp"
 
-int main() { return run_policy_demo(semihosting::write_line, 200); }
+#ifdef TDGR_EXAMPLE_DELIBERATE_MALLOC
+void* deliberate_allocation();
+#endif
+
+int main() {
+#ifdef TDGR_EXAMPLE_DELIBERATE_MALLOC
+  if (!deliberate_allocation()) return 1;
+#endif
+  return run_policy_demo(semihosting::write_line, 200);
+}
