@@ -3,6 +3,12 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <limits>
+#if defined(__AVX512VNNI__) && defined(__AVX512BW__)
+#include <immintrin.h>
+#define TDGR_INT8_VNNI 1
+#endif
 
 // Two kernels for the products y = W x (W row-major, x contiguous), chosen at build time:
 //
@@ -180,20 +186,100 @@ void apply_tanh(Vector& out) { out = out.array().tanh(); }
 
 }  // namespace
 
-std::size_t MlpView::scratch_floats() const {
+// The int8 layers (DenseLayerView::quantized): exact integer dot products, so every kernel below gives
+// the same int32 sums and the float arithmetic around them is one fixed order.
+namespace {
+
+// x's one symmetric scale: xq[j] = round(x[j] * 127 / max|x|), rounded half away from zero, in -127 .. 127.
+// Returns max|x| / 127 (0 when x is all zeros, xq then too) and *sum the sum of xq.
+float quantize_input(const float* x, std::int8_t* xq, int n, std::int32_t* sum) {
+  float amax = 0.0f;
+  for (int j = 0; j < n; ++j) amax = std::max(amax, std::fabs(x[j]));
+  *sum = 0;
+  if (!(amax > 0.0f)) {  // all zeros (a non-finite input never reaches here: it stays non-finite below)
+    for (int j = 0; j < n; ++j) xq[j] = 0;
+    return 0.0f;
+  }
+  const float inv = 127.0f / amax;
+  for (int j = 0; j < n; ++j) {
+    const float v = x[j] * inv;
+    int q = static_cast<int>(v >= 0.0f ? v + 0.5f : v - 0.5f);
+    q = std::min(127, std::max(-127, q));
+    xq[j] = static_cast<std::int8_t>(q);
+    *sum += q;
+  }
+  return amax / 127.0f;
+}
+
+#if defined(TDGR_INT8_VNNI)
+// sum w[i] * x[i] with vpdpbusd (unsigned x signed bytes): w + 128 (w xor 0x80) times x, then
+// 128 * sum(x) taken off. Exact: |sum| <= 255 * 127 * 65536 < 2^31.
+std::int32_t dot_i8(const std::int8_t* w, const std::int8_t* x, int n, std::int32_t x_sum) {
+  const __m512i flip = _mm512_set1_epi8(static_cast<char>(0x80));
+  __m512i acc = _mm512_setzero_si512();
+  int j = 0;
+  for (; j + 64 <= n; j += 64) {
+    const __m512i wv = _mm512_xor_si512(_mm512_loadu_si512(w + j), flip);
+    acc = _mm512_dpbusd_epi32(acc, wv, _mm512_loadu_si512(x + j));
+  }
+  if (j < n) {  // masked-off x bytes are 0, so their (w + 128) * 0 adds nothing
+    const __mmask64 m = (~0ull) >> (64 - (n - j));
+    const __m512i wv = _mm512_xor_si512(_mm512_maskz_loadu_epi8(m, w + j), flip);
+    acc = _mm512_dpbusd_epi32(acc, wv, _mm512_maskz_loadu_epi8(m, x + j));
+  }
+  return _mm512_reduce_add_epi32(acc) - 128 * x_sum;
+}
+#else
+std::int32_t dot_i8(const std::int8_t* w, const std::int8_t* x, int n, std::int32_t) {
+  std::int32_t acc = 0;
+  for (int j = 0; j < n; ++j) acc += static_cast<std::int32_t>(w[j]) * static_cast<std::int32_t>(x[j]);
+  return acc;
+}
+#endif
+
+void quantized_matrix_vector(const DenseLayerView& l, const float* x, float* y, std::int8_t* xq) {
+  std::int32_t x_sum = 0;
+  const float x_scale = quantize_input(x, xq, l.in, &x_sum);
+  bool finite = true;  // a non-finite input gives a non-finite output, as the float kernel's would
+  for (int j = 0; j < l.in; ++j) finite = finite && std::isfinite(x[j]);
+  for (int r = 0; r < l.out; ++r) {
+    const std::int32_t acc = dot_i8(l.weight_q + static_cast<std::size_t>(r) * l.in, xq, l.in, x_sum);
+    y[r] = finite ? static_cast<float>(acc) * (x_scale * l.weight_scale[r])
+                  : std::numeric_limits<float>::quiet_NaN();
+  }
+}
+
+// Bytes of int8 input the widest int8 layer needs, in floats.
+std::size_t quantized_input_floats(const MlpView& view) {
   int widest = 0;
-  for (int i = 0; i + 1 < num_layers; ++i) widest = std::max(widest, layers[i].out);
-  return 2 * static_cast<std::size_t>(widest);
+  for (int i = 0; i < view.num_layers; ++i)
+    if (view.layers[i].quantized()) widest = std::max(widest, view.layers[i].in);
+  return (static_cast<std::size_t>(widest) + sizeof(float) - 1) / sizeof(float);
+}
+
+int widest_hidden(const MlpView& view) {
+  int widest = 0;
+  for (int i = 0; i + 1 < view.num_layers; ++i) widest = std::max(widest, view.layers[i].out);
+  return widest;
+}
+
+}  // namespace
+
+std::size_t MlpView::scratch_floats() const {
+  return 2 * static_cast<std::size_t>(widest_hidden(*this)) + quantized_input_floats(*this);
 }
 
 void mlp_forward(const MlpView& view, const float* input, float* output, float* scratch, int owner_limit) {
-  const std::size_t half = view.scratch_floats() / 2;
+  const std::size_t half = static_cast<std::size_t>(widest_hidden(view));
+  auto* xq = reinterpret_cast<std::int8_t*>(scratch + 2 * half);
   const float* x = input;
   for (int i = 0; i < view.num_layers; ++i) {
     const DenseLayerView& l = view.layers[i];
     float* y = (i + 1 == view.num_layers) ? output : scratch + (i % 2) * half;
     Vector out(y, l.out);
-    if (l.owner)
+    if (l.quantized())
+      quantized_matrix_vector(l, x, y, xq);
+    else if (l.owner)
       masked_matrix_vector(l.weight, l.owner, owner_limit, x, y, l.out, l.in);
     else
       matrix_vector(l.weight, x, y, l.out, l.in);

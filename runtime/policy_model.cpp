@@ -80,6 +80,34 @@ bool same_name(std::string_view model_name, std::string_view name) {
 }
 
 // The ownership masks against the tasks' limits and the weights (m's layers are filled in).
+// An int8 layer (schema_version 3): weight_q of n entries in -127 .. 127 (a symmetric quantiser never
+// writes -128), one finite non-negative scale per output row, no float weight and no owner mask beside it.
+Status check_int8_weights(const fb::DenseLayer* l, std::uint64_t n, flatbuffers::uoffset_t i,
+                          std::uint32_t version) {
+  if (version < kInt8PolicySchemaVersion)
+    return invalid("layers[%u].weight_q: int8 weights need schema_version %u, found %u", i,
+                   kInt8PolicySchemaVersion, version);
+  if (l->weight()) return invalid("layers[%u]: both weight and weight_q (a layer has one of them)", i);
+  if (l->owner()) return invalid("layers[%u].owner: owner masks are not supported with int8 weights", i);
+  const auto* q = l->weight_q();
+  if (!q) return invalid("layers[%u].weight_q: missing (weight_scale is given)", i);
+  if (static_cast<std::uint64_t>(q->size()) != n)
+    return invalid("layers[%u].weight_q: expected %llu numbers, found %u", i,
+                   static_cast<unsigned long long>(n), static_cast<unsigned>(q->size()));
+  for (flatbuffers::uoffset_t j = 0; j < q->size(); ++j)
+    if (q->Get(j) == -128)
+      return invalid("layers[%u].weight_q[%u]: -128, outside the symmetric range -127 .. 127", i, j);
+  char field[64];
+  format_text(field, sizeof field, "layers[%u].weight_scale", i);
+  Status s = check_floats(l->weight_scale(), l->out_dim(), field);
+  if (!s) return s;
+  for (flatbuffers::uoffset_t r = 0; r < l->weight_scale()->size(); ++r)
+    if (!(l->weight_scale()->Get(r) >= 0.0f))
+      return invalid("layers[%u].weight_scale[%u]: expected a scale >= 0, found %g", i, r,
+                     static_cast<double>(l->weight_scale()->Get(r)));
+  return Status::success();
+}
+
 Status check_masks(const fb::Policy* p, PolicyModel* m) {
   const auto* limits = p->task_owner_limit();
   const bool masked = m->mlp.layers[0].owner != nullptr;
@@ -157,9 +185,9 @@ Status load_policy(const void* data, std::size_t size, PolicyModel* out) {
   if (!fb::VerifySizePrefixedPolicyBuffer(verifier))
     return invalid("corrupt policy (FlatBuffers verification failed)");
   const fb::Policy* p = fb::GetSizePrefixedPolicy(bytes);
-  if (p->schema_version() != kPolicySchemaVersion && p->schema_version() != kMaskedPolicySchemaVersion)
-    return invalid("schema_version: expected %u or %u, found %u", kPolicySchemaVersion,
-                   kMaskedPolicySchemaVersion, p->schema_version());
+  if (p->schema_version() < kPolicySchemaVersion || p->schema_version() > kInt8PolicySchemaVersion)
+    return invalid("schema_version: expected %u .. %u, found %u", kPolicySchemaVersion,
+                   kInt8PolicySchemaVersion, p->schema_version());
 
   PolicyModel m;
   m.root = p;
@@ -218,8 +246,14 @@ Status load_policy(const void* data, std::size_t size, PolicyModel* out) {
     const auto act = l->activation();
     if (act != fb::Activation::none && act != fb::Activation::relu && act != fb::Activation::tanh)
       return invalid("layers[%u].activation: unknown value %d", i, static_cast<int>(act));
-    format_text(field, sizeof field, "layers[%u].weight", i);
-    Status s = check_floats(l->weight(), static_cast<std::uint64_t>(l->in_dim()) * l->out_dim(), field);
+    const std::uint64_t n_weights = static_cast<std::uint64_t>(l->in_dim()) * l->out_dim();
+    Status s = Status::success();
+    if (l->weight_q() || l->weight_scale()) {
+      s = check_int8_weights(l, n_weights, i, p->schema_version());
+    } else {
+      format_text(field, sizeof field, "layers[%u].weight", i);
+      s = check_floats(l->weight(), n_weights, field);
+    }
     if (!s) return s;
     format_text(field, sizeof field, "layers[%u].bias", i);
     s = check_floats(l->bias(), l->out_dim(), field);
@@ -238,13 +272,17 @@ Status load_policy(const void* data, std::size_t size, PolicyModel* out) {
     DenseLayerView& v = m.mlp.layers[i];
     v.in = static_cast<int>(l->in_dim());
     v.out = static_cast<int>(l->out_dim());
-    v.weight = l->weight()->data();
+    v.weight = l->weight() ? l->weight()->data() : nullptr;
+    v.weight_q = l->weight_q() ? l->weight_q()->data() : nullptr;
+    v.weight_scale = l->weight_scale() ? l->weight_scale()->data() : nullptr;
     v.bias = l->bias()->data();
     v.activation = static_cast<Activation>(static_cast<int>(act));
     v.owner = l->owner() ? l->owner()->data() : nullptr;
     m.num_params += static_cast<long long>(v.in) * v.out + v.out;
+    // What one forward reads: float32 weights, or int8 weights and a scale a row; and the biases.
+    m.weight_bytes += static_cast<std::size_t>(v.in) * v.out * (v.quantized() ? 1 : sizeof(float)) +
+                      static_cast<std::size_t>(v.out) * (v.quantized() ? 2 : 1) * sizeof(float);
   }
-  m.weight_bytes = static_cast<std::size_t>(m.num_params) * sizeof(float);
   const long input_dim = m.mlp.input_dim();
   if (input_dim != m.obs_dim + m.num_tasks)
     return invalid("layers[0].in_dim: expected obs_dim + tasks = %d, found %ld", m.obs_dim + m.num_tasks,

@@ -53,6 +53,7 @@ add_library(tdgr_trainer STATIC
   cli/ablate_command.cpp
   diffusion/temporal_unet.cpp
   export.cpp
+  quantize.cpp
   cli/export_command.cpp
   cli/fidelity_command.cpp)
 target_include_directories(tdgr_trainer PUBLIC "${PROJECT_SOURCE_DIR}")

@@ -9,13 +9,13 @@
 #include <stdexcept>
 #include <vector>
 
+#include "schema/generator_generated.h"
+#include "schema/policy_generated.h"
 #include "tdgr/generator_file.hpp"
 #include "tdgr/model_source.hpp"
 #include "tdgr/policy_model.hpp"
 #include "tdgr/task_registry.hpp"
 #include "tdgr/version.hpp"
-#include "schema/generator_generated.h"
-#include "schema/policy_generated.h"
 #include "trainer/atomic_file.hpp"
 #include "trainer/checkpoint.hpp"
 #include "trainer/checksummed_file.hpp"
@@ -26,6 +26,7 @@
 #include "trainer/methods/method.hpp"
 #include "trainer/methods/method_registry.hpp"
 #include "trainer/methods/replay_common.hpp"
+#include "trainer/quantize.hpp"
 #include "trainer/replay/window_generator.hpp"
 #include "trainer/run_config.hpp"
 #include "trainer/run_folder.hpp"
@@ -190,24 +191,36 @@ void check_generator(const std::string& bytes, const std::string& path) {
 }  // namespace
 
 std::string policy_file_bytes(const MlpView& mlp, const PolicyProvenance& p,
-                              const std::vector<int>& task_owner_limit) {
+                              const std::vector<int>& task_owner_limit, bool int8) {
+  if (int8 && !task_owner_limit.empty())
+    throw std::runtime_error("--int8: a policy with owner masks (PackNet) cannot be exported as int8");
   flatbuffers::FlatBufferBuilder b(1 << 20);
   std::vector<flatbuffers::Offset<fb::DenseLayer>> layers;
   for (int i = 0; i < mlp.num_layers; ++i) {
     const DenseLayerView& l = mlp.layers[i];
+    const std::size_t n = static_cast<std::size_t>(l.in) * l.out;
     // Align every weight block to 64 bytes from the end of the buffer (FlatBuffers builds back to
     // front), so that in a 64-byte aligned buffer the rows start on cache lines.
-    b.ForceVectorAlignment(static_cast<std::size_t>(l.in) * l.out, sizeof(float), 64);
-    auto w = b.CreateVector(l.weight, static_cast<std::size_t>(l.in) * l.out);
+    flatbuffers::Offset<flatbuffers::Vector<float>> w = 0, scale = 0;
+    flatbuffers::Offset<flatbuffers::Vector<std::int8_t>> wq = 0;
+    if (int8) {
+      const QuantizedRows q = quantize_rows_symmetric(l.weight, l.out, l.in);
+      b.ForceVectorAlignment(n, 1, 64);
+      wq = b.CreateVector(q.q);
+      scale = b.CreateVector(q.scale);
+    } else {
+      b.ForceVectorAlignment(n, sizeof(float), 64);
+      w = b.CreateVector(l.weight, n);
+    }
     auto bias = b.CreateVector(l.bias, static_cast<std::size_t>(l.out));
     flatbuffers::Offset<flatbuffers::Vector<std::uint8_t>> owner = 0;
     if (l.owner) {
       b.ForceVectorAlignment(static_cast<std::size_t>(l.in) * l.out, 1, 64);
       owner = b.CreateVector(l.owner, static_cast<std::size_t>(l.in) * l.out);
     }
-    layers.push_back(
-        fb::CreateDenseLayer(b, static_cast<std::uint32_t>(l.in), static_cast<std::uint32_t>(l.out),
-                             static_cast<fb::Activation>(static_cast<int>(l.activation)), w, bias, owner));
+    layers.push_back(fb::CreateDenseLayer(
+        b, static_cast<std::uint32_t>(l.in), static_cast<std::uint32_t>(l.out),
+        static_cast<fb::Activation>(static_cast<int>(l.activation)), w, bias, owner, wq, scale));
   }
   auto layer_vec = b.CreateVector(layers);
   std::vector<flatbuffers::Offset<flatbuffers::String>> tasks;
@@ -233,7 +246,9 @@ std::string policy_file_bytes(const MlpView& mlp, const PolicyProvenance& p,
     limits = b.CreateVector(v);
   }
   // The lowest version that holds the file: a runtime from before the masks loads every file without them.
-  const std::uint32_t version = task_owner_limit.empty() ? kPolicySchemaVersion : kMaskedPolicySchemaVersion;
+  const std::uint32_t version = int8                       ? kInt8PolicySchemaVersion
+                                : task_owner_limit.empty() ? kPolicySchemaVersion
+                                                           : kMaskedPolicySchemaVersion;
   auto root = fb::CreatePolicy(b, version, b.CreateString(producer()), kObsDim, kActionDim, task_vec, kObsDim,
                                layer_vec, 0, 0, low_vec, high_vec, prov, limits);
   fb::FinishSizePrefixedPolicyBuffer(b, root);
@@ -274,7 +289,10 @@ ExportResult export_run(const ExportOptions& opt) {
     if (p.trainer_success.size() != static_cast<std::size_t>(kNumTasks)) p.trainer_success.clear();
   }
 
-  const std::string out = opt.out_dir.empty() ? RunFolder(opt.run_dir).export_dir() : opt.out_dir;
+  // An int8 export goes beside the float one by default, never over it.
+  const std::string out = !opt.out_dir.empty() ? opt.out_dir
+                          : opt.int8           ? RunFolder(opt.run_dir).export_dir() + "-int8"
+                                               : RunFolder(opt.run_dir).export_dir();
   std::error_code ec;
   fs::create_directories(out, ec);
   if (ec || !fs::is_directory(out)) throw std::runtime_error(out + ": cannot create directory");
@@ -289,7 +307,8 @@ ExportResult export_run(const ExportOptions& opt) {
   }
 
   r.policy_path = out + "/policy.tdgrp";
-  const std::string policy = policy_file_bytes(with_masks(learner.view(), masks), p, masks.task_owner_limit);
+  const std::string policy =
+      policy_file_bytes(with_masks(learner.view(), masks), p, masks.task_owner_limit, opt.int8);
   check_policy(policy, r.policy_path);
 
   std::string generator;

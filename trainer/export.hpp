@@ -23,8 +23,10 @@ struct PolicyProvenance {
 // A policy file for an MLP over the CW10 input (39 observations, then the ten tasks' one-hot) with
 // actions clipped to [-1, 1]. The weights are copied from the view as they are, with the layers' owner
 // masks where the view has them; task_owner_limit (per CW10 task, PackNet's) is given with masks only.
+// int8: every layer's weights quantised per output row (trainer/quantize.hpp; schema_version 3); not
+// with masks.
 std::string policy_file_bytes(const MlpView& mlp, const PolicyProvenance& provenance,
-                              const std::vector<int>& task_owner_limit = {});
+                              const std::vector<int>& task_owner_limit = {}, bool int8 = false);
 
 struct ExportOptions {
   std::string run_dir;
@@ -33,6 +35,7 @@ struct ExportOptions {
   bool quiet = false;   // no summary on stdout
   // Also the policy as C source for flash (tdgr/model_source.hpp): OUT/NAME.h and OUT/NAME.c; empty: not.
   std::string c_source_name;
+  bool int8 = false;  // the policy's weights as int8 (per-row scales), a quarter of the bytes
 };
 
 struct ExportResult {

@@ -383,7 +383,8 @@ int inspect(const std::string& path) {
   for (int i = 0; i < m.mlp.num_layers; ++i) {
     static const char* names[] = {"linear", "relu", "tanh"};
     const tdgr::DenseLayerView& l = m.mlp.layers[i];
-    std::printf("  layer %d: %d -> %d, %s\n", i, l.in, l.out, names[static_cast<int>(l.activation)]);
+    std::printf("  layer %d: %d -> %d, %s%s\n", i, l.in, l.out, names[static_cast<int>(l.activation)],
+                l.quantized() ? ", int8 weights (a scale a row)" : "");
   }
   if (m.masked()) print_masks(m);
   // Inference alone (tdgr/policy_inference.hpp): what a target without MuJoCo reserves. Its bytes do
@@ -504,8 +505,9 @@ int inspect_json(const std::string& path) {
   for (int i = 0; i < m.mlp.num_layers; ++i) {
     static const char* names[] = {"linear", "relu", "tanh"};
     const tdgr::DenseLayerView& l = m.mlp.layers[i];
-    std::snprintf(buf, sizeof buf, "%s{\"in\": %d, \"out\": %d, \"activation\": \"%s\"}", i ? ", " : "", l.in,
-                  l.out, names[static_cast<int>(l.activation)]);
+    std::snprintf(buf, sizeof buf, "%s{\"in\": %d, \"out\": %d, \"activation\": \"%s\", \"weights\": \"%s\"}",
+                  i ? ", " : "", l.in, l.out, names[static_cast<int>(l.activation)],
+                  l.quantized() ? "int8" : "float32");
     out += buf;
   }
   std::snprintf(buf, sizeof buf,

@@ -3,6 +3,12 @@
 // by the trainer's policy writer, and its actions on 40 seeded observations computed by the runtime core.
 // The cross builds and the heap-free harness check their outputs against these.
 //   build/ci/tests/tdgr_make_core_fixture tests/core/fixtures       (what made the committed files)
+//   build/ci/tests/tdgr_make_core_fixture --int8 tests/core/fixtures
+//       the int8 fixture: policy_int8.tdgrp, the committed policy.tdgrp's weights quantised by the
+//       trainer's export (trainer/quantize.hpp), and cases_int8.bin, its actions on cases.bin's
+//       observations. An int8 forward is exact integer sums and one fixed float order, so every target
+//       must reproduce these actions bit for bit.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -37,11 +43,92 @@ void put_floats(std::string& s, const float* v, int n) {
   s.append(reinterpret_cast<const char*>(v), 4 * static_cast<std::size_t>(n));
 }
 
+bool read_all(const std::string& path, std::vector<std::uint64_t>* words, std::size_t* size) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) return false;
+  std::string bytes;
+  char buf[4096];
+  for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, f)) > 0;) bytes.append(buf, n);
+  std::fclose(f);
+  words->assign(bytes.size() / 8 + 1, 0);
+  std::memcpy(words->data(), bytes.data(), bytes.size());
+  *size = bytes.size();
+  return true;
+}
+
+int make_int8_fixture(const std::string& dir) {
+  std::vector<std::uint64_t> policy_words, case_words;
+  std::size_t policy_size = 0, cases_size = 0;
+  if (!read_all(dir + "/policy.tdgrp", &policy_words, &policy_size) ||
+      !read_all(dir + "/cases.bin", &case_words, &cases_size)) {
+    std::fprintf(stderr, "tdgr_make_core_fixture: cannot read %s/policy.tdgrp and cases.bin\n", dir.c_str());
+    return 1;
+  }
+  tdgr::PolicyModel float_model;
+  tdgr::Status s = tdgr::load_policy(policy_words.data(), policy_size, &float_model);
+  tdgr::test::CoreCases cases;
+  if (!s || !tdgr::test::parse_core_cases(case_words.data(), cases_size, &cases)) {
+    std::fprintf(stderr, "tdgr_make_core_fixture: %s\n", s ? "cases.bin does not parse" : s.what());
+    return 1;
+  }
+  tdgr::PolicyProvenance p;
+  p.run_dir = "tests/core/fixtures";
+  p.benchmark = "cw10";
+  p.method = "finetune";
+  p.preset = "core-fixture-int8";
+  p.run_seed = 1;
+  p.stage = 1;
+  p.stage_name = "synthetic";
+  const std::string policy = tdgr::policy_file_bytes(float_model.mlp, p, {}, true);
+  std::vector<std::uint64_t> aligned(policy.size() / 8 + 1);
+  std::memcpy(aligned.data(), policy.data(), policy.size());
+  tdgr::PolicyModel model;
+  s = tdgr::load_policy(aligned.data(), policy.size(), &model);
+  tdgr::InferencePlan plan;
+  if (s) s = tdgr::plan_policy_inference(model, &plan);
+  alignas(64) static unsigned char arena[1 << 16];
+  tdgr::PolicyInference inference;
+  if (s) s = inference.init(model, arena, sizeof arena);
+  if (!s) {
+    std::fprintf(stderr, "tdgr_make_core_fixture: %s\n", s.what());
+    return 1;
+  }
+  std::string out("TDGC", 4);
+  put_u32(out, 1);
+  put_u32(out, cases.count);
+  put_u32(out, cases.obs_dim);
+  put_u32(out, cases.action_dim);
+  put_u32(out, static_cast<std::uint32_t>(plan.arena_bytes));
+  double max_diff = 0;
+  for (std::uint32_t c = 0; c < cases.count; ++c) {
+    float obs[kObs], action[kActions], float_action[kActions];
+    cases.obs(c, obs);
+    cases.action(c, float_action);
+    if (!inference.act(static_cast<int>(cases.task(c)), obs, action)) return 1;
+    for (int k = 0; k < kActions; ++k)
+      max_diff = std::max(max_diff, static_cast<double>(std::fabs(action[k] - float_action[k])));
+    put_u32(out, cases.task(c));
+    put_floats(out, obs, kObs);
+    put_floats(out, action, kActions);
+  }
+  if (!write(dir + "/policy_int8.tdgrp", policy.data(), policy.size()) ||
+      !write(dir + "/cases_int8.bin", out.data(), out.size())) {
+    std::fprintf(stderr, "tdgr_make_core_fixture: cannot write into %s\n", dir.c_str());
+    return 1;
+  }
+  std::printf(
+      "%s/policy_int8.tdgrp: %zu bytes (float: %zu); cases_int8.bin: %u cases, arena %zu bytes, "
+      "max |int8 - float| %.4g\n",
+      dir.c_str(), policy.size(), policy_size, cases.count, plan.arena_bytes, max_diff);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc == 3 && std::strcmp(argv[1], "--int8") == 0) return make_int8_fixture(argv[2]);
   if (argc != 2) {
-    std::fprintf(stderr, "usage: tdgr_make_core_fixture OUT_DIR\n");
+    std::fprintf(stderr, "usage: tdgr_make_core_fixture [--int8] OUT_DIR\n");
     return 2;
   }
   const std::string dir = argv[1];

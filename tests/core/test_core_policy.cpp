@@ -11,10 +11,10 @@
 
 #include "aligned_arena.hpp"
 #include "core/core_cases.hpp"
+#include "schema/policy_generated.h"
 #include "tdgr/model_file.hpp"
 #include "tdgr/policy_inference.hpp"
 #include "tdgr/policy_model.hpp"
-#include "schema/policy_generated.h"
 
 using namespace tdgr;
 using tdgr::test::Arena64;
@@ -113,6 +113,32 @@ TEST_CASE("core: actions equal the host's within 1e-6 on the fixture inputs") {
   CHECK(inside * 2 >= static_cast<int>(cases.count * cases.action_dim));
   MESSAGE(cases.count << " cases: max |host - here| = " << max_diff << ", " << identical << " bit-identical; "
                       << inside << " of " << cases.count * cases.action_dim << " actions inside the clip");
+}
+
+TEST_CASE("core: the int8 fixture acts with the host's bits on every target") {
+  // policy_int8.tdgrp: policy.tdgrp's weights quantised per row by the trainer's export; cases_int8.bin:
+  // the host's actions (AVX-512 VNNI) on the same inputs. Exact integer sums, one float order: equal bits.
+  const File policy = read("policy_int8.tdgrp"), cases_file = read("cases_int8.bin");
+  test::CoreCases cases;
+  REQUIRE(test::parse_core_cases(cases_file.data(), cases_file.size, &cases));
+  PolicyModel m;
+  const Status s = load_policy(policy.data(), policy.size, &m);
+  REQUIRE_MESSAGE(s.ok(), s.what());
+  CHECK(m.root->schema_version() == kInt8PolicySchemaVersion);
+  for (int i = 0; i < m.mlp.num_layers; ++i) CHECK(m.mlp.layers[i].quantized());
+  BoundPolicy bound(m);
+  CHECK(bound.plan.arena_bytes == cases.arena_bytes);
+  std::vector<float> obs(cases.obs_dim), expected(cases.action_dim), action(cases.action_dim);
+  int inside = 0;
+  for (std::uint32_t c = 0; c < cases.count; ++c) {
+    cases.obs(c, obs.data());
+    cases.action(c, expected.data());
+    REQUIRE(bound.inference.act(static_cast<int>(cases.task(c)), obs.data(), action.data()));
+    CAPTURE(c);
+    CHECK(std::memcmp(action.data(), expected.data(), action.size() * sizeof(float)) == 0);
+    for (float e : expected) inside += std::fabs(e) < 1.0f;
+  }
+  CHECK(inside * 2 >= static_cast<int>(cases.count * cases.action_dim));
 }
 
 TEST_CASE("core: PolicyInference refuses a small or misaligned arena and a task out of range") {

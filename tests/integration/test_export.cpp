@@ -11,14 +11,14 @@
 #include <stdexcept>
 #include <string>
 
+#include "schema/generator_generated.h"
+#include "schema/policy_generated.h"
 #include "tdgr/checksum.hpp"
 #include "tdgr/generator_file.hpp"
 #include "tdgr/policy_inference.hpp"
 #include "tdgr/policy_loop.hpp"
 #include "tdgr/policy_model.hpp"
 #include "tdgr/task_registry.hpp"
-#include "schema/generator_generated.h"
-#include "schema/policy_generated.h"
 #include "trainer/atomic_file.hpp"
 #include "trainer/collect.hpp"
 #include "trainer/diffusion/temporal_unet.hpp"
@@ -169,9 +169,11 @@ TEST_CASE("export: a finished run exports its policy, which reaches the trainer'
     File f(r.policy_path);
     std::ifstream in(r.c_header_path);
     const std::string header((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    CHECK(header.find("#define CW10_POLICY_MODEL_BYTES " + std::to_string(f.size) + "u") != std::string::npos);
+    CHECK(header.find("#define CW10_POLICY_MODEL_BYTES " + std::to_string(f.size) + "u") !=
+          std::string::npos);
     eo.c_source_name = "not-an-identifier";
-    CHECK_THROWS_WITH_AS(export_run(eo), doctest::Contains("--c-source 'not-an-identifier': expected a C identifier"),
+    CHECK_THROWS_WITH_AS(export_run(eo),
+                         doctest::Contains("--c-source 'not-an-identifier': expected a C identifier"),
                          std::runtime_error);
   }
   SUBCASE("clear errors") {

@@ -152,8 +152,12 @@ int main(int argc, char** argv) {
   ex->add_option("--stage", exp.stage, "stages done of the checkpoint to export (default: the newest)")
       ->check(CLI::Range(1, 100000));
   ex->add_option("--out", exp.out_dir, "directory for the files (default: RUN/export)");
-  ex->add_option("--c-source", exp.c_source_name,
-                 "also write the policy as C source for flash: OUT/NAME.h (sizes as #defines) and OUT/NAME.c");
+  ex->add_option(
+      "--c-source", exp.c_source_name,
+      "also write the policy as C source for flash: OUT/NAME.h (sizes as #defines) and OUT/NAME.c");
+  ex->add_flag("--int8", exp.int8,
+               "the policy's weights as int8 with a scale per output row (a quarter of the bytes; "
+               "schema_version 3; default --out RUN/export-int8)");
 
   std::string fidelity_run;
   int fidelity_stage = 0;

@@ -23,11 +23,19 @@ constexpr int kEveryOwner = 254;
 
 struct DenseLayerView {
   int in = 0, out = 0;
-  const float* weight = nullptr;  // out x in, row-major
+  const float* weight = nullptr;  // out x in, row-major; nullptr in an int8 layer
   const float* bias = nullptr;    // out
   Activation activation = Activation::none;
   // out x in, as weight: the stage that owns each weight, or kUnownedWeight; nullptr: no mask.
   const std::uint8_t* owner = nullptr;
+  // An int8 layer (schema_version 3): W[r][c] = weight_q[r * in + c] * weight_scale[r], symmetric per
+  // output row. Its forward quantises the input too (one symmetric scale for the whole vector, from its
+  // largest magnitude), multiplies int8 by int8 into exact int32 sums (AVX-512 VNNI where built for it,
+  // else a plain loop: the same integers either way) and scales back in float in one fixed order, so an
+  // int8 policy gives the same bits on every target. No owner masks in an int8 layer.
+  const std::int8_t* weight_q = nullptr;
+  const float* weight_scale = nullptr;
+  bool quantized() const { return weight_q != nullptr; }
 };
 
 struct MlpView {
@@ -36,7 +44,8 @@ struct MlpView {
 
   int input_dim() const { return num_layers ? layers[0].in : 0; }
   int output_dim() const { return num_layers ? layers[num_layers - 1].out : 0; }
-  // Floats of scratch that mlp_forward needs: two buffers of the widest hidden layer.
+  // Floats of scratch that mlp_forward needs: two buffers of the widest hidden layer, and room for the
+  // widest int8 layer's quantised input.
   std::size_t scratch_floats() const;
 };
 

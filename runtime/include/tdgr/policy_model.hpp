@@ -17,9 +17,10 @@ namespace fb {
 struct Policy;
 }
 
-// schema/policy.fbs: 1 without ownership masks, 2 with them (PackNet); both load.
+// schema/policy.fbs: 1 without ownership masks, 2 with them (PackNet), 3 with int8 weights; all load.
 constexpr std::uint32_t kPolicySchemaVersion = 1;
 constexpr std::uint32_t kMaskedPolicySchemaVersion = 2;
+constexpr std::uint32_t kInt8PolicySchemaVersion = 3;
 constexpr int kMaxPolicyTasks = 64;
 constexpr int kMaxPolicyDim = 1 << 16;  // any layer width or input/output size
 constexpr int kMaxPolicyActionDim = 16;
@@ -41,7 +42,7 @@ struct PolicyModel {
   const std::uint8_t* task_owner_limit = nullptr;
   std::size_t file_bytes = 0;
   ChecksumCheck checksum;        // verified, or absent in a file written before checksums
-  std::size_t weight_bytes = 0;  // bytes of weights and biases one forward reads
+  std::size_t weight_bytes = 0;  // bytes of weights, int8 scales and biases one forward reads
   long long num_params = 0;
 
   int input_dim() const { return mlp.input_dim(); }
