@@ -112,6 +112,16 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "bench_policy: %s\n", s.what());
     return 1;
   }
+  // The same network exported with int8 weights (tdgr export --int8): a quarter of the bytes.
+  const std::string int8_bytes = tdgr::policy_file_bytes(learner.view(), tdgr::PolicyProvenance{}, {}, true);
+  void* int8_buffer = std::aligned_alloc(64, (int8_bytes.size() + 63) / 64 * 64);
+  std::memcpy(int8_buffer, int8_bytes.data(), int8_bytes.size());
+  tdgr::PolicyModel int8_model;
+  if (const tdgr::Status s8 = tdgr::load_policy(int8_buffer, int8_bytes.size(), &int8_model); !s8) {
+    std::fprintf(stderr, "bench_policy: int8: %s\n", s8.what());
+    return 1;
+  }
+  std::vector<float> int8_scratch(int8_model.mlp.scratch_floats());
   std::vector<float> scratch(model.mlp.scratch_floats()), out(4);
   constexpr int kInputs = 1024;
   std::vector<float> inputs(static_cast<std::size_t>(kInputs) * 49);
@@ -142,6 +152,17 @@ int main(int argc, char** argv) {
     return us;
   };
 
+  auto run_int8 = [&](long n) {
+    std::vector<double> us;
+    for (long i = 0; i < n; ++i) {
+      const auto t0 = Clock::now();
+      tdgr::mlp_forward(int8_model.mlp, &inputs[static_cast<std::size_t>(i % kInputs) * 49], out.data(),
+                        int8_scratch.data());
+      us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
+    }
+    return us;
+  };
+
   auto run = [&](long n, bool cold) {
     std::vector<double> us;
     us.reserve(static_cast<std::size_t>(n));
@@ -164,6 +185,8 @@ int main(int argc, char** argv) {
   const Stats cold = stats(run(std::max(200l, calls / 50), true));
   run_masked(200);
   const Stats hot_masked = stats(run_masked(std::max(200l, calls / 4)));
+  run_int8(2000);
+  const Stats hot_int8 = stats(run_int8(calls));
 
   const double weight_bytes = static_cast<double>(model.weight_bytes);
   const double bw_cache = read_bandwidth(model.weight_bytes, 200);
@@ -183,12 +206,16 @@ int main(int argc, char** argv) {
   std::printf("%-22s %9.1f %9.1f %9.1f %9.1f %11.1f %8.2fx\n", "hot, PackNet masks", hot_masked.p50,
               hot_masked.p99, hot_masked.p999, hot_masked.max, floor_cache_us * 1.25,
               hot_masked.p50 / (floor_cache_us * 1.25));
+  const double floor_int8_us = static_cast<double>(int8_model.weight_bytes) / bw_cache * 1e6;
+  std::printf("%-22s %9.1f %9.1f %9.1f %9.1f %11.1f %8.2fx\n", "hot, int8 weights", hot_int8.p50,
+              hot_int8.p99, hot_int8.p999, hot_int8.max, floor_int8_us, hot_int8.p50 / floor_int8_us);
   std::printf("%-22s %9.1f %9.1f %9.1f %9.1f %11.1f %8.2fx\n", "cold (weights flushed)", cold.p50, cold.p99,
               cold.p999, cold.max, floor_dram_us, cold.p50 / floor_dram_us);
   std::printf(
-      "(%ld hot calls, %ld cold; floor = weight bytes (and with masks one byte more a weight) / read "
-      "bandwidth; hot p50 = %.1f GFLOP/s)\n",
-      calls, std::max(200l, calls / 50), flops / (hot.p50 * 1e3));
+      "(%ld hot calls, %ld cold; floor = weight bytes (and with masks one byte more a weight; int8: %zu "
+      "bytes, file %zu) / read bandwidth; hot p50 = %.1f GFLOP/s)\n",
+      calls, std::max(200l, calls / 50), int8_model.weight_bytes, int8_model.file_bytes,
+      flops / (hot.p50 * 1e3));
   // What the file's integrity check costs at load (start-up only, never in the loop): the whole load
   // (checksum, FlatBuffers verification, every shape and finiteness check) against the checksum alone.
   auto median_ms = [&](const std::function<void()>& f) {
@@ -222,5 +249,6 @@ int main(int argc, char** argv) {
       std::printf("\nPyTorch peer failed (%s)\n", peer.c_str());
   }
   std::free(buffer);
+  std::free(int8_buffer);
   return 0;
 }
