@@ -8,6 +8,9 @@
 #if defined(__AVX512VNNI__) && defined(__AVX512BW__)
 #include <immintrin.h>
 #define TDGR_INT8_VNNI 1
+#elif defined(__ARM_FEATURE_DOTPROD)
+#include <arm_neon.h>
+#define TDGR_INT8_DOTPROD 1
 #endif
 
 // Two kernels for the products y = W x (W row-major, x contiguous), chosen at build time:
@@ -228,6 +231,17 @@ std::int32_t dot_i8(const std::int8_t* w, const std::int8_t* x, int n, std::int3
     acc = _mm512_dpbusd_epi32(acc, wv, _mm512_maskz_loadu_epi8(m, x + j));
   }
   return _mm512_reduce_add_epi32(acc) - 128 * x_sum;
+}
+#elif defined(TDGR_INT8_DOTPROD)
+// sum w[i] * x[i] with the Armv8.2 dot product (sdot: four int8 x int8 products into each int32 lane),
+// the tail in a plain loop. Exact, as above.
+std::int32_t dot_i8(const std::int8_t* w, const std::int8_t* x, int n, std::int32_t) {
+  int32x4_t acc = vdupq_n_s32(0);
+  int j = 0;
+  for (; j + 16 <= n; j += 16) acc = vdotq_s32(acc, vld1q_s8(w + j), vld1q_s8(x + j));
+  std::int32_t sum = vaddvq_s32(acc);
+  for (; j < n; ++j) sum += static_cast<std::int32_t>(w[j]) * static_cast<std::int32_t>(x[j]);
+  return sum;
 }
 #else
 std::int32_t dot_i8(const std::int8_t* w, const std::int8_t* x, int n, std::int32_t) {

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Cross builds of the runtime (toolchains/, README "Cross builds and the heap-free core").
 #   scripts/cross.sh [PRESET...]            configure, build and test each cross preset (default: aarch64),
-#                                           timing each phase; presets: aarch64, armhf, aarch64-runtime
+#                                           timing each phase; presets: aarch64, armhf, aarch64-runtime,
+#                                           aarch64-dotprod (the int8 kernel on the Armv8.2 dot product)
 #   scripts/cross.sh compare MODEL [CASES]  a policy's actions on this host and on aarch64 and armhf under
 #                                           qemu, on the same seeded inputs: the largest difference (passes
 #                                           at <= 1e-6); every side uses the build's default,

@@ -222,8 +222,8 @@ TEST_CASE("policy file: wrong identifier, version, and foreign files") {
           return x;
         }())
             .find("not a tdgr policy") != std::string::npos);
-  s.version = 3;
-  CHECK(load_error(s).find("schema_version: expected 1 or 2, found 3") != std::string::npos);
+  s.version = 4;
+  CHECK(load_error(s).find("schema_version: expected 1 .. 3, found 4") != std::string::npos);
   PolicyModel m;
   const Status text = load("this is not a FlatBuffer, just text long enough to pass size checks", &m);
   CHECK(std::string(text.what()).find("not a tdgr policy") != std::string::npos);

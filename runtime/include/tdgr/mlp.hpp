@@ -30,9 +30,10 @@ struct DenseLayerView {
   const std::uint8_t* owner = nullptr;
   // An int8 layer (schema_version 3): W[r][c] = weight_q[r * in + c] * weight_scale[r], symmetric per
   // output row. Its forward quantises the input too (one symmetric scale for the whole vector, from its
-  // largest magnitude), multiplies int8 by int8 into exact int32 sums (AVX-512 VNNI where built for it,
-  // else a plain loop: the same integers either way) and scales back in float in one fixed order, so an
-  // int8 policy gives the same bits on every target. No owner masks in an int8 layer.
+  // largest magnitude), multiplies int8 by int8 into exact int32 sums (AVX-512 VNNI or the Armv8.2 dot
+  // product where built for them, else a plain loop: the same integers either way) and scales back in
+  // float in one fixed order, so an int8 policy gives the same bits on every target. No owner masks in
+  // an int8 layer.
   const std::int8_t* weight_q = nullptr;
   const float* weight_scale = nullptr;
   bool quantized() const { return weight_q != nullptr; }
