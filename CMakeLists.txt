@@ -31,6 +31,7 @@ option(TDGR_PORTABLE_MLP "Policy inference in one fixed order of float operation
 target (runtime/mlp.cpp); off: Eigen's kernel, whose last bits follow the target's vector width" ON)
 option(TDGR_BUILD_TRAINER "Build the trainer, its tests and the benchmarks (off: the runtime alone)"
        ${PROJECT_IS_TOP_LEVEL})
+option(TDGR_BUILD_BENCH "Build the benchmarks (with the trainer)" ON)
 if((TDGR_BUILD_TESTS OR TDGR_BUILD_TRAINER) AND NOT TDGR_BUILD_TOOLS)
   message(FATAL_ERROR "tdgr: TDGR_BUILD_TESTS and TDGR_BUILD_TRAINER need TDGR_BUILD_TOOLS=ON (the tests run "
                       "tdgr-run)")
@@ -46,7 +47,9 @@ add_subdirectory(schema)
 add_subdirectory(runtime)
 if(NOT TDGR_CORE_ONLY AND TDGR_BUILD_TRAINER)
   add_subdirectory(trainer)
-  add_subdirectory(bench)
+  if(TDGR_BUILD_BENCH)
+    add_subdirectory(bench)
+  endif()
 endif()
 if(TDGR_INSTALL)
   include(cmake/Install.cmake)

@@ -8,13 +8,18 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh --cross --embedded
+stage_start=$SECONDS
+stage_done() { echo "== $1: $((SECONDS - stage_start)) s"; stage_start=$SECONDS; }
 for preset in ci asan aarch64 armhf; do
   echo "== $preset: build"
   bash scripts/build.sh "$preset"
+  stage_done "$preset build"
   echo "== $preset: test"
   ctest --preset "$preset"
+  stage_done "$preset test"
   if [ "$preset" = ci ]; then
     echo "== embedded example (installed package, firmware under qemu)"
     bash scripts/embedded-example.sh build/ci
+    stage_done "embedded example"
   fi
 done
