@@ -14,11 +14,11 @@
 #include <vector>
 
 #include "bench/bench_cli.hpp"
+#include "schema/generator_generated.h"
 #include "tdgr/checksum.hpp"
 #include "tdgr/generator_file.hpp"
 #include "tdgr/policy_model.hpp"
 #include "tdgr/rng.hpp"
-#include "schema/generator_generated.h"
 #include "trainer/atomic_file.hpp"
 #include "trainer/checkpoint.hpp"
 #include "trainer/dataset.hpp"

@@ -4,9 +4,9 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "schema/dataset_generated.h"
 #include "tdgr/task.hpp"
 #include "tdgr/version.hpp"
-#include "schema/dataset_generated.h"
 #include "trainer/atomic_file.hpp"
 #include "trainer/checksummed_file.hpp"
 

@@ -9,8 +9,8 @@
 #include <string>
 
 #include "aligned_arena.hpp"
-#include "tdgr/policy_loop.hpp"
 #include "runtime/policy_test_util.hpp"
+#include "tdgr/policy_loop.hpp"
 #include "tdgr/task_registry.hpp"
 #include "trainer/atomic_file.hpp"
 

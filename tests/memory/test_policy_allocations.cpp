@@ -10,8 +10,8 @@
 
 #include "aligned_arena.hpp"
 #include "memory/alloc_counter.hpp"
-#include "tdgr/policy_loop.hpp"
 #include "runtime/policy_test_util.hpp"
+#include "tdgr/policy_loop.hpp"
 #include "tdgr/task_registry.hpp"
 
 using namespace tdgr;

@@ -11,8 +11,8 @@
 
 #include "runtime/fuzz_loader.hpp"
 #include "runtime/policy_test_util.hpp"
-#include "tdgr/unet_layout.hpp"
 #include "schema/generator_generated.h"
+#include "tdgr/unet_layout.hpp"
 
 using namespace tdgr;
 namespace fs = std::filesystem;

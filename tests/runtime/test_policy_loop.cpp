@@ -9,9 +9,9 @@
 #include <vector>
 
 #include "aligned_arena.hpp"
+#include "runtime/policy_test_util.hpp"
 #include "tdgr/control_loop.hpp"
 #include "tdgr/policy_loop.hpp"
-#include "runtime/policy_test_util.hpp"
 #include "tdgr/task_registry.hpp"
 #include "trainer/evaluate.hpp"
 

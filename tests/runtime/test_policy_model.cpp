@@ -12,11 +12,11 @@
 #include <string>
 #include <vector>
 
+#include "runtime/policy_test_util.hpp"
+#include "schema/policy_generated.h"
 #include "tdgr/model_file.hpp"
 #include "tdgr/policy_model.hpp"
-#include "runtime/policy_test_util.hpp"
 #include "tdgr/rng.hpp"
-#include "schema/policy_generated.h"
 
 using namespace tdgr;
 namespace fs = std::filesystem;

@@ -1,7 +1,7 @@
 #include <cmath>
 
-#include "tdgr/task_registry.hpp"
 #include "runtime/task_test_util.hpp"
+#include "tdgr/task_registry.hpp"
 
 using namespace tdgr;
 

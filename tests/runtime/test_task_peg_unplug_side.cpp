@@ -1,5 +1,5 @@
-#include "tdgr/task_registry.hpp"
 #include "runtime/task_test_util.hpp"
+#include "tdgr/task_registry.hpp"
 
 using namespace tdgr;
 

@@ -7,10 +7,10 @@
 #include <algorithm>
 #include <cmath>
 
-#include "tdgr/policy_inference.hpp"
 #include "runtime/policy_test_util.hpp"
-#include "tdgr/rng.hpp"
 #include "schema/policy_generated.h"
+#include "tdgr/policy_inference.hpp"
+#include "tdgr/rng.hpp"
 #include "trainer/export.hpp"
 #include "trainer/random_samples.hpp"
 #include "trainer/regularizers/packnet_masks.hpp"
