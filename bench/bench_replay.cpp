@@ -115,7 +115,7 @@ int main(int argc, char** argv) {
 
       GeneratorTraining gt;
       gt.lr = lr;
-      gt.diffusion.prediction = diffusion::prediction_from_name(prediction);
+      gt.diffusion.prediction = parse_choice<Prediction>(prediction);
       gt.standardize = window_norm == "task";
       if (gt.standardize) gt.diffusion.clip_range = kStandardizedClipRange;
       WindowGenerator gen = make_unet_generator(unet, 16, !dgr, gt, 3);

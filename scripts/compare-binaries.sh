@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
-# Behaviour unchanged? Runs the smoke preset of every method with two tdgr binaries and compares what
-# they wrote: config.json, the figure and the policy export byte for byte, metrics.json (its keys in
-# their order) without the fields that measure time, memory or name the binary, and what `tdgr report`
-# prints about the run less its time and memory columns.
+# Behaviour unchanged? Runs the smoke preset of every method (and of the settings that choose other code)
+# with two tdgr binaries and compares what they wrote: config.json, the figure and the policy export byte
+# for byte, metrics.json (its keys in their order) without the fields that measure time, memory or name the
+# binary, and what `tdgr report` prints about the run less its time and memory columns.
 #   scripts/compare-binaries.sh OLD_TDGR NEW_TDGR [DATA]
 # EXTRA_FLAGS are added to every tdgr train (e.g. "--lr-schedule constant" to compare binaries whose
 # smoke presets differ in that one value).
@@ -15,15 +15,31 @@ strip() {  # metrics.json less timing, memory and binary
   python3 -c '
 import collections, json, sys
 m = json.load(open(sys.argv[1]), object_pairs_hook=collections.OrderedDict)
-for k in ("timing_s", "peak_rss_bytes", "per_stage_peak_rss_bytes", "binary"): m.pop(k, None)
+for k in ("timing_s", "peak_rss_bytes", "per_stage_peak_rss_bytes", "per_stage_learning_peak_rss_bytes",
+          "binary"):
+    m.pop(k, None)
 print(json.dumps(m))' "$1"
 }
 status=0
-for method in finetune multitask single tdgr dgr cril; do
+# each point: a name and its method flags (every method, the GAN generator, the stored replays, PackNet's
+# two evaluations)
+points=(
+  "finetune:--method finetune" "multitask:--method multitask" "single:--method single"
+  "tdgr:--method tdgr" "dgr:--method dgr" "cril:--method cril" "oewc:--method oewc"
+  "packnet:--method packnet" "packnet-whole:--method packnet --packnet-eval whole"
+  "tdgr-gan:--method tdgr --generator gan" "cril-gan:--method cril --generator gan"
+  "dgr-oracle:--method dgr --replay oracle" "tdgr-buffer:--method tdgr --replay buffer"
+  "tdgr-ddpm-v:--method tdgr --sampler ddpm --diffusion-steps 20 --prediction v --window-norm none"
+  "dgr-cw20:--method dgr --benchmark cw20" "tdgr-bb10:--method tdgr --benchmark bb10"
+)
+for point in "${points[@]}"; do
+  method="${point%%:*}"
+  flags="${point#*:}"
   for side in old new; do
     bin="$old"; [ "$side" = new ] && bin="$new"
     # one folder name for both, as the export records it
-    "$bin" train --preset smoke --method "$method" --seed 3 --threads 1 --data "$data" --quiet \
+    # shellcheck disable=SC2086  # flags are words
+    "$bin" train --preset smoke $flags --seed 3 --threads 1 --data "$data" --quiet \
       ${EXTRA_FLAGS:-} --out "$work/run" >/dev/null
     "$bin" export --run "$work/run" >/dev/null
     mv "$work/run" "$work/$method-$side"

@@ -15,8 +15,8 @@ namespace tdgr {
 namespace {
 
 json::Value generator_text(const RunConfig& c) {
-  const std::string g = generator_family(c);
-  return g.empty() ? json::Value() : json::Value(g);
+  const std::optional<GeneratorFamily> g = generator_family(c);
+  return g ? json::Value(choice_name(*g)) : json::Value();
 }
 json::Value version_report_text(const RunConfig&) { return json::Value(version_report("tdgr")); }
 json::Value version_text(const RunConfig&) { return json::Value(version()); }
@@ -29,21 +29,32 @@ bool section_may_be_absent(const char* section) {
          std::strcmp(section, "packnet") == 0;
 }
 
-std::string benchmark_names() { return choice_names(benchmark_choices()); }
-std::string sampler_names() { return choice_names(sampler_choices()); }
-std::string prediction_names() { return choice_names(prediction_choices()); }
-std::string window_norm_names() { return choice_names(window_norm_choices()); }
-std::string lr_schedule_names() { return choice_names(lr_schedule_choices()); }
-std::string replay_source_names() { return choice_names(replay_source_choices()); }
-std::string generator_names() { return choice_names(generator_choices()); }
-std::string packnet_eval_names() { return choice_names(packnet_eval_choices()); }
+template <class T>
+struct enum_of_member;
+template <class E>
+struct enum_of_member<E RunConfig::*> {
+  using type = E;
+};
+
+}  // namespace
+
+template <auto Member>
+ChoiceMember choice_member() {
+  using E = typename enum_of_member<decltype(Member)>::type;
+  return ChoiceMember{[](const RunConfig& c) { return choice_name(c.*Member); },
+                      [](RunConfig& c, const std::string& name) { c.*Member = parse_choice<E>(name); },
+                      [](const RunConfig& from, RunConfig& to) { to.*Member = from.*Member; },
+                      &choice_names<E>};
+}
+
+namespace {
 
 using R = RunConfig;
 using F = ConfigField;
 using C = FlagCheck;
 
 const std::vector<ConfigField> kFields = {
-    F{"", "benchmark", &R::benchmark, "--benchmark", "benchmark", nullptr, C::none, false, &benchmark_names},
+    F{"", "benchmark", choice_member<&R::benchmark>(), "--benchmark", "benchmark"},
     F{"", "method", &R::method, "--method", "continual-learning method", nullptr, C::none, false,
       &method_name_list},
     F{"", "generator", &generator_text},
@@ -58,8 +69,8 @@ const std::vector<ConfigField> kFields = {
     F{"learner", "hidden", &R::hidden},
     F{"learner", "lr", &R::lr, "--lr", "learner learning rate"},
     F{"learner", "batch_size", &R::batch_size, "--batch-size", "learner batch size"},
-    F{"learner", "lr_schedule", &R::lr_schedule, "--lr-schedule", "learner lr over each stage (cosine: to 0)",
-      "\"constant\"", C::none, false, &lr_schedule_names},
+    F{"learner", "lr_schedule", choice_member<&R::lr_schedule>(), "--lr-schedule",
+      "learner lr over each stage (cosine: to 0)", "\"constant\""},
     F{"learner", "epochs_per_stage", &R::epochs_per_stage, "--epochs", "learner epochs per stage"},
     F{"learner", "multitask_epochs", &R::multitask_epochs, "--multitask-epochs",
       "epochs of the multitask learner"},
@@ -75,9 +86,9 @@ const std::vector<ConfigField> kFields = {
       "packnet: share of the free weights pruned after each later stage (the paper: 0.75)"},
     F{"packnet", "retrain_epochs", &R::packnet_retrain_epochs, "--packnet-retrain-epochs",
       "packnet: epochs retraining a stage's kept weights (-1: half of --epochs)"},
-    F{"packnet", "eval", &R::packnet_eval, "--packnet-eval",
+    F{"packnet", "eval", choice_member<&R::packnet_eval>(), "--packnet-eval",
       "packnet: the weights a task acts with (task: its stages'; whole: all, the reference's quirk)",
-      "\"task\"", C::none, false, &packnet_eval_names},
+      "\"task\""},
     F{"", "keep_checkpoints", &R::keep_checkpoints, "--keep-checkpoints",
       "keep only the N newest stage checkpoints (0: all)", "0"},
     F{"eval", "episodes", &R::eval_episodes, "--eval-episodes", "evaluation episodes per task"},
@@ -93,24 +104,21 @@ const std::vector<ConfigField> kFields = {
     F{"replay", "gen_batch_size", &R::gen_batch_size, "--gen-batch-size", "generator batch size"},
     F{"replay", "gen_lr", &R::gen_lr, "--gen-lr", "generator learning rate"},
     F{"replay", "diffusion_steps", &R::diffusion_steps, "--diffusion-steps", "diffusion steps T"},
-    F{"replay", "sampler", &R::sampler, "--sampler", "replay sampler", nullptr, C::none, false,
-      &sampler_names},
+    F{"replay", "sampler", choice_member<&R::sampler>(), "--sampler", "replay sampler"},
     F{"replay", "ddim_steps", &R::ddim_steps, "--ddim-steps", "DDIM steps K (--sampler ddim)"},
     // the reference's target, which every run before the option had
-    F{"replay", "prediction", &R::prediction, "--prediction", "generator target", "\"epsilon\"", C::none,
-      false, &prediction_names},
+    F{"replay", "prediction", choice_member<&R::prediction>(), "--prediction", "generator target",
+      "\"epsilon\""},
     // runs before the option replayed raw generated windows
-    F{"replay", "window_norm", &R::window_norm, "--window-norm",
-      "generator windows (task: standardised per task and channel; none: raw)", "\"none\"", C::none, false,
-      &window_norm_names},
-    F{"replay", "source", &R::replay_source, "--replay",
+    F{"replay", "window_norm", choice_member<&R::window_norm>(), "--window-norm",
+      "generator windows (task: standardised per task and channel; none: raw)", "\"none\""},
+    F{"replay", "source", choice_member<&R::replay_source>(), "--replay",
       "tdgr, dgr: the replay (oracle: stored real trajectories, a diagnostic; buffer: the oracle's replay "
       "from "
       "a buffer of copies of every past stage's data, the memory a replay buffer takes)",
-      "\"generator\"", C::none, false, &replay_source_names},
-    F{"replay", "generator", &R::generator, "--generator",
-      "tdgr, dgr, cril: the generator (gan: WGAN-GP over single states)", "\"diffusion\"", C::none, false,
-      &generator_names},
+      "\"generator\""},
+    F{"replay", "generator", choice_member<&R::generator>(), "--generator",
+      "tdgr, dgr, cril: the generator (gan: WGAN-GP over single states)", "\"diffusion\""},
     F{"replay", "gan_hidden", &R::gan_hidden, nullptr, nullptr, "[256, 512, 1024, 2048]"},
     F{"", "reference_run", &R::reference_run, "--reference",
       "a --method single run directory: the s_ref of forward transfer", nullptr, C::none, true},
@@ -134,6 +142,8 @@ json::Value value_of(const ConfigField& f, const RunConfig& c) {
         using M = decltype(m);
         if constexpr (std::is_same_v<M, DerivedValue>) {
           return m(c);
+        } else if constexpr (std::is_same_v<M, ChoiceMember>) {
+          return json::Value(m.name(c));
         } else if constexpr (std::is_same_v<M, std::string RunConfig::*>) {
           if (f.null_when_empty && (c.*m).empty()) return json::Value();
           return json::Value(c.*m);
@@ -158,6 +168,13 @@ void read_into(const ConfigField& f, const json::Value& v, RunConfig& c) {
           c.*m = v.as_double();
         } else if constexpr (std::is_same_v<M, std::uint64_t RunConfig::*>) {
           c.*m = v.as_uint64();
+        } else if constexpr (std::is_same_v<M, ChoiceMember>) {
+          const std::string& name = v.as_string();
+          try {
+            m.set(c, name);
+          } catch (const std::runtime_error& e) {
+            throw std::runtime_error(v.where() + ": " + e.what());  // config.json: key "replay.sampler": ...
+          }
         } else if constexpr (std::is_same_v<M, std::string RunConfig::*>) {
           c.*m = (f.null_when_empty && v.is_null()) ? std::string() : v.as_string();
         } else {
@@ -182,7 +199,11 @@ const ConfigField* config_field_by_flag(const std::string& flag) {
 void copy_field(const ConfigField& field, const RunConfig& from, RunConfig& to) {
   std::visit(
       [&](auto m) {
-        if constexpr (!std::is_same_v<decltype(m), DerivedValue>) to.*m = from.*m;
+        using M = decltype(m);
+        if constexpr (std::is_same_v<M, ChoiceMember>)
+          m.copy(from, to);
+        else if constexpr (!std::is_same_v<M, DerivedValue>)
+          to.*m = from.*m;
       },
       field.member);
 }
@@ -233,7 +254,13 @@ json::Value to_json(const RunConfig& c) {
 std::string field_help(const ConfigField& field) {
   std::string help = field.help ? field.help : "";
   if (field.choices) help += ": " + field.choices();
+  if (const ChoiceMember* m = std::get_if<ChoiceMember>(&field.member)) help += ": " + m->names();
   return help;
+}
+
+bool is_text_field(const ConfigField& field) {
+  return std::holds_alternative<std::string RunConfig::*>(field.member) ||
+         std::holds_alternative<ChoiceMember>(field.member);
 }
 
 RunConfig config_from_json(const json::Value& v) {

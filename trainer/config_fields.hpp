@@ -21,9 +21,21 @@ namespace tdgr {
 // version that wrote the file).
 using DerivedValue = json::Value (*)(const RunConfig&);
 
+// A setting that is one value of an enum of trainer/choices.hpp, read and written as its name:
+// choice_member<&RunConfig::sampler>().
+struct ChoiceMember {
+  const char* (*name)(const RunConfig&);
+  void (*set)(RunConfig&, const std::string& name);  // throws the choice's "unknown" line
+  void (*copy)(const RunConfig& from, RunConfig& to);
+  std::string (*names)();  // "a, b, c"
+};
+
+template <auto Member>
+ChoiceMember choice_member();
+
 using ConfigMember =
     std::variant<int RunConfig::*, long RunConfig::*, double RunConfig::*, std::uint64_t RunConfig::*,
-                 std::string RunConfig::*, std::vector<int> RunConfig::*, DerivedValue>;
+                 std::string RunConfig::*, std::vector<int> RunConfig::*, ChoiceMember, DerivedValue>;
 
 // How the command line checks a flag's text before it is converted (a seed "-1" must not wrap).
 enum class FlagCheck { none, unsigned_integer, thread_count };
@@ -39,9 +51,13 @@ struct ConfigField {
   const char* absent_means = nullptr;
   FlagCheck check = FlagCheck::none;
   bool null_when_empty = false;  // an empty string is written as null (and null read as empty)
-  // The valid values' owner ("finetune, multitask, ..."), appended to the help; nullptr: none to list.
+  // The valid values' owner ("finetune, multitask, ..."), appended to the help; nullptr: none to list
+  // (or, for a ChoiceMember, its enum's names).
   std::string (*choices)() = nullptr;
 };
+
+// Whether the field is written as text in config.json (a string or a choice's name).
+bool is_text_field(const ConfigField& field);
 
 // The flag's help text: its help, then the valid values where a registry owns them.
 std::string field_help(const ConfigField& field);

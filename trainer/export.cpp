@@ -67,17 +67,9 @@ std::vector<std::string> cw10_names() {
   return n;
 }
 
-// The generator's training target as the run's config.json records it ("replay": {"prediction": ...});
-// runs from before the x0 option trained on epsilon.
-std::string prediction_of(const json::Value& config) {
-  if (const json::Value* r = config.find("replay"))
-    if (const json::Value* p = r->find("prediction"); p && p->is_string()) return p->as_string();
-  return "epsilon";
-}
-
-std::string generator_file_bytes(const RunConfig& cfg, const std::string& prediction, const ModelState& state,
-                                 int stage, const std::string& run_dir, const std::string& source,
-                                 long long* params) {
+// The generator's training target is the config's (runs from before the option read back as epsilon).
+std::string generator_file_bytes(const RunConfig& cfg, const ModelState& state, int stage,
+                                 const std::string& run_dir, const std::string& source, long long* params) {
   const bool time_conditioned = method_info(cfg.method).time_conditioned;
   const GeneratorTraining training = replay_generator_training(cfg);
   // Rebuilding the generator and loading the state checks every name and shape against the layout.
@@ -103,10 +95,11 @@ std::string generator_file_bytes(const RunConfig& cfg, const std::string& predic
       static_cast<std::uint32_t>(u.state_channels), static_cast<std::uint32_t>(u.cond_channels),
       static_cast<std::uint32_t>(u.dim), b.CreateVector(mults), u.attention, u.traj_time, u.input_skip);
   const diffusion::DiffusionConfig& d = training.diffusion;
-  auto schedule = fb::CreateSchedule(
-      b, b.CreateString("cosine"), static_cast<std::uint32_t>(d.timesteps), d.cosine_s, d.max_beta,
-      b.CreateString(prediction), b.CreateString(diffusion::loss_name(d.loss)), d.clip_denoised,
-      b.CreateString(cfg.sampler), static_cast<std::uint32_t>(cfg.ddim_steps), d.clip_range);
+  auto schedule = fb::CreateSchedule(b, b.CreateString("cosine"), static_cast<std::uint32_t>(d.timesteps),
+                                     d.cosine_s, d.max_beta, b.CreateString(choice_name(cfg.prediction)),
+                                     b.CreateString(diffusion::loss_name(d.loss)), d.clip_denoised,
+                                     b.CreateString(choice_name(cfg.sampler)),
+                                     static_cast<std::uint32_t>(cfg.ddim_steps), d.clip_range);
   // The trainer's generators run without a normaliser (trainer/diffusion/gaussian_diffusion.hpp).
   auto norm = fb::CreateNormalization(b, false);
   std::vector<flatbuffers::Offset<flatbuffers::String>> tasks;
@@ -275,7 +268,7 @@ ExportResult export_run(const ExportOptions& opt) {
 
   PolicyProvenance p;
   p.run_dir = opt.run_dir;
-  p.benchmark = cfg.benchmark;
+  p.benchmark = choice_name(cfg.benchmark);
   p.method = cfg.method;
   p.preset = cfg.preset;
   p.run_seed = cfg.seed;
@@ -313,16 +306,15 @@ ExportResult export_run(const ExportOptions& opt) {
 
   std::string generator;
   if (const ModelState* g = find_model(ck, "generator"); g && method_info(cfg.method).window_replay &&
-                                                         cfg.replay_source == "generator" &&
-                                                         cfg.generator == "diffusion") {
+                                                         cfg.replay_source == ReplaySource::Generator &&
+                                                         cfg.generator == GeneratorFamily::Diffusion) {
     r.generator_path = out + "/generator.tdgrg";
-    generator = generator_file_bytes(cfg, prediction_of(config), *g, r.stage, opt.run_dir, r.checkpoint,
-                                     &r.generator_params);
+    generator = generator_file_bytes(cfg, *g, r.stage, opt.run_dir, r.checkpoint, &r.generator_params);
     check_generator(generator, r.generator_path);
   }
   // A GAN run's generator: t-DGR's and DGR's "gan", CRIL's start-state "cril/start_gan".
   for (const char* model : {"gan", "cril/start_gan"})
-    if (generator.empty() && cfg.generator == "gan" && find_model(ck, model)) {
+    if (generator.empty() && cfg.generator == GeneratorFamily::Gan && find_model(ck, model)) {
       r.generator_path = out + "/generator.tdgrg";
       generator = gan_generator_file_bytes(cfg, ck, model, method_info(cfg.method).time_conditioned, r.stage,
                                            opt.run_dir, r.checkpoint, &r.generator_params);
@@ -348,7 +340,8 @@ ExportResult export_run(const ExportOptions& opt) {
                 policy.size());
     if (!generator.empty())
       std::printf("  %s: generator (%s), %lld parameters, %zu bytes\n", r.generator_path.c_str(),
-                  cfg.generator == "gan" ? "WGAN-GP generator with its BatchNorm statistics" : "EMA weights",
+                  cfg.generator == GeneratorFamily::Gan ? "WGAN-GP generator with its BatchNorm statistics"
+                                                        : "EMA weights",
                   r.generator_params, generator.size());
     if (!r.c_header_path.empty())
       std::printf("  %s, %s: the policy as C source for flash (sizes as #defines)\n", r.c_header_path.c_str(),

@@ -80,12 +80,12 @@ std::vector<StageWork> stage_work(const RunConfig& cfg, const Method& method,
     if (replays) w.replay_states = static_cast<double>(replay_samples(cfg.replay_ratio, pairs));
     const int epochs = method.learner_epochs(cfg, static_cast<int>(s));
     w.learner_samples = static_cast<double>(pairs + w.replay_states) * epochs;
-    if (uses_generator(cfg.method) && cfg.replay_source == "generator")
+    if (uses_generator(cfg.method) && cfg.replay_source == ReplaySource::Generator)
       w.generator_steps = static_cast<double>(stage_generator_steps(cfg, static_cast<int>(s)));
     w.eval_episodes = static_cast<double>(cfg.eval_episodes) *
                       static_cast<double>(method.eval_tasks(stages, static_cast<int>(s)).size());
     // stored replay is a copy, not a sampler: no replay time to speak of
-    if (cfg.replay_source != "generator") w.replay_states = 0;
+    if (cfg.replay_source != ReplaySource::Generator) w.replay_states = 0;
     work.push_back(w);
   }
   return work;
@@ -240,16 +240,17 @@ class TrainingRun {
   // What metrics.json says of the run itself, and which measures it holds.
   void describe_run() {
     RunMetrics& m = metrics_;
-    m.benchmark = cfg_.benchmark;
+    m.benchmark = choice_name(cfg_.benchmark);
     m.method = cfg_.method;
-    m.generator = generator_family(cfg_);
+    const std::optional<GeneratorFamily> generator = generator_family(cfg_);
+    m.generator = generator ? choice_name(*generator) : "";
     m.preset = cfg_.preset;
     m.seed = cfg_.seed;
     for (int i = 0; i < kNumTasks; ++i) m.tasks.push_back(task_entry(i).info.name);
     for (const Stage& s : stages_) m.stages.push_back(s.name);
     m.episodes_per_task = cfg_.eval_episodes;
     m.reference_run = cfg_.reference_run;
-    if (generator_family(cfg_) == "diffusion") m.generator_loss_matrix.emplace();  // figure 4's losses
+    if (generator == GeneratorFamily::Diffusion) m.generator_loss_matrix.emplace();  // figure 4's losses
     if (method_->measures_fidelity()) m.replay_fidelity.emplace();
   }
 

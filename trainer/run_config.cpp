@@ -14,15 +14,15 @@ namespace {
 struct PresetRow {
   const char* name;
   int demos_per_task, epochs_per_stage, multitask_epochs, eval_episodes;
-  const char* lr_schedule;
+  LrSchedule lr_schedule;
   const char* unet;
   long gen_steps, gen_warmup_steps;
   int gen_batch_size;
   double gen_lr;
-  const char* sampler;
+  Sampler sampler;
   int ddim_steps;
-  const char* prediction;
-  const char* window_norm;
+  Prediction prediction;
+  WindowNorm window_norm;
   int gan_width_divisor;  // --generator gan: the reference's widths 256 .. 2048 divided by this
 };
 // The one preset table. smoke: seconds, for CI. quick: minutes. default: the laptop CW10 run (multitask
@@ -35,12 +35,17 @@ struct PresetRow {
 // stage plus 12k at the first (the reference: 10k plus 50k) at a 6x larger step size (with 5k steps at
 // 3e-4 a CW10 run forgot push-wall entirely at the next stage), and DDIM with 50 steps for replay; paper the
 // reference's U-net, steps, effective batch (32 x 2 accumulated) and lr, and full DDPM.
+using LR = LrSchedule;
+using P = Prediction;
+using WN = WindowNorm;
 constexpr PresetRow kPresets[] = {
-    {"smoke", 4, 1, 1, 2, "cosine", "tiny", 20, 20, 8, 1e-3, "ddim", 4, "x0", "task", 16},
-    {"quick", 100, 5, 5, 20, "cosine", "small", 1000, 2000, 32, 3e-4, "ddim", 20, "x0", "task", 1},
-    {"default", 100, 30, 30, 100, "cosine", "small", 8000, 12000, 32, 6e-4, "ddim", 50, "x0", "task", 1},
-    {"paper", 100, 250, 500, 100, "constant", "paper", 10000, 50000, 64, 1e-4, "ddpm", 50, "epsilon", "none",
+    {"smoke", 4, 1, 1, 2, LR::Cosine, "tiny", 20, 20, 8, 1e-3, Sampler::DDIM, 4, P::X0, WN::Task, 16},
+    {"quick", 100, 5, 5, 20, LR::Cosine, "small", 1000, 2000, 32, 3e-4, Sampler::DDIM, 20, P::X0, WN::Task,
      1},
+    {"default", 100, 30, 30, 100, LR::Cosine, "small", 8000, 12000, 32, 6e-4, Sampler::DDIM, 50, P::X0,
+     WN::Task, 1},
+    {"paper", 100, 250, 500, 100, LR::Constant, "paper", 10000, 50000, 64, 1e-4, Sampler::DDPM, 50,
+     P::Epsilon, WN::None, 1},
 };
 }  // namespace
 
@@ -59,7 +64,10 @@ bool uses_generator(const std::string& method) {
   return m && m->generator;
 }
 
-std::string generator_family(const RunConfig& c) { return uses_generator(c.method) ? c.generator : ""; }
+std::optional<GeneratorFamily> generator_family(const RunConfig& c) {
+  if (!uses_generator(c.method)) return std::nullopt;
+  return c.generator;
+}
 
 RunConfig preset_config(const std::string& preset) {
   for (const auto& p : kPresets) {
@@ -94,7 +102,6 @@ void validate(const RunConfig& c) {
       throw std::runtime_error(std::string(field) + ": expected a positive number, found " +
                                std::to_string(v));
   };
-  require_choice(benchmark_choices(), c.benchmark);
   const MethodInfo& method = method_info(c.method);  // throws for an unknown name
   positive("--batch-size", c.batch_size);
   positive("--epochs", c.epochs_per_stage);
@@ -121,7 +128,6 @@ void validate(const RunConfig& c) {
   if (!(c.packnet_prune >= 0 && c.packnet_prune < 1))
     throw std::runtime_error("--packnet-prune: expected a share in [0, 1), found " +
                              std::to_string(c.packnet_prune));
-  require_choice(packnet_eval_choices(), c.packnet_eval);
   if (c.packnet_retrain_epochs < -1)
     throw std::runtime_error("--packnet-retrain-epochs: expected -1 (half of --epochs) or more, found " +
                              std::to_string(c.packnet_retrain_epochs));
@@ -129,20 +135,16 @@ void validate(const RunConfig& c) {
     throw std::runtime_error("--replay-ratio: expected a number in (0, 1), found " +
                              std::to_string(c.replay_ratio));
   unet_layout(c.unet);  // throws naming the valid layouts
-  require_choice(sampler_choices(), c.sampler);
-  require_choice(prediction_choices(), c.prediction);
-  require_choice(window_norm_choices(), c.window_norm);
-  require_choice(replay_source_choices(), c.replay_source);
-  const bool stored_replay = c.replay_source != "generator";
-  require_choice(generator_choices(), c.generator);
-  if (c.generator == "gan" && !method.generator)
+  const bool stored_replay = c.replay_source != ReplaySource::Generator;
+  const bool gan = c.generator == GeneratorFamily::Gan;
+  if (gan && !method.generator)
     throw std::runtime_error("--generator gan: only for a method with a generator (tdgr, dgr, cril); " +
                              c.method + " has none");
-  if (c.generator == "gan" && stored_replay)
-    throw std::runtime_error("--replay " + c.replay_source +
+  if (gan && stored_replay)
+    throw std::runtime_error(std::string("--replay ") + choice_name(c.replay_source) +
                              ": with --generator diffusion only (it stands in for the windows)");
   if (stored_replay && !method.window_replay)
-    throw std::runtime_error("--replay " + c.replay_source +
+    throw std::runtime_error(std::string("--replay ") + choice_name(c.replay_source) +
                              ": only for --method tdgr or dgr (it replays through their budget)");
   positive("--horizon", c.horizon);
   positive("--gen-steps", c.gen_steps);
@@ -155,7 +157,6 @@ void validate(const RunConfig& c) {
                              std::to_string(c.diffusion_steps) + "), found " + std::to_string(c.ddim_steps));
   if (!(c.gen_lr > 0)) throw std::runtime_error("--gen-lr: expected a positive number");
   if (!(c.lr > 0)) throw std::runtime_error("--lr: expected a positive number");
-  require_choice(lr_schedule_choices(), c.lr_schedule);
   if (c.hidden.empty()) throw std::runtime_error("learner.hidden: expected at least one layer");
   if (c.gan_hidden.empty() || *std::min_element(c.gan_hidden.begin(), c.gan_hidden.end()) < 1)
     throw std::runtime_error("replay.gan_hidden: expected at least one positive width");

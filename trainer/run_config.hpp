@@ -2,15 +2,17 @@
 // The fully resolved configuration of a training run: a preset from the one preset table, then the
 // command line's overrides. Written to RUN_DIR/config.json and stored in every checkpoint.
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "trainer/choices.hpp"
 #include "trainer/json.hpp"
 
 namespace tdgr {
 
 struct RunConfig {
-  std::string benchmark = "cw10";   // cw10 | cw20 | bb10
+  Benchmark benchmark = Benchmark::CW10;
   std::string method = "finetune";  // a name of methods/method_registry.hpp
   std::string preset = "default";
   std::uint64_t seed = 1;
@@ -27,7 +29,7 @@ struct RunConfig {
   double lr = 1e-4;
   // constant: the reference's; cosine: each stage's learner lr falls from lr to 0 over its steps
   // (train_loop.hpp says why)
-  std::string lr_schedule = "constant";
+  LrSchedule lr_schedule = LrSchedule::Constant;
   int batch_size = 32;
   int epochs_per_stage = 30;  // finetune, single (and the continual methods' learner)
   int multitask_epochs = 30;
@@ -50,7 +52,7 @@ struct RunConfig {
   int packnet_retrain_epochs = -1;
   // which weights act for a task: task (those of the stages up to the one that learnt it; PackNet as
   // published) | whole (all weights learnt so far for every task: the reference's eval(9) quirk)
-  std::string packnet_eval = "task";
+  PacknetEval packnet_eval = PacknetEval::Task;
 
   // checkpoints kept in RUN_DIR/checkpoints: the newest N (2 keeps the fallback for a torn newest
   // one; `tdgr export --stage K` needs K's); 0 keeps every stage's
@@ -69,19 +71,19 @@ struct RunConfig {
   long gen_warmup_steps = 10000;  // added to the first stage's
   int gen_batch_size = 32;
   double gen_lr = 1e-4;
-  int diffusion_steps = 1000;     // T
-  std::string prediction = "x0";  // epsilon (the reference) | x0 | v (gaussian_diffusion.hpp says why)
+  int diffusion_steps = 1000;              // T
+  Prediction prediction = Prediction::X0;  // epsilon is the reference's (gaussian_diffusion.hpp says why)
   // task: standardise each task's windows per channel before diffusion (replay/task_standardizer.hpp);
   // none: raw states (the reference, and every run made before the option existed)
-  std::string window_norm = "task";
+  WindowNorm window_norm = WindowNorm::Task;
   // generator: replay what the generator generates (the methods); oracle: replay stored real
   // trajectories of the earlier tasks through the same budget and labelling, a diagnostic ceiling
-  std::string replay_source = "generator";
+  ReplaySource replay_source = ReplaySource::Generator;
   // the generator family of tdgr, dgr and cril: diffusion (the paper's) | gan (the WGAN-GP of its GAN
   // rows, trainer/gan/wgan_gp.hpp, trained for gen_steps critic steps per stage)
-  std::string generator = "diffusion";
+  GeneratorFamily generator = GeneratorFamily::Diffusion;
   std::vector<int> gan_hidden{256, 512, 1024, 2048};  // the GAN generator's widths (the reference's)
-  std::string sampler = "ddim";                       // ddpm | ddim
+  Sampler sampler = Sampler::DDIM;
   int ddim_steps = 50;
 
   // forward transfer's single-task reference: a `--method single` run directory (optional)
@@ -95,8 +97,8 @@ RunConfig preset_config(const std::string& preset);
 // Whether the method trains a generator (tdgr, dgr, cril): its registry row says
 // (methods/method_registry.hpp); false for a name that is no method.
 bool uses_generator(const std::string& method);
-// The run's generator family: "diffusion" or "gan" for a method with a generator, "" otherwise.
-std::string generator_family(const RunConfig& c);
+// The run's generator family for a method with a generator (tdgr, dgr, cril); none otherwise.
+std::optional<GeneratorFamily> generator_family(const RunConfig& c);
 // PackNet's retraining epochs of a stage: packnet_retrain_epochs, or half of --epochs (rounded up) for -1.
 int packnet_retrain_epochs(const RunConfig& c);
 

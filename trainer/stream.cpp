@@ -31,16 +31,16 @@ std::vector<std::vector<int>> by_task(const Dataset& ds) {
 }
 }  // namespace
 
-std::vector<Stage> make_stream(const std::string& benchmark, const Dataset& ds) {
+std::vector<Stage> make_stream(Benchmark benchmark, const Dataset& ds) {
   const auto per = by_task(ds);
   std::vector<Stage> stages;
-  if (benchmark == "cw10" || benchmark == "cw20") {
-    const int passes = benchmark == "cw20" ? 2 : 1;
+  if (benchmark == Benchmark::CW10 || benchmark == Benchmark::CW20) {
+    const int passes = benchmark == Benchmark::CW20 ? 2 : 1;
     for (int p = 0; p < passes; ++p)
       for (int k = 0; k < kNumTasks; ++k) stages.push_back({task_entry(k).info.name, per[k], k, p});
     return stages;
   }
-  if (benchmark == "bb10") {
+  if (benchmark == Benchmark::BB10) {
     stages.resize(kNumTasks);
     for (int b = 0; b < kNumTasks; ++b) stages[b].name = "bucket-" + std::to_string(b);
     for (int k = 0; k < kNumTasks; ++k) {
@@ -61,7 +61,7 @@ std::vector<Stage> make_stream(const std::string& benchmark, const Dataset& ds) 
     }
     return stages;
   }
-  throw std::runtime_error("--benchmark: unknown benchmark '" + benchmark + "'; valid: cw10, cw20, bb10");
+  throw std::logic_error("make_stream: a benchmark without a stream");
 }
 
 std::vector<Stage> make_multitask_stream(const Dataset& ds) {

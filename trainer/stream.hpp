@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "trainer/choices.hpp"
 #include "trainer/dataset.hpp"
 
 namespace tdgr {
@@ -23,8 +24,8 @@ struct Stage {
 // CW10 index (registry order) of every trajectory's task; throws if a task is unknown.
 std::vector<int> trajectory_task_indices(const Dataset& ds);
 
-// Throws std::runtime_error for an unknown benchmark or a dataset that lacks a CW10 task.
-std::vector<Stage> make_stream(const std::string& benchmark, const Dataset& ds);
+// Throws std::runtime_error for a dataset that lacks a CW10 task.
+std::vector<Stage> make_stream(Benchmark benchmark, const Dataset& ds);
 std::vector<Stage> make_multitask_stream(const Dataset& ds);
 
 }  // namespace tdgr

@@ -19,10 +19,6 @@ namespace {
 
 std::string flag_of(const std::string& key) { return key.rfind("--", 0) == 0 ? key : "--" + key; }
 
-bool is_text_field(const ConfigField& f) {
-  return std::holds_alternative<std::string RunConfig::*>(f.member);
-}
-
 bool is_path_flag(const std::string& flag) { return flag == "--data" || flag == "--reference"; }
 
 const ConfigField& field_of(const std::string& flag, const std::string& where) {
@@ -62,9 +58,13 @@ SweepSetting make_setting(const std::string& key, const json::Value& value, cons
     s.value = json::Value(fs::absolute(value.as_string()).lexically_normal().string());
   RunConfig scratch;
   try {
-    set_field(f, value, scratch);
+    if (const ChoiceMember* choice = std::get_if<ChoiceMember>(&f.member))
+      choice->set(scratch, value.as_string());  // its line names the flag and the valid names
+    else
+      set_field(f, value, scratch);
   } catch (const std::runtime_error& e) {
-    throw std::runtime_error(where + ": " + flag + ": " + e.what());
+    const bool names_flag = std::string(e.what()).rfind(flag + ":", 0) == 0;
+    throw std::runtime_error(where + ": " + (names_flag ? "" : flag + ": ") + e.what());
   }
   return s;
 }

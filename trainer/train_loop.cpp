@@ -1,5 +1,4 @@
 #include "trainer/train_loop.hpp"
-#include "trainer/choices.hpp"
 
 #include <cmath>
 #include <numeric>
@@ -9,13 +8,6 @@
 #include "tdgr/rng.hpp"
 
 namespace tdgr {
-
-LrSchedule lr_schedule_from_name(const std::string& name) {
-  if (name == "constant") return LrSchedule::Constant;
-  if (name == "cosine") return LrSchedule::Cosine;
-  require_choice(lr_schedule_choices(), name);  // throws: the name is not a schedule
-  throw std::logic_error("lr_schedule_from_name: '" + name + "' is a choice without a schedule");
-}
 
 double scheduled_lr(LrSchedule schedule, double base, long step, long total) {
   if (schedule == LrSchedule::Constant || total <= 0) return base;

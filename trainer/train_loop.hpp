@@ -12,6 +12,7 @@
 #include <functional>
 #include <string>
 
+#include "trainer/choices.hpp"  // LrSchedule
 #include "trainer/learner.hpp"
 #include "trainer/samples.hpp"
 
@@ -24,9 +25,6 @@ struct EpochReport {
   long steps = 0;  // optimiser steps so far in this call
 };
 
-enum class LrSchedule { Constant, Cosine };
-// "constant" | "cosine"; throws naming the valid ones.
-LrSchedule lr_schedule_from_name(const std::string& name);
 // The rate of step k of total under the schedule, from base.
 double scheduled_lr(LrSchedule schedule, double base, long step, long total);
 

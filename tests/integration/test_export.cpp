@@ -193,7 +193,7 @@ TEST_CASE("export: a t-DGR run exports its generator's EMA weights with its layo
   const std::string dir = std::string(TDGR_TEST_TMP) + "/export/tdgr";
   fs::remove_all(dir);
   RunConfig cfg = smoke("tdgr");
-  cfg.benchmark = "cw10";
+  cfg.benchmark = Benchmark::CW10;
   // Two stages (as if stopped there; a finished run exports by itself, as the finetune case shows), then
   // tdgr export of the newest checkpoint.
   run_training(cfg, RunOptions{dir, false, true, 2});
@@ -324,7 +324,7 @@ TEST_CASE(
   const std::string dir = std::string(TDGR_TEST_TMP) + "/export/tdgr-gan";
   fs::remove_all(dir);
   RunConfig cfg = smoke("tdgr");
-  cfg.generator = "gan";
+  cfg.generator = GeneratorFamily::Gan;
   run_training(cfg, RunOptions{dir, false, true, 2});
   ExportOptions eo;
   eo.run_dir = dir;

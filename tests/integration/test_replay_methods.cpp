@@ -33,7 +33,7 @@ void begin_case(const std::string& name) {
 }
 std::string demos() { return g_case_dir + "/demos.tdgrd"; }
 
-RunConfig smoke(const std::string& method, const std::string& benchmark = "cw10") {
+RunConfig smoke(const std::string& method, Benchmark benchmark = Benchmark::CW10) {
   RunConfig c = preset_config("smoke");
   c.method = method;
   c.benchmark = benchmark;
@@ -184,7 +184,7 @@ TEST_CASE("tdgr: --first-stage-epochs trains the learner longer at the first sta
 TEST_CASE("tdgr --replay oracle: real trajectories through the same budget, no generator trained") {
   begin_case("oracle");
   RunConfig cfg = smoke("tdgr");
-  cfg.replay_source = "oracle";
+  cfg.replay_source = ReplaySource::Oracle;
   const std::string dir = out_dir("oracle");
   const json::Value m = to_json(run_training(cfg, RunOptions{dir, false, true, 0}));
   check_shape(m, cfg, 10);
@@ -202,7 +202,7 @@ TEST_CASE("tdgr --replay oracle: real trajectories through the same budget, no g
   CHECK(!fs::exists(dir + "/export/generator.tdgrg"));
   // a diagnostic for the window methods only
   RunConfig bad = smoke("cril");
-  bad.replay_source = "oracle";
+  bad.replay_source = ReplaySource::Oracle;
   CHECK_THROWS_WITH(run_training(bad, RunOptions{out_dir("oracle-cril"), false, true, 0}),
                     doctest::Contains("--replay oracle"));
 }
@@ -222,7 +222,7 @@ TEST_CASE("smoke runs of finetune and multitask have no generator") {
 TEST_CASE("tdgr on cw20 replays all ten tasks in the second pass and dgr on bb10 the tasks met so far") {
   begin_case("cw20-bb10");
   {
-    RunConfig cfg = smoke("tdgr", "cw20");
+    RunConfig cfg = smoke("tdgr", Benchmark::CW20);
     cfg.eval_max_steps = 5;
     const std::string dir = out_dir("cw20-tdgr");
     const json::Value m = to_json(run_training(cfg, RunOptions{dir, false, true, 0}));
@@ -233,7 +233,7 @@ TEST_CASE("tdgr on cw20 replays all ten tasks in the second pass and dgr on bb10
     CHECK(replays[9].at("tasks").size() == 10);  // pass 2 replays every task, the current one too
   }
   {
-    RunConfig cfg = smoke("dgr", "bb10");
+    RunConfig cfg = smoke("dgr", Benchmark::BB10);
     const std::string dir = out_dir("bb10-dgr");
     const json::Value m = to_json(run_training(cfg, RunOptions{dir, false, true, 0}));
     check_shape(m, cfg, 10);
@@ -266,7 +266,7 @@ TEST_CASE(
   for (const char* method : {"tdgr", "dgr", "cril"}) {
     CAPTURE(std::string(method));
     RunConfig cfg = smoke(method);
-    cfg.generator = "gan";
+    cfg.generator = GeneratorFamily::Gan;
     const std::string whole = out_dir(std::string(method) + "-whole"),
                       part = out_dir(std::string(method) + "-part");
     const json::Value a = to_json(run_training(cfg, RunOptions{whole, false, true, 0}));

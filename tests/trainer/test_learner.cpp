@@ -65,8 +65,8 @@ TEST_CASE("learner schedule: the cosine falls from the lr to 0, and train_epochs
   CHECK(scheduled_lr(LrSchedule::Cosine, 1e-4, 0, 10) == 1e-4);
   CHECK(scheduled_lr(LrSchedule::Cosine, 1e-4, 5, 10) == doctest::Approx(0.5e-4).epsilon(1e-12));
   CHECK(scheduled_lr(LrSchedule::Cosine, 1e-4, 9, 10) < 0.03e-4);
-  CHECK(lr_schedule_from_name("cosine") == LrSchedule::Cosine);
-  CHECK_THROWS_WITH(lr_schedule_from_name("linear"),
+  CHECK(parse_choice<LrSchedule>("cosine") == LrSchedule::Cosine);
+  CHECK_THROWS_WITH(parse_choice<LrSchedule>("linear"),
                     "--lr-schedule: unknown schedule 'linear'; valid: constant, cosine");
 
   // One sample, so that every epoch is one batch in the same order: 4 epochs are 4 steps, at lr times

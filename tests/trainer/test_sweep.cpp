@@ -76,7 +76,7 @@ TEST_CASE("sweep: an axis value that sets several flags at once (the sampler stu
   REQUIRE(points.size() == 2);
   CHECK(points[0].name == "sampler-ddpm_seed-4");
   CHECK(points[1].name == "sampler-ddim-10_seed-4");
-  CHECK(points[1].config.sampler == "ddim");
+  CHECK(points[1].config.sampler == Sampler::DDIM);
   CHECK(points[1].config.ddim_steps == 10);
   CHECK(points[1].config.seed == 4);
   auto refused = [](const std::string& text, const std::string& message) {

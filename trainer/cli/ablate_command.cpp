@@ -134,8 +134,8 @@ int run_ablate(const AblateArgs& args) {
   for (const SweepPoint& p : points) results.push_back(load_run_metrics(layout.run_dir(p)));
 
   std::string table;
-  const std::string header =
-      base.benchmark + ", preset " + base.preset + ", seed " + std::to_string(base.seed);
+  const std::string header = std::string(choice_name(base.benchmark)) + ", preset " + base.preset +
+                             ", seed " + std::to_string(base.seed);
   if (args.study == "replay-ratio") {
     table = "Average success (%) by replay ratio r, " + header + " (the paper's table d)\n" +
             shared_settings(base) + "\n\n| r |";
@@ -162,7 +162,7 @@ int run_ablate(const AblateArgs& args) {
     for (size_t i = 0; i < points.size(); ++i) {
       const RunMetrics& m = results[i];
       const RunConfig& c = points[i].config;
-      const int evals = c.sampler == "ddpm" ? c.diffusion_steps : c.ddim_steps;
+      const int evals = c.sampler == Sampler::DDPM ? c.diffusion_steps : c.ddim_steps;
       char row[256];
       std::snprintf(row, sizeof row, "| %s | %d | %s | %s | %.0f | %.0f |\n", samplers[i].c_str(), evals,
                     percent_text(m.summary.average_success).c_str(),

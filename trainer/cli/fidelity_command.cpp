@@ -31,8 +31,8 @@ int run_fidelity(const std::string& run_dir, int stage) {
     const RunConfig cfg = config_from_json(json::parse(ck.config_json, f + ": config_json"));
     std::unique_ptr<Method> method = make_method(cfg);
     if (!method->measures_fidelity())
-      throw std::runtime_error(run_dir + ": method '" + cfg.method + "' (replay " + cfg.replay_source +
-                               ") has no window generator to measure");
+      throw std::runtime_error(run_dir + ": method '" + cfg.method + "' (replay " +
+                               choice_name(cfg.replay_source) + ") has no window generator to measure");
     method->load_state(ck.models, f);
     if (data.trajectories.empty()) {
       data = load_dataset(cfg.data_path);

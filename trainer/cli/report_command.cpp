@@ -179,9 +179,10 @@ int run_report(const std::vector<std::string>& runs, const std::string& referenc
     if (fs::exists(folder.config_path())) cfg = config_from_json(json::parse_file(folder.config_path()));
     if (cfg && uses_generator(cfg->method)) {
       char buf[96];
-      const std::string sampler = cfg->generator == "gan"  ? std::string("GAN")
-                                  : cfg->sampler == "ddpm" ? "DDPM " + std::to_string(cfg->diffusion_steps)
-                                                           : "DDIM " + std::to_string(cfg->ddim_steps);
+      const std::string sampler = cfg->generator == GeneratorFamily::Gan ? std::string("GAN")
+                                  : cfg->sampler == Sampler::DDPM
+                                      ? "DDPM " + std::to_string(cfg->diffusion_steps)
+                                      : "DDIM " + std::to_string(cfg->ddim_steps);
       std::snprintf(buf, sizeof buf, " (r %.2f, %s)", cfg->replay_ratio, sampler.c_str());
       base += buf;
     }

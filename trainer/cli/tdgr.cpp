@@ -36,10 +36,24 @@ void add_run_flags(CLI::App* app, tdgr::TrainArgs& args, std::vector<CLI::Option
     if (!f.flag) continue;
     CLI::Option* o = std::visit(
         [&](auto m) -> CLI::Option* {
-          if constexpr (std::is_same_v<decltype(m), tdgr::DerivedValue>)
+          using M = decltype(m);
+          if constexpr (std::is_same_v<M, tdgr::DerivedValue>) {
             return nullptr;
-          else
+          } else if constexpr (std::is_same_v<M, tdgr::ChoiceMember>) {
+            // the name becomes the enum here; a wrong one is a usage error naming the valid ones
+            return app->add_option_function<std::string>(
+                f.flag,
+                [&args, m](const std::string& name) {
+                  try {
+                    m.set(args.given, name);
+                  } catch (const std::runtime_error& e) {
+                    throw CLI::ValidationError(e.what());
+                  }
+                },
+                tdgr::field_help(f));
+          } else {
             return app->add_option(f.flag, args.given.*m, tdgr::field_help(f));
+          }
         },
         f.member);
     if (f.check == tdgr::FlagCheck::unsigned_integer) o->check(kUnsigned);

@@ -98,17 +98,6 @@ Normalizer Normalizer::from_json(const json::Value& v) {
 // Schedule
 
 const char* loss_name(LossType l) { return l == LossType::L1 ? "l1" : "l2"; }
-const char* prediction_name(Prediction p) {
-  return p == Prediction::X0 ? "x0" : p == Prediction::V ? "v" : "epsilon";
-}
-
-Prediction prediction_from_name(const std::string& name) {
-  if (name == "epsilon") return Prediction::Epsilon;
-  if (name == "x0") return Prediction::X0;
-  if (name == "v") return Prediction::V;
-  throw std::invalid_argument("unknown prediction target '" + name + "'; valid: epsilon, x0, v");
-}
-
 std::vector<double> GaussianDiffusion::cosine_alphas_cumprod(int timesteps, double s) {
   const double pi = 3.14159265358979323846;
   std::vector<double> ac(static_cast<size_t>(timesteps) + 1);
@@ -421,7 +410,7 @@ json::Value GaussianDiffusion::to_json() const {
                                        {"loss", loss_name(cfg_.loss)},
                                        {"clip_denoised", cfg_.clip_denoised},
                                        {"clip_range", cfg_.clip_range},
-                                       {"prediction", prediction_name(cfg_.prediction)}});
+                                       {"prediction", choice_name(cfg_.prediction)}});
   v.set("normalizer", normalizer_.to_json());
   return v;
 }
@@ -438,10 +427,12 @@ GaussianDiffusion GaussianDiffusion::from_json(const json::Value& v) {
   cfg.clip_denoised = v.at("clip_denoised").as_bool();
   if (v.contains("clip_range")) cfg.clip_range = v.at("clip_range").as_double();
   if (v.contains("prediction")) {
-    const std::string& p = v.at("prediction").as_string();
-    if (p != "epsilon" && p != "x0" && p != "v")
-      throw std::runtime_error(v.at("prediction").where() + ": expected \"epsilon\", \"x0\" or \"v\"");
-    cfg.prediction = prediction_from_name(p);
+    const json::Value& p = v.at("prediction");
+    try {
+      cfg.prediction = parse_choice<Prediction>(p.as_string());
+    } catch (const std::runtime_error&) {
+      throw std::runtime_error(p.where() + ": expected one of " + choice_names<Prediction>());
+    }
   }
   GaussianDiffusion d(cfg);
   d.set_normalizer(Normalizer::from_json(v.at("normalizer")));

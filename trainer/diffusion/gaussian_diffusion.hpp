@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "tdgr/rng.hpp"
+#include "trainer/choices.hpp"
 #include "trainer/diffusion/denoiser.hpp"
 #include "trainer/json.hpp"
 #include "trainer/nn/adam.hpp"
@@ -73,7 +74,7 @@ enum class LossType { L1, L2 };
 // low-dimensional structure directly. Samplers derive epsilon from x0 where they need it.
 // V is Salimans & Ho's v = sqrt(abar) eps - sqrt(1 - abar) x0: x0-like at high noise, epsilon-like at low
 // noise, so neither end of the schedule asks the net for a map it cannot carry.
-enum class Prediction { Epsilon, X0, V };
+using tdgr::Prediction;  // { Epsilon, X0, V }, named in trainer/choices.hpp
 
 struct DiffusionConfig {
   int timesteps = 1000;
@@ -85,7 +86,7 @@ struct DiffusionConfig {
   Prediction prediction = Prediction::Epsilon;
 };
 
-enum class Sampler { DDPM, DDIM };
+using tdgr::Sampler;  // { DDPM, DDIM }, named in trainer/choices.hpp
 
 struct SampleOptions {
   Sampler sampler = Sampler::DDPM;
@@ -170,8 +171,5 @@ class GaussianDiffusion {
 };
 
 const char* loss_name(LossType l);
-const char* prediction_name(Prediction p);
-// "epsilon", "x0" or "v"; throws std::invalid_argument otherwise.
-Prediction prediction_from_name(const std::string& name);
 
 }  // namespace tdgr::diffusion

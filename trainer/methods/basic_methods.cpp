@@ -31,8 +31,7 @@ void train_on_stage(StageContext& ctx, int epochs) {
   const SampleSet samples = make_samples(ctx.data, ctx.stages[ctx.stage].trajectories);
   train_epochs(
       ctx.learner, samples, epochs, ctx.config.batch_size, stage_seed(ctx.config, ctx.stage, "learner"),
-      [&](const EpochReport& r) { ctx.on_epoch("learner", r); },
-      lr_schedule_from_name(ctx.config.lr_schedule));
+      [&](const EpochReport& r) { ctx.on_epoch("learner", r); }, ctx.config.lr_schedule);
 }
 
 class Finetune final : public Method {
@@ -52,8 +51,9 @@ class Multitask final : public Method {
 class SingleTask final : public Method {
  public:
   std::vector<Stage> stream(const RunConfig& cfg, const Dataset& data) const override {
-    if (cfg.benchmark != "cw10") throw std::runtime_error("--method single: runs on --benchmark cw10 only");
-    return make_stream("cw10", data);
+    if (cfg.benchmark != Benchmark::CW10)
+      throw std::runtime_error("--method single: runs on --benchmark cw10 only");
+    return make_stream(Benchmark::CW10, data);
   }
   void learn_stage(StageContext& ctx) override {
     ctx.learner.reset(stage_seed(ctx.config, ctx.stage, "single/init"));

@@ -94,7 +94,7 @@ WindowSet real_start_states(const Dataset& ds, const std::vector<int>& trajector
 class StartStates {
  public:
   explicit StartStates(const RunConfig& cfg) {
-    if (cfg.generator == "gan")
+    if (cfg.generator == GeneratorFamily::Gan)
       gan_ =
           std::make_unique<gan::StateGan>(gan_config(cfg, false), derive_seed(cfg.seed, "cril/start/init"));
     else
@@ -182,8 +182,7 @@ class Cril final : public Method {
             train_epochs(
                 dynamics_, transitions, cfg.epochs_per_stage, cfg.batch_size,
                 stage_seed(cfg, ctx.stage, "cril/dynamics"),
-                [&](const EpochReport& r) { report.epoch("dynamics", r); },
-                lr_schedule_from_name(cfg.lr_schedule));
+                [&](const EpochReport& r) { report.epoch("dynamics", r); }, cfg.lr_schedule);
           });
         },
         [&] {

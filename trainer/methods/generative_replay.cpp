@@ -44,8 +44,8 @@ class WindowReplay final : public Method {
   WindowReplay(const RunConfig& cfg, bool time_conditioned)
       : gen_(make_unet_generator(cfg.unet, cfg.horizon, time_conditioned, replay_generator_training(cfg),
                                  derive_seed(cfg.seed, "generator"))),
-        oracle_(cfg.replay_source != "generator"),
-        buffered_(cfg.replay_source == "buffer"),
+        oracle_(cfg.replay_source != ReplaySource::Generator),
+        buffered_(cfg.replay_source == ReplaySource::Buffer),
         fidelity_sampling_(replay_sample_options(cfg, 0)) {
     fidelity_sampling_.seed = kProbeSeed;  // the same noise after every stage, so the rows compare
   }
@@ -177,11 +177,11 @@ class WindowReplay final : public Method {
 
 // --generator gan: the same methods over single states (gan_replay.cpp).
 std::unique_ptr<Method> make_tdgr(const RunConfig& cfg) {
-  if (cfg.generator == "gan") return make_gan_replay(cfg, true);
+  if (cfg.generator == GeneratorFamily::Gan) return make_gan_replay(cfg, true);
   return std::make_unique<WindowReplay>(cfg, true);
 }
 std::unique_ptr<Method> make_dgr(const RunConfig& cfg) {
-  if (cfg.generator == "gan") return make_gan_replay(cfg, false);
+  if (cfg.generator == GeneratorFamily::Gan) return make_gan_replay(cfg, false);
   return std::make_unique<WindowReplay>(cfg, false);
 }
 

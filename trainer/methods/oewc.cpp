@@ -22,7 +22,7 @@ class Oewc final : public Method {
     train_epochs(
         ctx.learner, samples, learner_epochs(cfg, ctx.stage), cfg.batch_size,
         stage_seed(cfg, ctx.stage, "learner"), [&](const EpochReport& r) { ctx.on_epoch("learner", r); },
-        lr_schedule_from_name(cfg.lr_schedule), anchor);
+        cfg.lr_schedule, anchor);
     penalty_.consolidate(ctx.learner, samples, cfg.batch_size, cfg.ewc_gamma);
   }
 

@@ -26,7 +26,7 @@ class PackNet final : public Method {
     const RunConfig& cfg = ctx.config;
     const int s = ctx.stage;
     const SampleSet samples = make_samples(ctx.data, ctx.stages[s].trajectories);
-    const LrSchedule schedule = lr_schedule_from_name(cfg.lr_schedule);
+    const LrSchedule schedule = cfg.lr_schedule;
     const int retrain = packnet_retrain_epochs(cfg);
     const AfterStep keep_frozen = [this](Learner& learner) { masks_.keep_frozen(learner); };
     // Epochs are reported as one count over both phases.
@@ -48,7 +48,7 @@ class PackNet final : public Method {
       train_epochs(ctx.learner, samples, retrain, cfg.batch_size, stage_seed(cfg, s, "learner/retrain"),
                    report(cfg.epochs_per_stage), schedule, {}, keep_frozen);
     // --packnet-eval whole: every task acts with everything learnt so far, as a stage of no task of its own
-    masks_.finish_stage(s, cfg.packnet_eval == "whole" ? -1 : ctx.stages[s].own_task, kNumTasks);
+    masks_.finish_stage(s, cfg.packnet_eval == PacknetEval::Whole ? -1 : ctx.stages[s].own_task, kNumTasks);
   }
 
   PolicyMasks policy_masks() const override { return masks_.policy_masks(); }

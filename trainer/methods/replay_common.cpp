@@ -8,7 +8,7 @@ namespace tdgr {
 
 diffusion::SampleOptions replay_sample_options(const RunConfig& cfg, int stage) {
   diffusion::SampleOptions o;
-  o.sampler = cfg.sampler == "ddpm" ? diffusion::Sampler::DDPM : diffusion::Sampler::DDIM;
+  o.sampler = cfg.sampler;
   o.ddim_steps = cfg.ddim_steps;
   o.threads = cfg.threads;
   o.seed = stage_seed(cfg, stage, "replay/sample");
@@ -18,10 +18,10 @@ diffusion::SampleOptions replay_sample_options(const RunConfig& cfg, int stage) 
 GeneratorTraining replay_generator_training(const RunConfig& cfg) {
   GeneratorTraining g;
   g.diffusion.timesteps = cfg.diffusion_steps;
-  g.diffusion.prediction = diffusion::prediction_from_name(cfg.prediction);
+  g.diffusion.prediction = cfg.prediction;
   // Standardised windows have unit spread per channel: clamping x0 to [-1, 1] would cut a third of
   // them; +-5 sd keeps what the data holds and still stops a runaway sample.
-  g.standardize = cfg.window_norm == "task";
+  g.standardize = cfg.window_norm == WindowNorm::Task;
   if (g.standardize) g.diffusion.clip_range = kStandardizedClipRange;
   g.lr = cfg.gen_lr;
   g.batch_size = cfg.gen_batch_size;
@@ -87,7 +87,7 @@ std::function<void()> learner_job(StageContext& ctx, const SampleSet& samples, S
       train_epochs(
           ctx.learner, samples, stage_learner_epochs(cfg, ctx.stage), cfg.batch_size,
           stage_seed(cfg, ctx.stage, "learner"), [&](const EpochReport& r) { report.epoch("learner", r); },
-          lr_schedule_from_name(cfg.lr_schedule));
+          cfg.lr_schedule);
     });
   };
 }
