@@ -68,6 +68,7 @@ if(NOT TDGR_CORE_ONLY)
     task_registry.cpp
     policy_loop.cpp
     process_memory.cpp
+    realtime.cpp
     ${TDGR_TASK_SOURCES})
   tdgr_runtime_library_settings(tdgr_runtime runtime)
   target_compile_definitions(tdgr_runtime

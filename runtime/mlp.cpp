@@ -312,4 +312,28 @@ void mlp_forward(const MlpView& view, const float* input, float* output, float* 
   }
 }
 
+namespace {
+unsigned touch_lines(const void* p, std::size_t bytes) {
+  if (!p) return 0;
+  const volatile unsigned char* b = static_cast<const unsigned char*>(p);
+  unsigned sum = 0;
+  for (std::size_t i = 0; i < bytes; i += 64) sum += b[i];
+  return sum;
+}
+}  // namespace
+
+unsigned mlp_touch(const MlpView& view) {
+  unsigned sum = 0;
+  for (int l = 0; l < view.num_layers; ++l) {
+    const DenseLayerView& d = view.layers[l];
+    const std::size_t n = static_cast<std::size_t>(d.in) * static_cast<std::size_t>(d.out);
+    sum += touch_lines(d.weight, n * sizeof(float));
+    sum += touch_lines(d.weight_q, n);
+    sum += touch_lines(d.weight_scale, static_cast<std::size_t>(d.out) * sizeof(float));
+    sum += touch_lines(d.owner, n);
+    sum += touch_lines(d.bias, static_cast<std::size_t>(d.out) * sizeof(float));
+  }
+  return sum;
+}
+
 }  // namespace tdgr

@@ -119,6 +119,7 @@ Status PolicyLoop::init(const PolicyModel& model, Task& task, const LoopOptions&
   deadline_s_ = opt.deadline_s > 0 ? opt.deadline_s : control_period_s(task.model());
   deadline_ns_ = static_cast<std::uint32_t>(std::min(4.0e9, deadline_s_ * 1e9));
   period_ns_ = static_cast<std::int64_t>(control_period_s(task.model()) * 1e9);
+  spin_ns_ = static_cast<std::int64_t>(opt.spin_s > 0 ? std::min(opt.spin_s, 1.0) * 1e9 : 0);
   buffers_ = l.activations;
   policy_ = Series{};
   step_ = Series{};
@@ -200,7 +201,11 @@ EpisodeResult PolicyLoop::run_episode(std::uint64_t seed) {
         ++faults_.overruns;
         tick = now;
       } else if (t > 0) {
-        std::this_thread::sleep_until(tick);
+        const Clock::time_point wake = tick - std::chrono::nanoseconds(spin_ns_);
+        if (wake > now) std::this_thread::sleep_until(wake);
+        if (opt_.warm_weights) touched_ += mlp_touch(model_->mlp);
+        while (Clock::now() < tick) {
+        }
       }
       tick += std::chrono::nanoseconds(period_ns_);
     }

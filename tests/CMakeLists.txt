@@ -116,6 +116,19 @@ add_test(NAME cli/tdgr-run-embed-compiles
                           nm '${TDGR_CLI_TMP}/fixture_policy_c.o' | grep -q ' R fixture_policy_words'
                           nm '${TDGR_CLI_TMP}/fixture_policy_cpp.o' | grep -q ' R fixture_policy_words'")
 add_test(NAME cli/tdgr-run-inspect-json COMMAND tdgr-run inspect --json "${TDGR_FIXTURE_POLICY}")
+# data-info --compare: the phase table of a small real dataset (one trajectory of push)
+add_test(NAME cli/tdgr-data-info-compare
+         COMMAND bash -c "set -e; '$<TARGET_FILE:tdgr>' collect --tasks push --per-task 1 --out '${TDGR_CLI_TMP}/one-push.tdgrd' >/dev/null
+                          '$<TARGET_FILE:tdgr>' data-info '${TDGR_CLI_TMP}/one-push.tdgrd' --compare")
+set_tests_properties(cli/tdgr-data-info-compare PROPERTIES LABELS integration
+  ENVIRONMENT "TDGR_MODELS_DIR=${TDGR_MODELS_DIR}" PASS_REGULAR_EXPRESSION
+  "task +demos \\|  length   t-DGR +vs original +vs \\|   phase   orig\\. +vs \\|   grip  orig\\. +vs\n  push +1 \\| +[0-9.]+ +63\\.1 ")
+# --realtime's start-up report and the platform probe beside the latency table (one paced episode of push)
+add_test(NAME cli/tdgr-run-realtime-report COMMAND tdgr-run --model "${TDGR_FIXTURE_POLICY}" --task push
+         --episodes 1 --max-steps 8 --realtime --warmup-episodes 0 --allow-faults)
+set_tests_properties(cli/tdgr-run-realtime-report PROPERTIES LABELS integration
+  ENVIRONMENT "TDGR_MODELS_DIR=${TDGR_MODELS_DIR}" PASS_REGULAR_EXPRESSION
+  "realtime start-up:\n  pinned: CPU [0-9]+\n  memory locked: .*\n  stack pre-faulted: 256 KiB touched\n.*the platform's own jitter at [0-9]+ us")
 set_tests_properties(cli/tdgr-run-embed-compiles cli/tdgr-run-inspect-json PROPERTIES LABELS integration)
 set_tests_properties(cli/tdgr-run-inspect-json PROPERTIES PASS_REGULAR_EXPRESSION
   "^\\{\"kind\": \"policy\".*\"inference\": \\{\"model_bytes\": 31232, \"model_alignment\": 8, \"arena_bytes\": 784, \"arena_alignment\": 64")

@@ -9,6 +9,7 @@ add_library(tdgr_trainer STATIC
   json.cpp
   dataset.cpp
   collect.cpp
+  expert_phases.cpp
   learner.cpp
   evaluate.cpp
   stream.cpp

@@ -22,6 +22,7 @@
 #include "tdgr/policy_loop.hpp"
 #include "tdgr/policy_model.hpp"
 #include "tdgr/process_memory.hpp"
+#include "tdgr/realtime.hpp"
 #include "tdgr/rng.hpp"
 #include "tdgr/task_registry.hpp"
 #include "tdgr/version.hpp"
@@ -39,6 +40,13 @@ struct Options {
   double deadline_us = 0;
   bool realtime = false;
   bool allow_faults = false;
+  // --realtime's start-up (tdgr/realtime.hpp) and pacing
+  int cpu = -1;
+  int fifo_priority = 0;
+  bool no_mlock = false;
+  double spin_us = 500;  // the weights' warm-up read (3.3 MB from DRAM: ~120 us) and a margin
+  bool no_warm = false;
+  int warmup_episodes = -1;  // -1: one with --realtime, none otherwise
 };
 
 struct AlignedFree {
@@ -205,6 +213,28 @@ int run_model(const Options& opt, const std::vector<const tdgr::TaskEntry*>& ent
   if (lo.latency_capacity > 1000000) lo.latency_capacity = 1000000;
   lo.deadline_s = opt.deadline_us * 1e-6;
   lo.realtime = opt.realtime;
+  lo.spin_s = opt.spin_us * 1e-6;
+  lo.warm_weights = opt.realtime && !opt.no_warm;
+  const int warmup = opt.warmup_episodes >= 0 ? opt.warmup_episodes : (opt.realtime ? 1 : 0);
+
+  // --realtime: this thread pinned, memory locked, stack pre-faulted, before any episode
+  tdgr::RealtimeSetup rt;
+  if (opt.realtime) {
+    tdgr::RealtimeRequest req;
+    req.cpu = opt.cpu;
+    req.lock_memory = !opt.no_mlock;
+    req.fifo_priority = opt.fifo_priority;
+    rt = tdgr::prepare_realtime(req);
+    std::printf("realtime start-up:\n");
+    for (const std::string& line : tdgr::describe(rt)) std::printf("%s\n", line.c_str());
+    if (!opt.no_mlock) {
+      const std::string e = tdgr::prefault_and_lock(file.get(), size, rt.locked_all);
+      std::printf("  model file pre-faulted%s%s\n", e.empty() ? " and locked" : ", not locked: ", e.c_str());
+    }
+    std::printf(
+        "  %d warm-up episode(s) per task, not counted; the last %.0f us before each tick spent %s\n\n",
+        warmup, opt.spin_us, lo.warm_weights ? "reading the weights, then spinning" : "spinning");
+  }
 
   std::vector<TaskRun> runs;
   runs.reserve(entries.size());
@@ -227,6 +257,20 @@ int run_model(const Options& opt, const std::vector<const tdgr::TaskEntry*>& ent
     tdgr::PolicyLoop loop;
     st = loop.init(model, *task, lo, arena.get(), r.plan.arena_bytes);
     if (!st) return fail(st.what());
+    if (opt.realtime && !opt.no_mlock) {  // what the loop touches: its arena, MuJoCo's model and data
+      const mjModel* mm = task->model();
+      const mjData* md = task->data();
+      for (const auto& [p, n] : {std::pair<void*, std::size_t>{arena.get(), r.plan.arena_bytes},
+                                 {mm->buffer, static_cast<std::size_t>(mm->nbuffer)},
+                                 {md->buffer, static_cast<std::size_t>(md->nbuffer)},
+                                 {md->stack, static_cast<std::size_t>(md->nstack) * sizeof(mjtNum)}}) {
+        const std::string e = tdgr::prefault_and_lock(p, n, rt.locked_all);
+        if (!e.empty()) std::printf("  %s: a region of %zu bytes not locked: %s\n", r.name, n, e.c_str());
+      }
+    }
+    // Warm-up: the caches, the branch predictors and the lazily bound library calls, then counting starts
+    for (int ep = 0; ep < warmup; ++ep) loop.run_episode(tdgr::policy_episode_seed(seed, e->info.name, ep));
+    loop.reset_stats();
     // The loop: nothing below allocates until the episodes are done.
     int successes = 0;
     long success_steps = 0;
@@ -294,6 +338,16 @@ int run_model(const Options& opt, const std::vector<const tdgr::TaskEntry*>& ent
         "  policy = observation -> action; + physics = with the %d MuJoCo steps; misses: policy above the "
         "%.0f us deadline\n",
         tdgr::kSubsteps, runs[0].deadline_us);
+  if (opt.realtime && !runs.empty()) {
+    // what the machine itself does to work of the policy's length, on this same thread
+    const double us = runs[0].policy.p50_us;
+    const tdgr::JitterProbe j = tdgr::probe_platform_jitter(us, 4000);
+    std::printf(
+        "  the platform's own jitter at %.0f us (a register-only computation, 4000 calls on this thread): "
+        "p50 "
+        "%.1f, p99 %.1f (%.2fx p50), max %.1f\n",
+        us, j.p50_us, j.p99_us, j.p50_us > 0 ? j.p99_us / j.p50_us : 0.0, j.max_us);
+  }
   return fault_exit(opt, runs);
 }
 
@@ -557,7 +611,26 @@ int main(int argc, char** argv) {
                                          "run seed it was trained with)");
   app.add_option("--deadline-us", opt.deadline_us, "policy compute deadline (default: the control period)")
       ->check(CLI::Range(0.0, 1e9));
-  app.add_flag("--realtime", opt.realtime, "--model: pace the loop on the wall clock at the control period");
+  app.add_flag(
+      "--realtime", opt.realtime,
+      "--model: pace the loop on the wall clock at the control period, with the thread pinned, memory "
+      "locked and pre-faulted, a warm-up episode per task");
+  app.add_option("--cpu", opt.cpu, "--realtime: the CPU to pin the loop to (default: the last one allowed)")
+      ->check(CLI::Range(0, 1023));
+  app.add_option(
+         "--fifo", opt.fifo_priority,
+         "--realtime: run under SCHED_FIFO at this priority (1-99; needs CAP_SYS_NICE or RLIMIT_RTPRIO)")
+      ->check(CLI::Range(1, 99));
+  app.add_flag("--no-mlock", opt.no_mlock, "--realtime: leave memory unlocked");
+  app.add_flag("--no-warm", opt.no_warm,
+               "--realtime: do not read the weights into the caches before each tick");
+  app.add_option("--spin-us", opt.spin_us, "--realtime: spin this long before each tick instead of sleeping")
+      ->check(CLI::Range(0.0, 12500.0))
+      ->capture_default_str();
+  app.add_option("--warmup-episodes", opt.warmup_episodes,
+                 "--model: untimed, uncounted episodes per task before the measured ones (default: 1 with "
+                 "--realtime, else 0)")
+      ->check(CLI::Range(0, 1000));
   app.add_flag("--allow-faults", opt.allow_faults,
                "--model: exit 0 even when the run had faults (non-finite outputs, MuJoCo faults; with "
                "--realtime also deadline misses and overruns), which otherwise exit 3");

@@ -163,3 +163,29 @@ TDGR_POLICY_TASK_CASE("push")
 TDGR_POLICY_TASK_CASE("shelf-place")
 TDGR_POLICY_TASK_CASE("window-close")
 TDGR_POLICY_TASK_CASE("peg-unplug-side")
+
+TEST_CASE("policy allocations: the realtime loop (paced, spinning, warming the weights) allocates nothing") {
+  test::install_mujoco_alloc_counter();
+  PolicyModel model;
+  REQUIRE(load_policy(step_policy().data(), step_policy().size, &model).ok());
+  Status s;
+  auto task = create_task("push", &s);
+  REQUIRE(task);
+  LoopOptions lo;
+  lo.max_steps = 20;
+  lo.stop_at_success = false;
+  lo.latency_capacity = 100;
+  lo.realtime = true;
+  lo.spin_s = 2e-3;
+  lo.warm_weights = true;
+  RunPlan plan;
+  REQUIRE(plan_policy_run(model, task->model(), lo, &plan).ok());
+  Arena64 arena(plan.arena_bytes);
+  PolicyLoop loop;
+  REQUIRE(loop.init(model, *task, lo, arena.base, plan.arena_bytes).ok());
+  const test::AllocCounts before = test::alloc_counts();
+  CHECK(loop.run_episode(3).steps == 20);
+  const test::AllocCounts after = test::alloc_counts();
+  CHECK(after.cpp_new == before.cpp_new);
+  CHECK(after.mujoco_malloc == before.mujoco_malloc);
+}

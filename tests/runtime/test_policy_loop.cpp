@@ -216,3 +216,38 @@ TEST_CASE("policy loop: realtime pacing runs one step per control period") {
   CHECK(s_elapsed >= 7 * 0.0125 * 0.99);  // 7 waits between 8 steps (plus the reset before them)
   CHECK(loop.faults().overruns <= 1);
 }
+
+TEST_CASE("policy loop: realtime spinning and warming the weights change the timing, not the actions") {
+  Learner learner(test::learner_config({64, 64}), 8);
+  test::AlignedBytes file(test::policy_bytes(learner));
+  PolicyModel model;
+  REQUIRE(load_policy(file.data(), file.size, &model).ok());
+  CHECK(mlp_touch(model.mlp) > 0);  // it reads the weights (random ones are not all zero bytes)
+  auto actions = [&](bool realtime) {
+    Status s;
+    auto task = create_task("push", &s);
+    REQUIRE(task);
+    LoopOptions lo;
+    lo.max_steps = 6;
+    lo.stop_at_success = false;
+    lo.latency_capacity = 16;
+    lo.realtime = realtime;
+    lo.spin_s = 1e-3;
+    lo.warm_weights = realtime;
+    RunPlan plan;
+    REQUIRE(plan_policy_run(model, task->model(), lo, &plan).ok());
+    Arena64 arena(plan.arena_bytes);
+    PolicyLoop loop;
+    REQUIRE(loop.init(model, *task, lo, arena.base, plan.arena_bytes).ok());
+    const EpisodeResult r = loop.run_episode(11);
+    std::vector<double> out(task->observation(), task->observation() + kObsDim);  // the state it ended in
+    out.push_back(r.steps);
+    for (int i = 0; i < kActionDim; ++i) out.push_back(loop.last_output()[i]);
+    return out;
+  };
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::vector<double> paced = actions(true);
+  const double s_elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  CHECK(paced == actions(false));  // bit for bit
+  CHECK(s_elapsed >= 5 * 0.0125 * 0.99);
+}

@@ -1,4 +1,5 @@
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <stdexcept>
 
@@ -7,6 +8,7 @@
 #include "trainer/atomic_file.hpp"
 
 #include "trainer/cli/commands.hpp"
+#include "trainer/expert_phases.hpp"
 #include "trainer/expert_reference.hpp"
 
 namespace tdgr {
@@ -46,7 +48,60 @@ int run_collect(CollectArgs args) {
   return 0;
 }
 
-int run_data_info(const std::string& path) {
+namespace {
+// "61.2" or "-" for a figure not measured.
+std::string figure(double v, const char* format = "%.1f") {
+  if (v < 0) return "-";
+  char b[32];
+  std::snprintf(b, sizeof b, format, v);
+  return b;
+}
+// How far ours is from a reference: "+3.1 %" (relative) or "+0.012" (absolute); "" without both.
+std::string drift(double ours, double ref, bool relative) {
+  if (ours < 0 || ref <= 0) return "";
+  char b[32];
+  if (relative)
+    std::snprintf(b, sizeof b, "%+.1f %%", 100.0 * (ours / ref - 1.0));
+  else
+    std::snprintf(b, sizeof b, "%+.3f", ours - ref);
+  return b;
+}
+
+void print_phase_comparison(const Dataset& ds) {
+  std::printf(
+      "\n  per task, ours against the reference data (t-DGR's, cw10-tasks.md 4) and Meta-World v2's original "
+      "scenes (issue 20);\n  the grasp is the first step that closes the gripper, the phase the steps from "
+      "it "
+      "to the end,\n  the held grip reading observation 3 from %d steps after the grasp (* : outside the "
+      "goal, "
+      "5 %% or 0.02)\n",
+      kGripSettleSteps);
+  std::printf("  %-18s %6s | %7s %7s %8s %8s %8s | %7s %7s %8s | %6s %6s %7s\n", "task", "demos", "length",
+              "t-DGR", "vs", "original", "vs", "phase", "orig.", "vs", "grip", "orig.", "vs");
+  for (const TaskPhases& p : task_phases(ds)) {
+    const ExpertReference* ref = find_expert_reference(p.task);
+    const double tdgr_len = ref ? ref->tdgr_mean_length : -1, orig_len = ref ? ref->original_mean_length : -1;
+    const double orig_phase = ref ? ref->original_phase_steps : -1,
+                 orig_grip = ref ? ref->original_held_grip : -1;
+    auto flag = [](double ours, double ref, bool relative) {
+      if (ours < 0 || ref <= 0) return "";
+      const bool out = relative ? std::abs(ours / ref - 1.0) > 0.05 : std::abs(ours - ref) > 0.02;
+      return out ? "*" : "";
+    };
+    std::printf("  %-18s %6d | %7s %7s %7s%1s %8s %7s%1s | %7s %7s %7s%1s | %6s %6s %6s%1s\n", p.task.c_str(),
+                p.demonstrations, figure(p.mean_length).c_str(), figure(tdgr_len).c_str(),
+                drift(p.mean_length, tdgr_len, true).c_str(), flag(p.mean_length, tdgr_len, true),
+                figure(orig_len).c_str(), drift(p.mean_length, orig_len, true).c_str(),
+                flag(p.mean_length, orig_len, true), figure(p.mean_phase_steps).c_str(),
+                figure(orig_phase).c_str(), drift(p.mean_phase_steps, orig_phase, true).c_str(),
+                flag(p.mean_phase_steps, orig_phase, true), figure(p.mean_held_grip, "%.3f").c_str(),
+                figure(orig_grip, "%.3f").c_str(), drift(p.mean_held_grip, orig_grip, false).c_str(),
+                flag(p.mean_held_grip, orig_grip, false));
+  }
+}
+}  // namespace
+
+int run_data_info(const std::string& path, bool compare) {
   const std::string bytes = read_file(path);
   const Dataset ds = parse_dataset(bytes, path);  // the checksum first, then the whole file
   char checksum[96];
@@ -64,6 +119,7 @@ int run_data_info(const std::string& path) {
     std::printf("  %-18s %5d trajectories, mean length %.1f\n", ds.tasks[i].c_str(), n,
                 n ? double(steps) / n : 0.0);
   }
+  if (compare) print_phase_comparison(ds);
   return 0;
 }
 

@@ -66,7 +66,9 @@ int run_train(const TrainArgs& args);
 int run_report(const std::vector<std::string>& runs, const std::string& reference_run,
                const std::string& format = "markdown", const std::string& memory_svg = "",
                const std::string& figures_dir = "");
-int run_data_info(const std::string& path);
+// compare: per task, the demonstrations' lengths, manipulation phase and held grip reading beside the
+// reference data's and Meta-World's original scenes' (trainer/expert_phases.hpp).
+int run_data_info(const std::string& path, bool compare = false);
 // tdgr fidelity: the replay-fidelity table of a run's checkpoints (all, or the one after `stage` stages).
 int run_fidelity(const std::string& run_dir, int stage);
 

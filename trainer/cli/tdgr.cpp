@@ -151,6 +151,10 @@ int main(int argc, char** argv) {
   std::string info_path;
   CLI::App* info = app.add_subcommand("data-info", "verify a dataset file and print what it holds");
   info->add_option("FILE", info_path, "dataset file");
+  bool info_compare = false;
+  info->add_flag("--compare", info_compare,
+                 "per task: episode length, manipulation phase after the grasp and the held grip reading, "
+                 "beside the reference data's and Meta-World's original scenes'");
 
   tdgr::ToyArgs toy;
   CLI::App* ty = app.add_subcommand("toy", "the paper's figure 1: CRIL vs DGR vs t-DGR replay of a 2-D path");
@@ -226,7 +230,7 @@ int main(int argc, char** argv) {
     if (o->count()) train.overrides.push_back(o->get_name());
   try {
     if (*c) return tdgr::run_collect(collect);
-    if (*info) return tdgr::run_data_info(info_path);
+    if (*info) return tdgr::run_data_info(info_path, info_compare);
     if (*tr) return tdgr::run_train(train);
     if (*ty) return tdgr::run_toy(toy);
     if (*ab) return tdgr::run_ablate(ablate);

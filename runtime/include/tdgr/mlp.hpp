@@ -57,4 +57,10 @@ struct MlpView {
 void mlp_forward(const MlpView& view, const float* input, float* output, float* scratch,
                  int owner_limit = kEveryOwner);
 
+// Reads one byte of every cache line that mlp_forward reads (weights or int8 weights and scales, owner
+// masks, biases), so that a forward soon after finds them in the caches: a realtime loop calls it in its
+// wait before a tick, after the other tenants of a shared cache have had 12 ms to evict the weights.
+// Returns the bytes read, summed, so the reads cannot be left out.
+unsigned mlp_touch(const MlpView& view);
+
 }  // namespace tdgr

@@ -46,6 +46,13 @@ struct LoopOptions {
   // Pace the loop on the wall clock: each step starts one control period after the previous one (sleeping
   // in between). A step that ends after its successor's start is an overrun; the schedule restarts then.
   bool realtime = false;
+  // realtime: the last spin_s of each wait for the next tick is spent spinning on the clock instead of
+  // sleeping, so the step starts on a core that is awake and running the loop (a core woken from idle
+  // starts late and, on a virtual machine, after the host has run others on it)
+  double spin_s = 0;
+  // realtime: at the start of that spin, read the policy's weights once (mlp_touch), so the step finds
+  // them in the caches instead of in DRAM
+  bool warm_weights = false;
 };
 
 // MuJoCo's bytes for a compiled scene, computed from the model alone (mj_makeData's layout): the model
@@ -153,6 +160,8 @@ class PolicyLoop final : public Controller {
   double deadline_s_ = 0;
   std::uint32_t deadline_ns_ = 0;
   std::int64_t period_ns_ = 0;
+  std::int64_t spin_ns_ = 0;
+  unsigned touched_ = 0;  // mlp_touch's sums, kept so its reads stay
   PolicyBuffers buffers_;
   Series policy_, step_;
   double safe_action_[kActionDim] = {0, 0, 0, 0};
