@@ -36,7 +36,8 @@ struct RealtimeSetup {
 RealtimeSetup prepare_realtime(const RealtimeRequest& request);
 
 // Touches every page of [p, p + bytes) (reads and writes back each page's first byte, so the contents
-// stay) and, unless the whole process is already locked, mlocks it. Returns "" or the errno text.
+// stay; the memory must be writable) and, unless the whole process is already locked, mlocks it.
+// Returns "" or the errno text.
 std::string prefault_and_lock(void* p, std::size_t bytes, bool already_locked);
 
 // One line per step, for a report: "  pinned: CPU 1", "  SCHED_FIFO: not requested", ...
