@@ -11,15 +11,8 @@ set -eu
 build=${1:?usage: $0 BUILD_DIR [ROUNDS]}
 rounds=${2:-2}
 here=$(cd "$(dirname "$0")" && pwd)
-peer=${TORCH_PEER:-}
-if [ -z "$peer" ]; then
-  for p in "$here/../../shared/bench/torch_peer.sh" /work/shared/bench/torch_peer.sh; do
-    if [ -x "$p" ]; then peer=$p; break; fi
-  done
-fi
-[ -n "$peer" ] || { echo "torch_peer.sh not found (set TORCH_PEER)" >&2; exit 1; }
-ours="$build/bench/tdgr_bench_learner"
-[ -x "$ours" ] || { echo "$ours not built (cmake --build $build --target tdgr_bench_learner)" >&2; exit 1; }
+# shellcheck source=bench/torch_peer_path.sh
+. "$here/torch_peer_path.sh" tdgr_bench_learner
 
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT

@@ -14,15 +14,8 @@ build=${1:?usage: $0 BUILD_DIR [ROUNDS]}
 rounds=${2:-2}
 configs=${CONFIGS:-small}
 here=$(cd "$(dirname "$0")" && pwd)
-peer=${TORCH_PEER:-}
-if [ -z "$peer" ]; then
-  for p in "$here/../../shared/bench/torch_peer.sh" /work/shared/bench/torch_peer.sh; do
-    if [ -x "$p" ]; then peer=$p; break; fi
-  done
-fi
-[ -n "$peer" ] || { echo "torch_peer.sh not found (set TORCH_PEER)" >&2; exit 1; }
-ours="$build/bench/tdgr_bench_unet"
-[ -x "$ours" ] || { echo "$ours not built (cmake --build $build --target tdgr_bench_unet)" >&2; exit 1; }
+# shellcheck source=bench/torch_peer_path.sh
+. "$here/torch_peer_path.sh" tdgr_bench_unet
 load() { echo "load average $(cut -d' ' -f1-3 /proc/loadavg)"; }
 peer_flags() {  # the peer's flags for a tdgr layout
   case "$1" in
