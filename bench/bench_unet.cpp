@@ -1,4 +1,5 @@
-// The temporal U-net denoiser's speed on this machine, float32, one thread: training steps per second at
+// The temporal U-net denoiser's speed on this machine, float32, one thread (or a team of
+// --train-threads, as the trainer's generator uses: trainer/thread_team.hpp): training steps per second at
 // batch 32 (forward, L1 epsilon loss over the 39 state channels, backward, Adam) and windows per second
 // of one denoiser evaluation at batch 64 (one step of the 1000-step sampler), for the layouts quarter
 // (the paper's at a quarter width), small (the default preset's) and paper
@@ -42,6 +43,7 @@
 #include "trainer/diffusion/temporal_unet.hpp"
 #include "trainer/nn/adam.hpp"
 #include "trainer/nn/losses.hpp"
+#include "trainer/thread_team.hpp"
 
 namespace {
 using Clock = std::chrono::steady_clock;
@@ -103,7 +105,11 @@ std::string layout_of(const TemporalUnetConfig& c) {
   return s.str();
 }
 
-Result run(const std::string& name, const TemporalUnetConfig& cfg, double min_s) {
+Result run(const std::string& name, const TemporalUnetConfig& cfg, double min_s, int team_threads) {
+  // With --train-threads N the step runs on a team of N, as the trainer's generator does
+  // (trainer/thread_team.hpp); the arithmetic is the same as on one thread.
+  tdgr::ThreadTeam team(team_threads);
+  const tdgr::TeamScope scope(team_threads > 1 ? &team : nullptr);
   Result r;
   r.name = name;
   r.layout = layout_of(cfg);
@@ -131,7 +137,7 @@ Result run(const std::string& name, const TemporalUnetConfig& cfg, double min_s)
         net.forward(in, eps);
         tdgr::nn::l1_loss(eps, target, &d_eps);
         net.backward(d_eps);
-        adam.step();
+        adam.step(tdgr::active_team());
       },
       min_s, 3);
   r.train_steps_per_s = 1.0 / step.wall;
@@ -338,6 +344,7 @@ int main(int argc, char** argv) {
   SamplingOptions so;
   TemporalUnetConfig custom_cfg = TemporalUnetConfig::small();  // attention off unless --attention
   bool sampling_only = false, no_sampling = false;
+  int train_threads = 1;
   CLI::App app{"U-net denoiser training and sampling speed beside the PyTorch peer's figures",
                "tdgr_bench_unet"};
   app.add_flag("--json", json, "one JSON object instead of the tables");
@@ -349,6 +356,8 @@ int main(int argc, char** argv) {
   app.add_option("--chunk", so.chunk, "windows per sampling chunk (0: all)");
   app.add_option("--ddim-steps", so.ddim_steps, "DDIM step counts")->delimiter(',');
   app.add_option("--threads", so.threads, "thread counts")->delimiter(',');
+  app.add_option("--train-threads", train_threads, "threads of the training step and denoiser table (a team)")
+      ->check(CLI::Range(1, 256));
   app.add_flag("--full-paper-ddpm", so.full_paper_ddpm, "time the paper U-net's full DDPM");
   app.add_option("--paper-ddpm-evals", so.paper_ddpm_evals, "denoiser evaluations timed for paper DDPM");
   CLI::Option* dim = app.add_option("--dim", custom_cfg.dim, "a custom layout's base width");
@@ -384,7 +393,7 @@ int main(int argc, char** argv) {
   std::vector<Result> results;
   std::vector<SamplingRow> sampling_rows;
   if (custom) {
-    if (denoiser) results.push_back(run("custom", custom_cfg, min_s));
+    if (denoiser) results.push_back(run("custom", custom_cfg, min_s, train_threads));
     if (sampling) run_sampling("custom", custom_cfg, so, sampling_rows);
   } else {
     struct Preset {
@@ -398,7 +407,7 @@ int main(int argc, char** argv) {
     if (denoiser)
       for (const Preset& p : presets) {
         if (!wanted(p.name)) continue;
-        Result r = run(p.name, p.cfg, min_s);
+        Result r = run(p.name, p.cfg, min_s, train_threads);
         r.peer_steps_per_s = p.peer_steps;
         r.peer_windows_per_s = p.peer_windows;
         results.push_back(r);
@@ -411,7 +420,8 @@ int main(int argc, char** argv) {
   if (json) {
     std::printf("{");
     if (denoiser) {
-      std::printf("\"threads\": 1, \"train_batch\": 32, \"denoise_batch\": 64, \"configs\": [");
+      std::printf("\"threads\": %d, \"train_batch\": 32, \"denoise_batch\": 64, \"configs\": [",
+                  train_threads);
       for (size_t i = 0; i < results.size(); ++i) {
         const Result& r = results[i];
         std::printf(
@@ -446,8 +456,9 @@ int main(int argc, char** argv) {
   }
   if (denoiser) {
     std::printf(
-        "temporal U-net denoiser, float32, one thread; train = batch 32 (L1 eps loss, Adam), "
-        "denoise = one evaluation at batch 64\n");
+        "temporal U-net denoiser, float32, %d thread%s; train = batch 32 (L1 eps loss, Adam), "
+        "denoise = one evaluation at batch 64\n",
+        train_threads, train_threads == 1 ? "" : "s (a team)");
     std::printf(
         "peer = PyTorch 1.13 torch_unet_peer.py, one thread, measured on this machine (see the source)\n");
     std::printf("(wall = wall clock; cpu = this thread's CPU time, steadier when the machine is shared)\n");

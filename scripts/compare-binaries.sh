@@ -5,7 +5,10 @@
 # binary, and what `tdgr report` prints about the run less its time and memory columns.
 #   scripts/compare-binaries.sh OLD_TDGR NEW_TDGR [DATA]
 # EXTRA_FLAGS are added to every tdgr train (e.g. "--lr-schedule constant" to compare binaries whose
-# smoke presets differ in that one value).
+# smoke presets differ in that one value). THREADS (default 1) is every run's --threads; ONLY="tdgr dgr"
+# keeps the named points alone (e.g. THREADS=2 ONLY="tdgr dgr" EXTRA_FLAGS="--unet quarter": the
+# generator's thread team on a layout large enough to split); NEW_THREADS sets the new side's alone
+# (one binary against itself: THREADS=1 NEW_THREADS=2).
 set -euo pipefail
 old="$1"; new="$2"; data="${3:-}"
 work="$(mktemp -d)"
@@ -35,17 +38,25 @@ points=(
 for point in "${points[@]}"; do
   method="${point%%:*}"
   flags="${point#*:}"
+  if [ -n "${ONLY:-}" ] && [[ " $ONLY " != *" $method "* ]]; then continue; fi
   for side in old new; do
     bin="$old"; [ "$side" = new ] && bin="$new"
+    threads="${THREADS:-1}"; [ "$side" = new ] && threads="${NEW_THREADS:-$threads}"
     # one folder name for both, as the export records it
     # shellcheck disable=SC2086  # flags are words
-    "$bin" train --preset smoke $flags --seed 3 --threads 1 --data "$data" --quiet \
+    "$bin" train --preset smoke $flags --seed 3 --threads "$threads" --data "$data" --quiet \
       ${EXTRA_FLAGS:-} --out "$work/run" >/dev/null
     "$bin" export --run "$work/run" >/dev/null
     mv "$work/run" "$work/$method-$side"
   done
   same=yes
-  cmp -s "$work/$method-old/config.json" "$work/$method-new/config.json" || same="no (config.json)"
+  config() {  # config.json, less the thread count when the sides' differ (it only sets the speed)
+    if [ -n "${NEW_THREADS:-}" ]; then
+      python3 -c 'import json, sys; c = json.load(open(sys.argv[1])); c.pop("threads", None); print(json.dumps(c))' "$1"
+    else cat "$1"; fi
+  }
+  [ "$(config "$work/$method-old/config.json")" = "$(config "$work/$method-new/config.json")" ] ||
+    same="no (config.json)"
   [ "$(strip "$work/$method-old/metrics.json")" = "$(strip "$work/$method-new/metrics.json")" ] ||
     same="no (metrics.json)"
   report() { "$1" report "$2" | cut -d'|' -f2-5; }

@@ -32,6 +32,7 @@ add_library(tdgr_trainer STATIC
   sweep.cpp
   sweep_runner.cpp
   parallel.cpp
+  thread_team.cpp
   build_info.cpp
   figures.cpp
   svg.cpp

@@ -238,7 +238,7 @@ float GaussianDiffusion::train_step(Denoiser<float>& net, nn::Adam<float>& opt, 
                                     const MatF* cond, const std::vector<double>* traj_t, Rng& rng) {
   nn::zero_grads(net.params());
   const float loss = accumulate_gradients(net, x0, cond, traj_t, rng, 1.f);
-  opt.step();
+  opt.step(active_team());
   return loss;
 }
 

@@ -130,7 +130,8 @@ class GaussianDiffusion {
 
   // One training step: t ~ U{0..T-1} and noise ~ N(0, I) per sample from rng, the loss of the
   // predicted noise, backward, and Adam. cond (B x cond_dim) and traj_t (B) may be null when the
-  // denoiser does not use them. Returns the loss (before the step).
+  // denoiser does not use them. Runs on the calling thread's active team (thread_team.hpp), if any, with
+  // the same results. Returns the loss (before the step).
   float train_step(Denoiser<float>& net, nn::Adam<float>& opt, const MatF& x0, const MatF* cond,
                    const std::vector<double>* traj_t, Rng& rng);
   // The same without zeroing or stepping: accumulates grad_scale * d(loss) into the parameter

@@ -28,7 +28,9 @@
 #include "tdgr/rng.hpp"
 #include "trainer/diffusion/denoiser.hpp"
 #include "trainer/nn/init.hpp"
+#include "trainer/nn/team_product.hpp"
 #include "trainer/nn/tensor.hpp"
+#include "trainer/thread_team.hpp"
 
 namespace tdgr::diffusion {
 
@@ -113,7 +115,9 @@ extern template class TemporalUnet<double>;
 //  - normalisations and attention run with the batch in the SIMD lanes.
 // They compute exactly nn::Conv1d, nn::ConvTranspose1d, nn::GroupNorm and nn::Mish (same parameter
 // layout, names and initialisation); the tests compare them through the layout conversion. Kept in the
-// header for those tests.
+// header for those tests. Their products and element-wise passes run on the calling thread's active team
+// (thread_team.hpp's TeamScope, set by whoever trains the net), split so that the results are the same
+// for every thread count; with no team they run on the caller alone.
 namespace unet_detail {
 
 // The output positions l in [0, n) whose source position l * s - p + j lies inside [0, L).
@@ -150,19 +154,20 @@ class Conv1d {
 
   void forward(const nn::Matrix<T>& X, Eigen::Index batch, nn::Matrix<T>& Y) {
     const Eigen::Index B = batch, L = X.cols() / B, Lo = out_length(L);
+    ThreadTeam* team = active_team();
     batch_ = B;
     nn::ensure_shape(Y, out_, Lo * B);
     if (per_tap()) {
       // Y = b + sum_j W_j X shifted by j - p: one product per tap over the positions it reaches, so no
       // im2col and no work on the zero padding (which matters at short lengths).
-      repack();
+      repack(team);
       for (Eigen::Index o = 0; o < out_; ++o) Y.row(o).setConstant(bias.value(0, o));
       for (int j = 0; j < k_; ++j) {
         Eigen::Index lo, hi;
         valid_range(L, j, 1, p_, Lo, lo, hi);
         if (hi > lo)
-          Y.middleCols(lo * B, (hi - lo) * B).noalias() +=
-              wt_.middleRows(j * out_, out_) * X.middleCols((lo - p_ + j) * B, (hi - lo) * B);
+          nn::team_product(team, Y.middleCols(lo * B, (hi - lo) * B), wt_.middleRows(j * out_, out_),
+                           X.middleCols((lo - p_ + j) * B, (hi - lo) * B), nn::Accumulate::Yes);
       }
       return;
     }
@@ -187,13 +192,14 @@ class Conv1d {
       }
       src = &col_;
     }
-    Y.noalias() = weight.value * *src;
+    nn::team_product(team, Y, weight.value, *src, nn::Accumulate::No);
     Y.colwise() += bias.value.row(0).transpose();
   }
 
   // X: the last forward's input. Accumulates dW, db; writes dX when not null.
   void backward(const nn::Matrix<T>& X, const nn::Matrix<T>& dY, nn::Matrix<T>* dX) {
     const Eigen::Index B = batch_, L = X.cols() / B, Lo = dY.cols() / B;
+    ThreadTeam* team = active_team();
     bias.grad.row(0) += dY.rowwise().sum().transpose();
     if (per_tap()) {
       nn::ensure_shape(dwt_, static_cast<Eigen::Index>(k_) * out_, in_);
@@ -210,29 +216,33 @@ class Conv1d {
           continue;
         }
         const auto dy = dY.middleCols(lo * B, (hi - lo) * B);
-        dw.noalias() = dy * X.middleCols((lo - p_ + j) * B, (hi - lo) * B).transpose();
+        nn::team_product(team, dw, dy, X.middleCols((lo - p_ + j) * B, (hi - lo) * B).transpose(),
+                         nn::Accumulate::No);
         if (dX)
-          dX->middleCols((lo - p_ + j) * B, (hi - lo) * B).noalias() +=
-              wt_.middleRows(j * out_, out_).transpose() * dy;
+          nn::team_product(team, dX->middleCols((lo - p_ + j) * B, (hi - lo) * B),
+                           wt_.middleRows(j * out_, out_).transpose(), dy, nn::Accumulate::Yes);
       }
-      for (Eigen::Index o = 0; o < out_; ++o) {
-        T* g = weight.grad.row(o).data();
-        for (int j = 0; j < k_; ++j) {
-          const T* d = dwt_.row(j * out_ + o).data();
-          for (Eigen::Index c = 0; c < in_; ++c) g[c * k_ + j] += d[c];
+      // Back to PyTorch's layout; rows are independent, so they are shared out when large.
+      nn::team_ranges(team, out_, rows_per_part(), [&](Eigen::Index o0, Eigen::Index o1) {
+        for (Eigen::Index o = o0; o < o1; ++o) {
+          T* g = weight.grad.row(o).data();
+          for (int j = 0; j < k_; ++j) {
+            const T* d = dwt_.row(j * out_ + o).data();
+            for (Eigen::Index c = 0; c < in_; ++c) g[c * k_ + j] += d[c];
+          }
         }
-      }
+      });
       return;
     }
-    weight.grad.noalias() += dY * (pointwise() ? X : col_).transpose();
+    nn::team_product(team, weight.grad, dY, (pointwise() ? X : col_).transpose(), nn::Accumulate::Yes);
     if (!dX) return;
     nn::ensure_shape(*dX, in_, L * B);
     if (pointwise()) {
-      dX->noalias() = weight.value.transpose() * dY;
+      nn::team_product(team, *dX, weight.value.transpose(), dY, nn::Accumulate::No);
       return;
     }
     nn::ensure_shape(dcol_, static_cast<Eigen::Index>(in_) * k_, Lo * B);
-    dcol_.noalias() = weight.value.transpose() * dY;
+    nn::team_product(team, dcol_, weight.value.transpose(), dY, nn::Accumulate::No);
     dX->setZero();
     for (int j = 0; j < k_; ++j) {
       Eigen::Index lo, hi;
@@ -256,16 +266,23 @@ class Conv1d {
  private:
   bool pointwise() const { return k_ == 1 && s_ == 1 && p_ == 0; }
   bool per_tap() const { return k_ > 1 && s_ == 1; }
-  // wt_ = the weight tap-major, (k * out) x in: rows j * out .. (j + 1) * out are W_j (out x in).
-  void repack() {
+  // wt_ = the weight tap-major, (k * out) x in: rows j * out .. (j + 1) * out are W_j (out x in). A
+  // third of the paper U-net's forward on one thread (it moves every weight), so shared out by rows.
+  void repack(ThreadTeam* team) {
     nn::ensure_shape(wt_, static_cast<Eigen::Index>(k_) * out_, in_);
-    for (Eigen::Index o = 0; o < out_; ++o) {
-      const T* w = weight.value.row(o).data();
-      for (int j = 0; j < k_; ++j) {
-        T* dst = wt_.row(j * out_ + o).data();
-        for (Eigen::Index c = 0; c < in_; ++c) dst[c] = w[c * k_ + j];
+    nn::team_ranges(team, out_, rows_per_part(), [&](Eigen::Index o0, Eigen::Index o1) {
+      for (Eigen::Index o = o0; o < o1; ++o) {
+        const T* w = weight.value.row(o).data();
+        for (int j = 0; j < k_; ++j) {
+          T* dst = wt_.row(j * out_ + o).data();
+          for (Eigen::Index c = 0; c < in_; ++c) dst[c] = w[c * k_ + j];
+        }
       }
-    }
+    });
+  }
+  // Rows of the weight per share of a re-layout: about min_split_elements() weights.
+  Eigen::Index rows_per_part() const {
+    return std::max<Eigen::Index>(1, nn::min_split_elements() / (static_cast<Eigen::Index>(in_) * k_));
   }
   int in_ = 1, out_ = 1, k_ = 1, s_ = 1, p_ = 0;
   Eigen::Index batch_ = 1;
@@ -298,7 +315,8 @@ class ConvTranspose1d {
     const Eigen::Index B = batch, L = X.cols() / B, Lo = out_length(L);
     batch_ = B;
     nn::ensure_shape(z_, static_cast<Eigen::Index>(out_) * k_, L * B);
-    z_.noalias() = weight.value.transpose() * X;  // z(o k + j, l) feeds output position l s - p + j
+    // z(o k + j, l) feeds output position l s - p + j
+    nn::team_product(active_team(), z_, weight.value.transpose(), X, nn::Accumulate::No);
     nn::ensure_shape(Y, out_, Lo * B);
     for (Eigen::Index o = 0; o < out_; ++o) Y.row(o).setConstant(bias.value(0, o));
     for (int j = 0; j < k_; ++j) {
@@ -327,11 +345,12 @@ class ConvTranspose1d {
         for (Eigen::Index l = lo; l < hi; ++l) dz.segment(l * B, B) = dy.segment((l * s_ - p_ + j) * B, B);
       }
     }
-    weight.grad.noalias() += X * dz_.transpose();
+    ThreadTeam* team = active_team();
+    nn::team_product(team, weight.grad, X, dz_.transpose(), nn::Accumulate::Yes);
     bias.grad.row(0) += dY.rowwise().sum().transpose();
     if (!dX) return;
     nn::ensure_shape(*dX, in_, L * B);
-    dX->noalias() = weight.value * dz_;
+    nn::team_product(team, *dX, weight.value, dz_, nn::Accumulate::No);
   }
 
   nn::ParamList<T> params() { return {&weight, &bias}; }
@@ -373,7 +392,7 @@ class GroupNorm {
     nn::ensure_shape(mean_, groups_, B);
     nn::ensure_shape(rstd_, groups_, B);
     nn::ensure_shape(Y, channels_, X.cols());
-    for (Eigen::Index g = 0; g < groups_; ++g) {
+    team_run(X.size() >= nn::min_split_elements() ? active_team() : nullptr, groups_, [&](Eigen::Index g) {
       auto m = mean_.row(g).array();
       auto v = rstd_.row(g).array();
       m.setZero();
@@ -389,20 +408,20 @@ class GroupNorm {
         for (Eigen::Index l = 0; l < L; ++l)
           Y.row(r).segment(l * B, B).array() = (X.row(r).segment(l * B, B).array() - m) * v * ga + be;
       }
-    }
+    });
   }
 
   void backward(const nn::Matrix<T>& X, const nn::Matrix<T>& dY, nn::Matrix<T>* dX) {
     const Eigen::Index B = batch_, L = X.cols() / B, cpg = channels_ / groups_;
     const T inv_n = T(1) / static_cast<T>(cpg * L);
-    nn::ensure_shape(s1_, 1, B);
-    nn::ensure_shape(s2_, 1, B);
+    nn::ensure_shape(s1_, groups_, B);
+    nn::ensure_shape(s2_, groups_, B);
     if (dX) nn::ensure_shape(*dX, channels_, X.cols());
-    for (Eigen::Index g = 0; g < groups_; ++g) {
+    team_run(X.size() >= nn::min_split_elements() ? active_team() : nullptr, groups_, [&](Eigen::Index g) {
       const auto m = mean_.row(g).array();
       const auto v = rstd_.row(g).array();
-      auto s1 = s1_.row(0).array();  // sum over the group of dxhat, per sample
-      auto s2 = s2_.row(0).array();  // sum of dxhat * xhat
+      auto s1 = s1_.row(g).array();  // sum over the group of dxhat, per sample
+      auto s2 = s2_.row(g).array();  // sum of dxhat * xhat
       s1.setZero();
       s2.setZero();
       for (Eigen::Index r = g * cpg; r < (g + 1) * cpg; ++r) {
@@ -419,7 +438,7 @@ class GroupNorm {
         weight.grad(0, r) += sg;
         bias.grad(0, r) += sb;
       }
-      if (!dX) continue;
+      if (!dX) return;
       s1 *= inv_n;
       s2 *= inv_n;
       for (Eigen::Index r = g * cpg; r < (g + 1) * cpg; ++r) {
@@ -430,7 +449,7 @@ class GroupNorm {
               v * (dY.row(r).segment(l * B, B).array() * ga - s1 - xhat * s2);
         }
       }
-    }
+    });
   }
 
   nn::ParamList<T> params() { return {&weight, &bias}; }
@@ -440,44 +459,48 @@ class GroupNorm {
   int groups_ = 1, channels_ = 1;
   double eps_ = 1e-5;
   Eigen::Index batch_ = 1;
-  nn::Matrix<T> mean_, rstd_, s1_, s2_;  // groups x B, 1 x B
+  nn::Matrix<T> mean_, rstd_, s1_, s2_;  // groups x B
 };
 
 // Mish as x * tanh(softplus(x)) = x * n / (n + 2), n = e^x (e^x + 2): one exp, vectorised by Eigen.
 // Same values as nn::Mish (to rounding).
 constexpr Eigen::Index kMishChunk = 256;
+constexpr Eigen::Index kMishRun =
+    128 * kMishChunk;  // elements a worker takes at least (element-wise: any split)
 template <class T>
 using MishChunk = Eigen::Array<T, Eigen::Dynamic, 1, 0, kMishChunk, 1>;  // on the stack, no allocation
 
 template <class T>
 void mish_forward(const nn::Matrix<T>& x, nn::Matrix<T>& y) {
   nn::ensure_shape(y, x.rows(), x.cols());
-  const Eigen::Index size = x.size();
-  MishChunk<T> n;
-  for (Eigen::Index i = 0; i < size; i += kMishChunk) {
-    const Eigen::Index m = std::min(kMishChunk, size - i);
-    const Eigen::Map<const Eigen::Array<T, Eigen::Dynamic, 1>> xs(x.data() + i, m);
-    Eigen::Map<Eigen::Array<T, Eigen::Dynamic, 1>> ys(y.data() + i, m);
-    n = xs.min(T(20)).exp();
-    n = n * (n + T(2));
-    ys = xs * n / (n + T(2));
-  }
+  nn::team_ranges(active_team(), x.size(), kMishRun, [&](Eigen::Index begin, Eigen::Index end) {
+    MishChunk<T> n;
+    for (Eigen::Index i = begin; i < end; i += kMishChunk) {
+      const Eigen::Index m = std::min(kMishChunk, end - i);
+      const Eigen::Map<const Eigen::Array<T, Eigen::Dynamic, 1>> xs(x.data() + i, m);
+      Eigen::Map<Eigen::Array<T, Eigen::Dynamic, 1>> ys(y.data() + i, m);
+      n = xs.min(T(20)).exp();
+      n = n * (n + T(2));
+      ys = xs * n / (n + T(2));
+    }
+  });
 }
 
 // dy/dx = n / (n + 2) + x * 4 e (e + 1) / (n + 2)^2, e = e^x
 template <class T>
 void mish_backward(const nn::Matrix<T>& x, const nn::Matrix<T>& dy, nn::Matrix<T>& dx) {
   nn::ensure_shape(dx, x.rows(), x.cols());
-  const Eigen::Index size = x.size();
-  MishChunk<T> e, inv;
-  for (Eigen::Index i = 0; i < size; i += kMishChunk) {
-    const Eigen::Index m = std::min(kMishChunk, size - i);
-    const Eigen::Map<const Eigen::Array<T, Eigen::Dynamic, 1>> xs(x.data() + i, m), dys(dy.data() + i, m);
-    Eigen::Map<Eigen::Array<T, Eigen::Dynamic, 1>> dxs(dx.data() + i, m);
-    e = xs.min(T(20)).exp();
-    inv = (e * (e + T(2)) + T(2)).inverse();
-    dxs = dys * (e * (e + T(2)) * inv + xs * (T(4) * e * (e + T(1))) * inv.square());
-  }
+  nn::team_ranges(active_team(), x.size(), kMishRun, [&](Eigen::Index begin, Eigen::Index end) {
+    MishChunk<T> e, inv;
+    for (Eigen::Index i = begin; i < end; i += kMishChunk) {
+      const Eigen::Index m = std::min(kMishChunk, end - i);
+      const Eigen::Map<const Eigen::Array<T, Eigen::Dynamic, 1>> xs(x.data() + i, m), dys(dy.data() + i, m);
+      Eigen::Map<Eigen::Array<T, Eigen::Dynamic, 1>> dxs(dx.data() + i, m);
+      e = xs.min(T(20)).exp();
+      inv = (e * (e + T(2)) + T(2)).inverse();
+      dxs = dys * (e * (e + T(2)) * inv + xs * (T(4) * e * (e + T(1))) * inv.square());
+    }
+  });
 }
 
 }  // namespace unet_detail

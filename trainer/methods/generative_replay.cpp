@@ -1,7 +1,9 @@
 // t-DGR and DGR (tdgr-reference.md §4, §5; the paper's algorithm 1). Before every stage after the
 // first, the previous generator (EMA weights) generates windows of every task it has seen, the previous
 // learner labels each generated state with its action, and then the learner and the generator train on
-// the real data plus the generated data, at the same time on two threads.
+// the real data plus the generated data at the same time: the learner on one thread, the generator on the
+// run's other threads (--threads), and on all of them once the learner is done (thread_team.hpp; the
+// results are the same for every thread count).
 //
 //   budget   n = ceil(r |D| / (1 - r)) generated states for the stage's |D| real pairs, ceil(n / K) for
 //            each of the K replayed tasks (the tasks the generator has seen: in CW20's second pass all
@@ -34,6 +36,7 @@
 #include "trainer/replay/replay_budget.hpp"
 #include "trainer/replay/replay_plan.hpp"
 #include "trainer/replay/window_generator.hpp"
+#include "trainer/thread_team.hpp"
 
 namespace tdgr {
 
@@ -46,7 +49,9 @@ class WindowReplay final : public Method {
                                  derive_seed(cfg.seed, "generator"))),
         oracle_(cfg.replay_source != ReplaySource::Generator),
         buffered_(cfg.replay_source == ReplaySource::Buffer),
-        fidelity_sampling_(replay_sample_options(cfg, 0)) {
+        fidelity_sampling_(replay_sample_options(cfg, 0)),
+        team_(std::make_unique<ThreadTeam>(cfg.threads)) {
+    gen_.set_team(team_.get());
     fidelity_sampling_.seed = kProbeSeed;  // the same noise after every stage, so the rows compare
   }
 
@@ -77,8 +82,13 @@ class WindowReplay final : public Method {
     }
     gen_.record_real(ctx.data, stage.trajectories);
     const long steps = oracle_ ? 0 : stage_generator_steps(cfg, ctx.stage);
+    team_->set_active(cfg.threads - 1);  // the learner's thread is busy until it is done
+    const std::function<void()> learn = learner_job(ctx, samples, report);
     run_concurrently({
-        learner_job(ctx, samples, report),
+        [&] {
+          learn();
+          team_->set_active(cfg.threads);
+        },
         [&] {
           if (steps == 0) return;
           ctx.generator_s = timed([&] {
@@ -173,6 +183,7 @@ class WindowReplay final : public Method {
   std::vector<WindowSet> probe_;
   diffusion::SampleOptions fidelity_sampling_;
   std::array<std::unique_ptr<FidelityProbe>, kNumTasks> fidelity_probe_;
+  std::unique_ptr<ThreadTeam> team_;  // the generator's training threads
 };
 
 // --generator gan: the same methods over single states (gan_replay.cpp).

@@ -12,6 +12,8 @@
 #include <vector>
 
 #include "trainer/nn/param.hpp"
+#include "trainer/nn/team_product.hpp"
+#include "trainer/thread_team.hpp"
 
 namespace tdgr::nn {
 
@@ -100,12 +102,18 @@ class Adam {
     }
   }
 
-  // Applies the accumulated gradients (the caller zeroes them before the next backward).
-  void step() {
+  // Applies the accumulated gradients (the caller zeroes them before the next backward). With `team` and
+  // enough parameters (TeamTuning), the tensors are shared out (one worker each; the same arithmetic
+  // whichever runs it).
+  void step(ThreadTeam* team = nullptr) {
     const AdamKernel<T> kernel(begin_step());
-    for (size_t i = 0; i < params_.size(); ++i)
+    Eigen::Index total = 0;
+    for (const Param<T>* p : params_) total += p->value.size();
+    if (total < team_tuning().min_optimizer_elements) team = nullptr;
+    team_run(team, static_cast<int>(params_.size()), [&](int i) {
       kernel.run(params_[i]->value.data(), params_[i]->grad.data(), m_[i].data(), v_[i].data(),
                  params_[i]->value.size());
+    });
   }
 
   // Counts one more step and returns its scalars; the caller then updates every tensor once with

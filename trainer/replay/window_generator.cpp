@@ -1,9 +1,11 @@
 #include "trainer/replay/window_generator.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <numeric>
 #include <stdexcept>
 
+#include "trainer/faster_of_two.hpp"
 #include "trainer/stream.hpp"
 
 namespace tdgr {
@@ -119,6 +121,8 @@ double WindowGenerator::train(const WindowSet& raw, long steps, std::uint64_t se
   std::vector<double> tb(static_cast<size_t>(B));
   double loss_sum = 0, last_mean = 0;
   long in_interval = 0;
+  FasterOfTwo on_team;  // second way: the step on the team
+  int team_active = 1;
   for (long s = 0; s < steps; ++s) {
     for (Eigen::Index r = 0; r < B; ++r) {
       if (cursor == n) {  // a fresh pass in a fresh order (Fisher-Yates)
@@ -132,7 +136,21 @@ double WindowGenerator::train(const WindowSet& raw, long steps, std::uint64_t se
       tb[r] = data.start[i];
     }
     const long long step_index = opt_.steps();  // before Adam increments it
-    loss_sum += diffusion_.train_step(*net_, opt_, xb, &cb, time_conditioned() ? &tb : nullptr, noise);
+    // On the team or alone, whichever is faster now (the same numbers either way): the small U-net's
+    // products are too small to gain from a second core, the paper's gain 1.5x (nn/team_product.hpp).
+    const int active = team_ ? team_->active() : 1;
+    if (active != team_active) {
+      team_active = active;
+      on_team.reset_second();
+    }
+    const bool use_team = active > 1 && on_team.second(s);
+    const auto t0 = std::chrono::steady_clock::now();
+    {
+      const TeamScope scope(use_team ? team_ : nullptr);  // the net's layers and Adam find the team here
+      loss_sum += diffusion_.train_step(*net_, opt_, xb, &cb, time_conditioned() ? &tb : nullptr, noise);
+    }
+    if (active > 1)
+      on_team.record(use_team, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     ema_.update(step_index);
     ++in_interval;
     if ((s + 1) % report_every == 0 || s + 1 == steps) {

@@ -25,6 +25,7 @@
 #include "trainer/diffusion/temporal_unet.hpp"
 #include "trainer/replay/task_standardizer.hpp"
 #include "trainer/replay/windows.hpp"
+#include "trainer/thread_team.hpp"
 
 namespace tdgr {
 
@@ -55,6 +56,10 @@ class WindowGenerator {
   // 0 for a task the generator has not seen.
   int max_length(int task) const { return max_length_[static_cast<size_t>(task)]; }
   std::vector<int> seen_tasks() const;
+
+  // The team train() splits each step's work over (nullptr: the calling thread alone); the results are
+  // the same either way (thread_team.hpp, nn/team_product.hpp).
+  void set_team(ThreadTeam* team) { team_ = team; }
 
   // `steps` optimiser steps on minibatches of `data`, in shuffled passes drawn from `seed`. on_progress
   // (steps done, steps, mean loss since the last call) is called every `report_every` steps and at the
@@ -88,6 +93,7 @@ class WindowGenerator {
   bool ema_net_stale_ = true;
   std::array<int, kNumTasks> max_length_{};
   TaskStandardizer standardizer_;
+  ThreadTeam* team_ = nullptr;
 };
 
 // A temporal U-net window generator of the layout a run names (unet_layouts()), with or without
