@@ -67,6 +67,27 @@ fi
 if want multitask; then
   for s in ${SEEDS:-1 2 3}; do scripts/experiment.sh runs/mtcos-s$s --method multitask --seed "$s" $D; done
 fi
+if want ratio; then  # table (d): t-DGR and DGR at r = 0.5 .. 0.8 (r = 0.9 is the default: the runs above)
+  for s in ${SEEDS:-1 2 3}; do
+    for m in ${METHODS:-tdgr dgr}; do
+      for r in ${RATIOS:-0.5 0.7 0.6 0.8}; do
+        name=$m; [ "$m" = tdgr ] && name=tdgrcos
+        scripts/experiment.sh runs/$name-r$r-s$s --method "$m" --replay-ratio "$r" --seed "$s" $D
+      done
+    done
+  done
+fi
+if want cw20bb10; then  # tables (b) and (c): t-DGR and DGR on BB10 and CW20
+  B="--data runs/cw10.tdgrd --preset default"
+  for s in ${SEEDS:-1 2 3}; do
+    for m in ${METHODS:-tdgr dgr}; do
+      for bench in bb10 cw20; do
+        name=$m; [ "$m" = tdgr ] && name=tdgrcos
+        scripts/experiment.sh runs/$name-$bench-s$s --method "$m" --seed "$s" $B --benchmark $bench
+      done
+    done
+  done
+fi
 if want report; then
   "$tdgr" report runs/tdgrcos-s[0-9]* runs/mtcos-s*
   "$tdgr" report runs/tdgrcos-s3 runs/tdgrcos-fse100-s3
@@ -77,6 +98,9 @@ if want report; then
   "$tdgr" report runs/dgr-s* runs/dgr-gan-s* runs/tdgrcos-s[0-9]* runs/tdgr-gan-s* runs/cril-s* runs/cril-gan-s*
   "$tdgr" report runs/packnet-cw20-s1 runs/oewc-cw20-s1 runs/packnet-bb10-s1 runs/oewc-bb10-s1
   "$tdgr" report runs/tdgr-s* runs/oracle-s* runs/multitask-s*
+  "$tdgr" report runs/tdgrcos-r*-s* runs/dgr-r*-s* runs/tdgrcos-s[0-9]* runs/dgr-s[0-9]*
+  "$tdgr" report runs/tdgrcos-bb10-s* runs/dgr-bb10-s*
+  "$tdgr" report runs/tdgrcos-cw20-s* runs/dgr-cw20-s*
   "$tdgr" fidelity --run runs/tdgrcos-s1
 fi
 if want bench; then  # the collapse and its repair, from scratch on one task
