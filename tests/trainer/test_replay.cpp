@@ -86,6 +86,40 @@ TEST_CASE("windows: every start of every trajectory, channel-major") {
   CHECK(inputs(3, kObsDim) == 1.0f);
 }
 
+TEST_CASE("window source: real windows read from their trajectories, then stored rows, as if stored") {
+  const Dataset ds = toy_dataset({20, 16, 5, 23});
+  WindowSet generated = make_windows(ds, {3}, 16);  // stands in for generated windows
+  for (size_t i = 0; i < generated.start.size(); ++i) generated.start[i] = 40.0 + static_cast<double>(i);
+  generated.x *= 0.5f;
+  WindowSet stored = make_windows(ds, {0, 1, 2}, 16);
+  append_windows(stored, generated);
+  WindowSource source(ds, {0, 1, 2}, 16);
+  source.append(generated);
+  REQUIRE(source.size() == stored.size());
+  std::vector<float> x(static_cast<size_t>(kObsDim) * 16);
+  for (Eigen::Index i = 0; i < stored.size(); ++i) {
+    source.copy_window(i, x.data());
+    CHECK_MESSAGE(std::equal(x.begin(), x.end(), stored.x.row(i).data()), "row " << i);
+    CHECK(source.task(i) == stored.task[static_cast<size_t>(i)]);
+    CHECK(source.start(i) == stored.start[static_cast<size_t>(i)]);
+  }
+  CHECK_THROWS(source.append(generated));  // one stored set
+
+  // training from the source is training from the stored rows, bit for bit (standardised per batch)
+  GeneratorTraining gt;
+  gt.diffusion.timesteps = 50;
+  gt.batch_size = 5;
+  gt.standardize = true;
+  WindowGenerator a = make_unet_generator("tiny", 16, true, gt, 3),
+                  b = make_unet_generator("tiny", 16, true, gt, 3);
+  a.record_real(ds, {0, 1, 2, 3});
+  b.record_real(ds, {0, 1, 2, 3});
+  CHECK(a.train(stored, 7, 11, nullptr) == b.train(source, 7, 11, nullptr));
+  const ModelState sa = a.save_state("generator"), sb = b.save_state("generator");
+  REQUIRE(sa.params.size() == sb.params.size());
+  for (size_t i = 0; i < sa.params.size(); ++i) CHECK(sa.params[i].data == sb.params[i].data);
+}
+
 TEST_CASE("window generator: lengths, sampling and a checkpoint round trip") {
   const Dataset ds = toy_dataset({20, 18, 24});
   GeneratorTraining gt;

@@ -10,6 +10,7 @@
 #include <thread>
 #include <vector>
 
+#include "trainer/faster_of_two.hpp"
 #include "trainer/learner.hpp"
 #include "trainer/learner/kernels.hpp"
 #include "trainer/learner/spin_barrier.hpp"
@@ -148,8 +149,11 @@ class Learner::Engine {
       run(0);
       return;
     }
-    ThreadPolicy& policy = policy_[job_ == Job::train ? 0 : 1];
-    const int mode = adaptive_ ? policy.choose() : 1;
+    // all the threads (the second way) or the caller's alone, whichever has been faster lately: on a
+    // machine whose cores are busy with other work, a worker that must wait for a core costs more than
+    // it brings
+    FasterOfTwo& policy = policy_[job_ == Job::train ? 0 : 1];
+    const int mode = adaptive_ ? (policy.choose_second() ? 1 : 0) : 1;
     const Clock::time_point t0 = adaptive_ ? Clock::now() : Clock::time_point();
     if (mode == 0) {  // the caller alone; the workers stay parked
       active_ = 1;
@@ -160,7 +164,7 @@ class Learner::Engine {
       run(0);
       barrier_.wait();  // end: every thread's writes are visible
     }
-    if (adaptive_) policy.record(mode, std::chrono::duration<double>(Clock::now() - t0).count() / rows);
+    if (adaptive_) policy.record(mode == 1, std::chrono::duration<double>(Clock::now() - t0).count() / rows);
   }
 
   void worker(int tid) {
@@ -343,30 +347,10 @@ class Learner::Engine {
     }
   }
 
-  // Chooses, for each job, between all the threads and the caller's alone, whichever has been faster
-  // lately (the results are the same either way): on a machine whose cores are busy with other work, a
-  // worker that must wait for a core costs more than it brings.
-  struct ThreadPolicy {
-    static constexpr unsigned kExplore = 16;  // one job in this many tries the other way
-    double seconds_per_row[2] = {0, 0};       // [0]: caller alone, [1]: all threads (0: not measured)
-    unsigned jobs = 0;
-    int choose() {
-      ++jobs;
-      if (seconds_per_row[1] == 0) return 1;
-      if (seconds_per_row[0] == 0) return 0;
-      const int best = seconds_per_row[1] <= seconds_per_row[0] ? 1 : 0;
-      return jobs % kExplore == 0 ? 1 - best : best;
-    }
-    void record(int mode, double s) {
-      double& e = seconds_per_row[mode];
-      e = e == 0 ? s : 0.875 * e + 0.125 * std::min(s, 4 * e);  // a preempted job moves it only so far
-    }
-  };
-
   const int threads_;
   const bool adaptive_;
-  int active_ = 1;  // threads taking part in the current job
-  ThreadPolicy policy_[2];
+  int active_ = 1;         // threads taking part in the current job
+  FasterOfTwo policy_[2];  // [0] training steps, [1] predictions
   SpinBarrier barrier_;
   std::vector<std::thread> workers_;
   bool stop_ = false;

@@ -21,7 +21,7 @@
 //            stage's trajectories, as a method that stores real data must: the same results as the
 //            oracle, with the memory a growing replay buffer takes (the bounded-memory contrast).
 // Generated windows (with their starts) join the generator's training set for the stage, beside the
-// real windows of the stage's own data.
+// real windows of the stage's own data (read from the dataset as batches are drawn, not copied).
 #include <array>
 #include <cmath>
 #include <limits>
@@ -64,12 +64,13 @@ class WindowReplay final : public Method {
     const Stage& stage = ctx.stages[ctx.stage];
     StageReporter report(ctx);
     SampleSet samples = make_samples(ctx.data, stage.trajectories);
-    WindowSet windows = make_windows(ctx.data, stage.trajectories, gen_.horizon());
+    // the stage's real windows, read from the dataset, then the generated ones (windows.hpp)
+    WindowSource windows(ctx.data, stage.trajectories, gen_.horizon());
+    WindowSet gen_windows;
     const std::vector<int> replayed = gen_.seen_tasks();
     if (!replayed.empty()) {
       const long long real = samples.size();
       ctx.replay_s = timed([&] {
-        WindowSet gen_windows;
         SampleSet gen_samples = generate(ctx, replayed, real, gen_windows);
         json::Value f = replay_record(replayed, real, static_cast<long long>(gen_samples.size()));
         f.set("generated_windows", static_cast<long long>(gen_windows.size()));
@@ -77,7 +78,7 @@ class WindowReplay final : public Method {
                      "replay: " + std::to_string(gen_samples.size()) + " states of " +
                          std::to_string(replayed.size()) + " tasks");
         append_samples(samples, gen_samples);
-        append_windows(windows, gen_windows);
+        windows.append(gen_windows);
       });
     }
     gen_.record_real(ctx.data, stage.trajectories);

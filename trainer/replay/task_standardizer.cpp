@@ -55,13 +55,17 @@ void TaskStandardizer::check_row_tasks(const WindowSet& w, const char* what) con
 
 void TaskStandardizer::encode(WindowSet& w) const {
   check_row_tasks(w, "encode");
-  const int H = w.horizon;
-  for (Eigen::Index i = 0; i < w.size(); ++i) {
-    const int k = w.task[static_cast<size_t>(i)];
-    for (int c = 0; c < kObsDim; ++c) {
-      const float m = mean_(k, c), inv = 1.0f / scale_(k, c);
-      for (int h = 0; h < H; ++h) w.x(i, c * H + h) = (w.x(i, c * H + h) - m) * inv;
-    }
+  for (Eigen::Index i = 0; i < w.size(); ++i)
+    encode_window(w.x.row(i).data(), w.task[static_cast<size_t>(i)], w.horizon);
+}
+
+void TaskStandardizer::encode_window(float* x, int task, int horizon) const {
+  if (task < 0 || task >= kNumTasks || !fitted(task))
+    throw std::logic_error("TaskStandardizer::encode: task " + std::to_string(task) +
+                           " has no fitted standardisation");
+  for (int c = 0; c < kObsDim; ++c) {
+    const float m = mean_(task, c), inv = 1.0f / scale_(task, c);
+    for (int h = 0; h < horizon; ++h) x[c * horizon + h] = (x[c * horizon + h] - m) * inv;
   }
 }
 

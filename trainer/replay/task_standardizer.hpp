@@ -33,6 +33,8 @@ class TaskStandardizer {
   void fit_new_tasks(const Dataset& ds, const std::vector<int>& trajectories);
   // In place, row by row with each row's task; every row's task must be fitted.
   void encode(WindowSet& w) const;
+  // One window of `task`, channel-major (39 * horizon numbers), in place: the arithmetic encode does.
+  void encode_window(float* x, int task, int horizon) const;
   void decode(WindowSet& w) const;
 
   // 10 x 39: row = task (0 = not fitted), for checkpoints and the exported generator.

@@ -102,28 +102,24 @@ std::vector<int> WindowGenerator::seen_tasks() const {
   return s;
 }
 
-double WindowGenerator::train(const WindowSet& raw, long steps, std::uint64_t seed,
+double WindowGenerator::train(const WindowSource& data, long steps, std::uint64_t seed,
                               const std::function<void(long, long, double)>& on_progress, long report_every) {
-  if (raw.size() == 0) throw std::runtime_error("generator training data is empty");
-  if (raw.horizon != horizon()) throw std::invalid_argument("WindowGenerator::train: horizon differs");
-  WindowSet encoded;
-  if (cfg_.standardize) {
-    encoded = raw;
-    standardizer_.encode(encoded);
-  }
-  const WindowSet& data = cfg_.standardize ? encoded : raw;
+  if (data.size() == 0) throw std::runtime_error("generator training data is empty");
+  if (data.horizon() != horizon()) throw std::invalid_argument("WindowGenerator::train: horizon differs");
+  // Each batch row is read (and standardised) when it is drawn: no copy of the training set.
   const Eigen::Index n = data.size(), B = std::min<Eigen::Index>(cfg_.batch_size, n);
   std::vector<Eigen::Index> order(static_cast<size_t>(n));
   std::iota(order.begin(), order.end(), 0);
   Rng shuffle(derive_seed(seed, "generator/shuffle")), noise(derive_seed(seed, "generator/noise"));
   Eigen::Index cursor = n;  // forces a shuffle before the first batch
-  diffusion::MatF xb(B, data.x.cols()), cb(B, data.cond.cols());
+  diffusion::MatF xb(B, static_cast<Eigen::Index>(kObsDim) * horizon()), cb(B, kNumTasks);
   std::vector<double> tb(static_cast<size_t>(B));
   double loss_sum = 0, last_mean = 0;
   long in_interval = 0;
   FasterOfTwo on_team;  // second way: the step on the team
   int team_active = 1;
   for (long s = 0; s < steps; ++s) {
+    cb.setZero();
     for (Eigen::Index r = 0; r < B; ++r) {
       if (cursor == n) {  // a fresh pass in a fresh order (Fisher-Yates)
         for (Eigen::Index i = n - 1; i > 0; --i)
@@ -131,9 +127,11 @@ double WindowGenerator::train(const WindowSet& raw, long steps, std::uint64_t se
         cursor = 0;
       }
       const Eigen::Index i = order[cursor++];
-      xb.row(r) = data.x.row(i);
-      cb.row(r) = data.cond.row(i);
-      tb[r] = data.start[i];
+      const int task = data.task(i);
+      data.copy_window(i, xb.row(r).data());
+      if (cfg_.standardize) standardizer_.encode_window(xb.row(r).data(), task, horizon());
+      cb(r, task) = 1.0f;
+      tb[r] = data.start(i);
     }
     const long long step_index = opt_.steps();  // before Adam increments it
     // On the team or alone, whichever is faster now (the same numbers either way): the small U-net's
@@ -143,7 +141,7 @@ double WindowGenerator::train(const WindowSet& raw, long steps, std::uint64_t se
       team_active = active;
       on_team.reset_second();
     }
-    const bool use_team = active > 1 && on_team.second(s);
+    const bool use_team = active > 1 && on_team.choose_second();
     const auto t0 = std::chrono::steady_clock::now();
     {
       const TeamScope scope(use_team ? team_ : nullptr);  // the net's layers and Adam find the team here

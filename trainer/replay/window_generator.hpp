@@ -64,8 +64,12 @@ class WindowGenerator {
   // `steps` optimiser steps on minibatches of `data`, in shuffled passes drawn from `seed`. on_progress
   // (steps done, steps, mean loss since the last call) is called every `report_every` steps and at the
   // end. Returns the mean loss of the last report interval.
-  double train(const WindowSet& data, long steps, std::uint64_t seed,
+  double train(const WindowSource& data, long steps, std::uint64_t seed,
                const std::function<void(long, long, double)>& on_progress, long report_every = 500);
+  double train(const WindowSet& data, long steps, std::uint64_t seed,
+               const std::function<void(long, long, double)>& on_progress, long report_every = 500) {
+    return train(WindowSource(data), steps, seed, on_progress, report_every);
+  }
 
   // Windows of the given tasks, from the EMA weights; starts are the trajectory timesteps to condition
   // on (ignored, and may be empty, without time conditioning). The result's start and task are filled.

@@ -57,6 +57,54 @@ void append_windows(WindowSet& a, const WindowSet& b) {
   std::copy(b.task.begin(), b.task.end(), a.task.begin() + n);
 }
 
+WindowSource::WindowSource(const Dataset& ds, const std::vector<int>& trajectories, int horizon)
+    : ds_(&ds), horizon_(horizon) {
+  if (horizon < 1) throw std::invalid_argument("WindowSource: horizon must be positive");
+  const std::vector<int> task_index = trajectory_task_indices(ds);
+  for (int t : trajectories) {
+    if (ds.trajectories[t].length < 1)
+      throw std::runtime_error("WindowSource: trajectory " + std::to_string(t) + " is empty");
+    const int windows = std::max(1, ds.trajectories[t].length - horizon + 1);
+    for (int j = 0; j < windows; ++j) real_.push_back({t, j, task_index[t]});
+  }
+}
+
+WindowSource::WindowSource(const WindowSet& stored) : horizon_(stored.horizon), stored_(&stored) {}
+
+void WindowSource::append(const WindowSet& stored) {
+  if (stored_) throw std::logic_error("WindowSource: one stored set at most");
+  if (stored.size() > 0 && stored.horizon != horizon_)
+    throw std::invalid_argument("WindowSource::append: horizons differ");
+  stored_ = &stored;
+}
+
+int WindowSource::task(Eigen::Index i) const {
+  const Eigen::Index n = static_cast<Eigen::Index>(real_.size());
+  return i < n ? real_[static_cast<size_t>(i)].task : stored_->task[static_cast<size_t>(i - n)];
+}
+
+double WindowSource::start(Eigen::Index i) const {
+  const Eigen::Index n = static_cast<Eigen::Index>(real_.size());
+  return i < n ? real_[static_cast<size_t>(i)].start : stored_->start[static_cast<size_t>(i - n)];
+}
+
+void WindowSource::copy_window(Eigen::Index i, float* x) const {
+  const Eigen::Index n = static_cast<Eigen::Index>(real_.size());
+  const int H = horizon_;
+  if (i >= n) {
+    const float* row = stored_->x.row(i - n).data();
+    std::copy(row, row + static_cast<Eigen::Index>(kObsDim) * H, x);
+    return;
+  }
+  const RealWindow& w = real_[static_cast<size_t>(i)];
+  const Trajectory& tr = ds_->trajectories[static_cast<size_t>(w.trajectory)];
+  for (int h = 0; h < H; ++h) {  // the frames make_windows takes, the last repeated past the end
+    const float* frame =
+        &tr.observations[static_cast<size_t>(std::min(w.start + h, tr.length - 1)) * kObsDim];
+    for (int c = 0; c < kObsDim; ++c) x[c * H + h] = frame[c];
+  }
+}
+
 WindowSet select_task_windows(const WindowSet& w, int task, int limit) {
   std::vector<Eigen::Index> rows;
   for (Eigen::Index i = 0; i < w.size(); ++i)

@@ -29,6 +29,37 @@ WindowSet make_windows(const Dataset& ds, const std::vector<int>& trajectories, 
 // Appends b's rows to a (same horizon).
 void append_windows(WindowSet& a, const WindowSet& b);
 
+// A generator's training set without a stored copy of every real window: the real windows are read
+// from their trajectories when a batch is drawn (stored, each frame would be held H times over: about
+// 2.5 KB a real state at H = 16, the largest share of a stage's memory, and one that grows with the
+// stage's data), followed by the rows of a stored (generated) set. Row i holds what row i of
+// make_windows(ds, trajectories, H) with the stored set appended would hold.
+class WindowSource {
+ public:
+  WindowSource(const Dataset& ds, const std::vector<int>& trajectories, int horizon);  // the real windows
+  explicit WindowSource(const WindowSet& stored);  // stored rows only (not copied: must outlive this)
+  // Appends a stored set's rows (not copied: it must outlive this; same horizon).
+  void append(const WindowSet& stored);
+
+  Eigen::Index size() const { return static_cast<Eigen::Index>(real_.size()) + stored_rows(); }
+  int horizon() const { return horizon_; }
+  int task(Eigen::Index i) const;
+  double start(Eigen::Index i) const;
+  // Row i's window, channel-major (39 * H numbers), into x.
+  void copy_window(Eigen::Index i, float* x) const;
+
+ private:
+  struct RealWindow {
+    int trajectory, start, task;
+  };
+  Eigen::Index stored_rows() const { return stored_ ? stored_->size() : 0; }
+
+  const Dataset* ds_ = nullptr;
+  int horizon_;
+  std::vector<RealWindow> real_;
+  const WindowSet* stored_ = nullptr;
+};
+
 // The rows of w whose task is `task`, at most `limit` of them, evenly spaced over the set (a fixed,
 // reproducible probe set).
 WindowSet select_task_windows(const WindowSet& w, int task, int limit);
