@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 namespace tdgr {
 
@@ -94,7 +95,25 @@ Status bind_task(Task& task) {
   if (s && m->nu < 2)
     s = Status::error(StatusCode::invalid_model, "%s: expected two gripper actuators", task.info_.scene_file);
   if (s) s = task.bind();
+  if (s) {  // Meta-World's construction-time previous frame: the scene's defaults
+    mj_forward(m, task.data());
+    task.write_frame(task.construction_frame_.data());
+    task.last_frame_ = task.construction_frame_;
+  }
   return s;
+}
+
+const char* reset_obs_name(ResetObs mode) { return mode == ResetObs::metaworld ? "metaworld" : "fresh"; }
+
+bool parse_reset_obs(const char* name, ResetObs* out) {
+  if (std::strcmp(name, "fresh") == 0) {
+    *out = ResetObs::fresh;
+  } else if (std::strcmp(name, "metaworld") == 0) {
+    *out = ResetObs::metaworld;
+  } else {
+    return false;
+  }
+  return true;
 }
 
 Vec3 Task::body_pos(int body) const {
@@ -188,6 +207,8 @@ void Task::write_frame(double frame[kFrameDim]) const {
 void Task::reset(std::uint64_t seed) {
   const mjModel* m = model();
   mjData* d = data();
+  if (observed_) std::copy(obs_.begin(), obs_.begin() + kFrameDim, last_frame_.begin());
+  observed_ = true;
   mj_resetData(m, d);
   for (int i = 0; i < mjNWARNING; ++i) warnings_seen_[i] = d->warning[i].number;
   // Start the hand where the mocap will hold it, so the 50 settling iterations only settle sag.
@@ -200,7 +221,10 @@ void Task::reset(std::uint64_t seed) {
   frozen_ = episode_faults_ != 0;
   steps_ = 0;
   write_frame(obs_.data());
-  std::copy(obs_.begin(), obs_.begin() + kFrameDim, obs_.begin() + kFrameDim);
+  if (reset_obs_ == ResetObs::metaworld)
+    std::copy(last_frame_.begin(), last_frame_.end(), obs_.begin() + kFrameDim);
+  else
+    std::copy(obs_.begin(), obs_.begin() + kFrameDim, obs_.begin() + kFrameDim);
   std::copy(goal_.begin(), goal_.end(), obs_.begin() + 2 * kFrameDim);
 }
 

@@ -82,4 +82,14 @@ const ChoiceSet<PacknetEval>& choice_set() {
   return s;
 }
 
+template <>
+const ChoiceSet<ResetObs>& choice_set() {
+  static const ChoiceSet<ResetObs> s{
+      "--reset-obs",
+      "reset observation",
+      {{ResetObs::fresh, "fresh", "the first observation's previous frame is its current frame"},
+       {ResetObs::metaworld, "metaworld", "it is the previous episode's last frame, as Meta-World's"}}};
+  return s;
+}
+
 }  // namespace tdgr

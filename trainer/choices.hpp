@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "tdgr/reset_obs.hpp"
+
 namespace tdgr {
 
 enum class Benchmark { CW10, CW20, BB10 };
@@ -56,6 +58,8 @@ template <>
 const ChoiceSet<GeneratorFamily>& choice_set();
 template <>
 const ChoiceSet<PacknetEval>& choice_set();
+template <>
+const ChoiceSet<ResetObs>& choice_set();  // the runtime's enum (tdgr/reset_obs.hpp)
 
 // "a, b, c"
 template <class E>

@@ -28,6 +28,7 @@ void collect_task(const TaskEntry& entry, int task_index, const CollectOptions& 
   Status status;
   auto task = entry.create(entry.info, &status);
   if (!task) throw std::runtime_error(status.what());
+  task->set_reset_obs(opt.reset_obs);
   ExpertController expert(entry.expert);
   EpisodeOptions eo;
   eo.max_steps = opt.max_steps;
@@ -88,6 +89,7 @@ Dataset collect_demonstrations(const CollectOptions& opt, std::vector<CollectSum
   Dataset ds;
   ds.max_steps = static_cast<std::uint32_t>(opt.max_steps);
   ds.actions_clipped = opt.clip_actions;
+  ds.reset_obs = opt.reset_obs;
   ds.seed = opt.seed;
   for (const TaskEntry* e : entries) ds.tasks.push_back(e->info.name);
 

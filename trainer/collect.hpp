@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "tdgr/reset_obs.hpp"
+
 #include "trainer/dataset.hpp"
 
 namespace tdgr {
@@ -17,6 +19,9 @@ struct CollectOptions {
   int max_attempts_per_task = 0;  // 0: 10 x per_task
   bool clip_actions = true;       // store what the env executes; false stores the expert's raw output
   std::uint64_t seed = 1;
+  // the first observation's previous frame (tdgr/task.hpp); metaworld carries it over between a task's
+  // attempts, in their order
+  ResetObs reset_obs = ResetObs::fresh;
   int threads = 2;  // tasks are spread over threads; the result does not depend on it
 };
 

@@ -93,6 +93,11 @@ const std::vector<ConfigField> kFields = {
       "keep only the N newest stage checkpoints (0: all)", "0"},
     F{"eval", "episodes", &R::eval_episodes, "--eval-episodes", "evaluation episodes per task"},
     F{"eval", "max_steps", &R::eval_max_steps},
+    // runs before the option started every episode fresh
+    F{"eval", "reset_obs", choice_member<&R::reset_obs>(), "--reset-obs",
+      "the first observation's previous frame, in collection and evaluation (metaworld: the previous "
+      "episode's last, as Meta-World)",
+      "\"fresh\""},
     F{"replay", "ratio", &R::replay_ratio, "--replay-ratio",
       "generated share r of the learner's data (tdgr, dgr, cril)"},
     F{"replay", "unet", &R::unet, "--unet", "generator U-net layout", nullptr, C::none, false,

@@ -43,6 +43,8 @@ std::string serialize_dataset(const Dataset& ds) {
   db.add_action_dim(kActionDim);
   db.add_max_steps(ds.max_steps);
   db.add_actions_clipped(ds.actions_clipped);
+  db.add_reset_obs(
+      static_cast<std::uint8_t>(ds.reset_obs == ResetObs::metaworld ? 1 : 0));  // 0 is not stored
   db.add_seed(ds.seed);
   db.add_tasks(tasks);
   db.add_trajectories(trajv);
@@ -103,6 +105,10 @@ Dataset parse_dataset(const std::string& file, const std::string& path) {
   Dataset ds;
   ds.max_steps = d->max_steps();
   ds.actions_clipped = d->actions_clipped();
+  if (d->reset_obs() > 1)
+    throw std::runtime_error(path + ": reset_obs: expected 0 (fresh) or 1 (metaworld), found " +
+                             std::to_string(d->reset_obs()));
+  ds.reset_obs = d->reset_obs() == 1 ? ResetObs::metaworld : ResetObs::fresh;
   ds.seed = d->seed();
   for (const auto* s : *d->tasks()) ds.tasks.push_back(s->str());
   ds.trajectories.reserve(d->trajectories()->size());

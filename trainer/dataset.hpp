@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "tdgr/reset_obs.hpp"
+
 namespace tdgr {
 
 constexpr std::uint32_t kDatasetSchemaVersion = 1;
@@ -23,6 +25,7 @@ struct Trajectory {
 struct Dataset {
   std::uint32_t max_steps = 200;
   bool actions_clipped = true;
+  ResetObs reset_obs = ResetObs::fresh;  // how its episodes' first observations were made
   std::uint64_t seed = 0;
   std::vector<std::string> tasks;  // one-hot order
   std::vector<Trajectory> trajectories;

@@ -46,18 +46,31 @@ std::vector<TaskEval> Evaluator::evaluate(const MlpView& policy, const std::vect
   for (auto& w : workers_) w->scratch.resize(policy.scratch_floats());
   EpisodeOptions eo;
   eo.max_steps = opt.max_steps;
-  // An episode depends only on its task and seed: run_episode resets the worker's task from the seed.
-  parallel_for(items.size(), static_cast<int>(workers_.size()), [&](size_t i, int w) {
+  // Episode i of a task: its seed, on worker w's object of that task.
+  auto run = [&](size_t i, int w) {
     Worker& worker = *workers_[static_cast<size_t>(w)];
     const int task_index = task_indices[i / per_task];
     const int owner_limit =
         opt.owner_limit.empty() ? kEveryOwner : opt.owner_limit[static_cast<size_t>(task_index)];
     PolicyController controller(policy, worker.scratch.data(), owner_limit);
     const int episode = static_cast<int>(i % per_task);
-    const EpisodeResult r = run_episode(worker.task(task_index), controller,
-                                        eval_episode_seed(opt.seed, task_index, episode), eo);
+    Task& task = worker.task(task_index);
+    task.set_reset_obs(opt.reset_obs);
+    if (opt.reset_obs == ResetObs::metaworld && episode == 0) task.forget_previous_episode();
+    const EpisodeResult r =
+        run_episode(task, controller, eval_episode_seed(opt.seed, task_index, episode), eo);
     items[i] = {r.success, r.steps};
-  });
+  };
+  if (opt.reset_obs == ResetObs::fresh) {
+    // An episode depends only on its task and seed: run_episode resets the worker's task from the seed.
+    parallel_for(items.size(), static_cast<int>(workers_.size()), run);
+  } else {
+    // An episode's first observation holds the last frame of the one before it: a task's episodes run
+    // in order on one object, from a construction-time frame (tasks in parallel).
+    parallel_for(task_indices.size(), static_cast<int>(workers_.size()), [&](size_t t, int w) {
+      for (size_t e = 0; e < per_task; ++e) run(t * per_task + e, w);
+    });
+  }
 
   std::vector<TaskEval> out(task_indices.size());
   for (size_t t = 0; t < task_indices.size(); ++t) {

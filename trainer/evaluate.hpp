@@ -16,6 +16,9 @@ struct EvalOptions {
   int max_steps = 200;
   std::uint64_t seed = 1;
   int threads = 2;
+  // the first observation's previous frame (tdgr/task.hpp); metaworld runs each task's episodes in order
+  // on one task object, from a construction-time frame, so that the result does not depend on threads
+  ResetObs reset_obs = ResetObs::fresh;
   // PackNet (a policy with owner masks): each CW10 task's owner limit (tdgr/mlp.hpp); empty: every
   // owned weight for every task.
   std::vector<int> owner_limit;

@@ -39,6 +39,14 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
+// A run evaluates its tasks as its demonstrations were collected.
+void check_reset_obs(const Dataset& ds, const RunConfig& cfg, const std::string& path) {
+  if (ds.reset_obs != cfg.reset_obs)
+    throw std::runtime_error(path + ": collected with --reset-obs " + reset_obs_name(ds.reset_obs) +
+                             ", but the run's is " + reset_obs_name(cfg.reset_obs) + " (pass --reset-obs " +
+                             reset_obs_name(ds.reset_obs) + ")");
+}
+
 Dataset obtain_data(RunConfig& cfg, const RunFolder& folder, ProgressLog& log) {
   std::string path = cfg.data_path;
   // A run folder that moved with the demonstrations it collected: they are where the folder is now.
@@ -52,6 +60,7 @@ Dataset obtain_data(RunConfig& cfg, const RunFolder& folder, ProgressLog& log) {
       co.per_task = cfg.demos_per_task;
       co.seed = cfg.data_seed;
       co.threads = cfg.threads;
+      co.reset_obs = cfg.reset_obs;
       save_dataset(path, collect_demonstrations(co, nullptr));
       json::Value f;
       f.set("file", path);
@@ -65,7 +74,9 @@ Dataset obtain_data(RunConfig& cfg, const RunFolder& folder, ProgressLog& log) {
     throw std::runtime_error(path + ": the dataset changed since the run started (checksum " + checksum +
                              ", config.json has " + cfg.data_checksum + ")");
   cfg.data_checksum = checksum;
-  return parse_dataset(bytes, path);
+  Dataset ds = parse_dataset(bytes, path);
+  check_reset_obs(ds, cfg, path);
+  return ds;
 }
 
 // What each stage will do, for the time-left estimate.
@@ -145,7 +156,8 @@ RunStart open_run_folder(RunConfig cfg, const RunOptions& opt, const RunFolder& 
     validate(cfg);
     // Absolute, so that `tdgr train --resume` finds it from any working directory.
     if (!cfg.data_path.empty()) cfg.data_path = fs::absolute(cfg.data_path).lexically_normal().string();
-    if (!cfg.data_path.empty()) load_dataset(cfg.data_path);  // a bad file fails before anything is written
+    // a bad file, or one collected otherwise, fails before anything is written
+    if (!cfg.data_path.empty()) check_reset_obs(load_dataset(cfg.data_path), cfg, cfg.data_path);
     if (!cfg.reference_run.empty()) load_reference_success(cfg.reference_run);
     if (folder.checkpoint_dir_in_use())
       throw std::runtime_error(opt.out_dir +
@@ -314,6 +326,7 @@ class TrainingRun {
     EvalOptions eo;
     eo.episodes = cfg_.eval_episodes;
     eo.max_steps = cfg_.eval_max_steps;
+    eo.reset_obs = cfg_.reset_obs;
     eo.seed = cfg_.seed;
     std::vector<double> row(kNumTasks, kNaN);
     // the learning's peak (the stage's reset is at its start), then the evaluation's on its own

@@ -61,6 +61,8 @@ struct RunConfig {
   // evaluation
   int eval_episodes = 100;
   int eval_max_steps = 200;
+  // the tasks' first observation, in collection and evaluation; a given dataset must have been collected so
+  ResetObs reset_obs = ResetObs::fresh;
 
   // generative replay (tdgr, dgr, cril): the generated share of the learner's data, the diffusion
   // generator and its training, and the replay sampler

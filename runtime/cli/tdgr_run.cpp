@@ -40,6 +40,7 @@ struct Options {
   double deadline_us = 0;
   bool realtime = false;
   bool allow_faults = false;
+  std::string reset_obs = "fresh";  // the first observation's previous frame (tdgr/reset_obs.hpp)
   // --realtime's start-up (tdgr/realtime.hpp) and pacing
   int cpu = -1;
   int fifo_priority = 0;
@@ -48,6 +49,12 @@ struct Options {
   bool no_warm = false;
   int warmup_episodes = -1;  // -1: one with --realtime, none otherwise
 };
+
+tdgr::ResetObs reset_obs_of(const Options& opt) {
+  tdgr::ResetObs mode = tdgr::ResetObs::fresh;
+  tdgr::parse_reset_obs(opt.reset_obs.c_str(), &mode);  // checked by the flag
+  return mode;
+}
 
 struct AlignedFree {
   void operator()(void* p) const { std::free(p); }
@@ -107,6 +114,7 @@ int run_experts(const Options& opt, const std::vector<const tdgr::TaskEntry*>& e
     tdgr::Status status;
     auto task = e->create(e->info, &status);
     if (!task) return fail(status.what());
+    task->set_reset_obs(reset_obs_of(opt));
     tdgr::ExpertController controller(e->expert);
     tdgr::EpisodeOptions eo;
     eo.max_steps = opt.max_steps;
@@ -248,6 +256,7 @@ int run_model(const Options& opt, const std::vector<const tdgr::TaskEntry*>& ent
     tdgr::Status st;
     auto task = e->create(e->info, &st);
     if (!task) return fail(st.what());
+    task->set_reset_obs(reset_obs_of(opt));
     TaskRun r;
     r.name = e->info.name;
     st = tdgr::plan_policy_run(model, task->model(), lo, &r.plan);
@@ -271,6 +280,7 @@ int run_model(const Options& opt, const std::vector<const tdgr::TaskEntry*>& ent
     // Warm-up: the caches, the branch predictors and the lazily bound library calls, then counting starts
     for (int ep = 0; ep < warmup; ++ep) loop.run_episode(tdgr::policy_episode_seed(seed, e->info.name, ep));
     loop.reset_stats();
+    task->forget_previous_episode();  // --reset-obs metaworld: counted episodes start as on a new task
     // The loop: nothing below allocates until the episodes are done.
     int successes = 0;
     long success_steps = 0;
@@ -631,6 +641,11 @@ int main(int argc, char** argv) {
                  "--model: untimed, uncounted episodes per task before the measured ones (default: 1 with "
                  "--realtime, else 0)")
       ->check(CLI::Range(0, 1000));
+  app.add_option("--reset-obs", opt.reset_obs,
+                 "the first observation's previous frame: fresh (its current frame) or metaworld (the "
+                 "previous episode's last, as Meta-World; match what the policy was trained on)")
+      ->check(CLI::IsMember({"fresh", "metaworld"}))
+      ->capture_default_str();
   app.add_flag("--allow-faults", opt.allow_faults,
                "--model: exit 0 even when the run had faults (non-finite outputs, MuJoCo faults; with "
                "--realtime also deadline misses and overruns), which otherwise exit 3");

@@ -5,6 +5,8 @@
 #include <stdexcept>
 
 #include "trainer/collect.hpp"
+#include "trainer/evaluate.hpp"
+#include "trainer/learner.hpp"
 
 using namespace tdgr;
 
@@ -54,4 +56,54 @@ TEST_CASE("collect: an unknown task is a clear error") {
   opt.tasks = {"push", "pish"};
   CHECK_THROWS_WITH_AS(collect_demonstrations(opt, nullptr), doctest::Contains("unknown task 'pish'"),
                        std::runtime_error);
+}
+
+TEST_CASE(
+    "reset obs metaworld: collected and evaluated with stale first frames, the same on 1 or 2 threads") {
+  CollectOptions opt;
+  opt.tasks = {"push", "handle-press-side"};
+  opt.per_task = 3;
+  opt.seed = 11;
+  opt.reset_obs = ResetObs::metaworld;
+  opt.threads = 2;
+  const Dataset a = collect_demonstrations(opt, nullptr);
+  opt.threads = 1;
+  CHECK(serialize_dataset(a) == serialize_dataset(collect_demonstrations(opt, nullptr)));
+  CHECK(a.reset_obs == ResetObs::metaworld);
+  opt.reset_obs = ResetObs::fresh;
+  const Dataset f = collect_demonstrations(opt, nullptr);
+  REQUIRE(a.trajectories.size() == f.trajectories.size());
+  for (size_t t = 0; t < a.trajectories.size(); ++t) {
+    const Trajectory& m = a.trajectories[t];
+    // the first frame's previous half is the attempt before's last frame, never the current frame
+    bool stale = false;
+    for (int i = 0; i < kFrameDim; ++i) stale |= m.observations[kFrameDim + i] != m.observations[i];
+    CHECK(stale);
+    // the current frames are those of the fresh episode with the same seed
+    CHECK(m.seed == f.trajectories[t].seed);
+    for (int i = 0; i < kFrameDim; ++i) CHECK(m.observations[i] == f.trajectories[t].observations[i]);
+  }
+  // the second kept trajectory's stale frame is the first one's final frame (the expert succeeded at once)
+  if (a.trajectories[1].attempt == 0 && a.trajectories[0].task == a.trajectories[1].task)
+    for (int i = 0; i < kFrameDim; ++i)
+      CHECK(a.trajectories[1].observations[kFrameDim + i] == a.trajectories[0].final_observation[i]);
+
+  // evaluation runs a task's episodes in order from a brand-new frame (a smoke of that path: an untrained
+  // policy fails every episode, so only a crash or a thread-dependent step count would show here)
+  LearnerConfig lc;
+  Learner policy(lc, 1);
+  EvalOptions eo;
+  eo.episodes = 3;
+  eo.max_steps = 20;
+  eo.reset_obs = ResetObs::metaworld;
+  Evaluator one(1), two(2);
+  const std::vector<TaskEval> r1 = one.evaluate(policy.view(), {0, 5}, eo),
+                              r2 = two.evaluate(policy.view(), {0, 5}, eo);
+  const std::vector<TaskEval> again = two.evaluate(policy.view(), {0, 5}, eo);  // objects reused
+  REQUIRE(r1.size() == 2);
+  for (size_t i = 0; i < r1.size(); ++i) {
+    CHECK(r1[i].successes == r2[i].successes);
+    CHECK(r1[i].steps == r2[i].steps);
+    CHECK(again[i].steps == r2[i].steps);
+  }
 }

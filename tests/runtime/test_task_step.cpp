@@ -73,3 +73,46 @@ TEST_CASE("learner input: 39 observation numbers then the task's one-hot") {
   for (int i = 0; i < kObsDim; ++i) CHECK(in[i] == static_cast<float>(task->observation()[i]));
   for (int i = 0; i < kNumTasks; ++i) CHECK(in[kObsDim + i] == (i == 7 ? 1.0f : 0.0f));
 }
+
+TEST_CASE("reset obs: fresh starts prev = current; metaworld carries the previous episode's last frame") {
+  auto fresh = test::make("push-wall"), mw = test::make("push-wall"), twin = test::make("push-wall");
+  mw->set_reset_obs(ResetObs::metaworld);
+  twin->set_reset_obs(ResetObs::metaworld);
+  fresh->reset(3);
+  for (int i = 0; i < kFrameDim; ++i) CHECK(fresh->observation()[kFrameDim + i] == fresh->observation()[i]);
+
+  // a brand-new object: the frame of its scene's defaults, not the placed episode's
+  mw->reset(3);
+  std::array<double, kFrameDim> construction{};
+  for (int i = 0; i < kFrameDim; ++i) construction[i] = mw->observation()[kFrameDim + i];
+  for (int i = 0; i < kFrameDim; ++i) CHECK(mw->observation()[i] == fresh->observation()[i]);  // same episode
+  CHECK(construction != std::array<double, kFrameDim>{});
+  bool differs = false;
+  for (int i = 0; i < kFrameDim; ++i) differs |= construction[i] != mw->observation()[i];
+  CHECK(differs);
+  CHECK(mw->observation()[2 * kFrameDim] == fresh->observation()[2 * kFrameDim]);  // the goal
+
+  const double a[4] = {0.3, -0.7, 0.5, 1.0};
+  for (int s = 0; s < 25; ++s) mw->step(a);
+  std::array<double, kFrameDim> last{};
+  for (int i = 0; i < kFrameDim; ++i) last[i] = mw->observation()[i];
+  mw->reset(4);
+  for (int i = 0; i < kFrameDim; ++i) CHECK(mw->observation()[kFrameDim + i] == last[i]);
+  // the next step's previous frame is the reset's current frame, as in fresh mode
+  const double first = mw->observation()[0];
+  mw->step(a);
+  CHECK(mw->observation()[kFrameDim] == first);
+
+  // forgetting makes the next episode start as on a brand-new object; the same sequence, the same bits
+  mw->forget_previous_episode();
+  mw->reset(9);
+  twin->reset(9);
+  for (int i = 0; i < kObsDim; ++i) CHECK(mw->observation()[i] == twin->observation()[i]);
+  for (int i = 0; i < kFrameDim; ++i) CHECK(mw->observation()[kFrameDim + i] == construction[i]);
+
+  ResetObs parsed = ResetObs::fresh;
+  CHECK(parse_reset_obs("metaworld", &parsed));
+  CHECK(parsed == ResetObs::metaworld);
+  CHECK_FALSE(parse_reset_obs("stale", &parsed));
+  CHECK(std::string(reset_obs_name(ResetObs::fresh)) == "fresh");
+}

@@ -69,6 +69,16 @@ TEST_CASE("dataset: round trip through a file and the Verifier") {
     CHECK(entry.path().string().find(".tmp.") == std::string::npos);
 }
 
+TEST_CASE("dataset: the reset observation mode round trips, and fresh is not stored") {
+  Dataset ds = small_dataset();
+  const std::string fresh = serialize_dataset(ds);
+  CHECK(parse_dataset(fresh, "f.tdgrd").reset_obs == ResetObs::fresh);
+  ds.reset_obs = ResetObs::metaworld;
+  const std::string mw = serialize_dataset(ds);
+  CHECK(mw != fresh);
+  CHECK(parse_dataset(mw, "f.tdgrd").reset_obs == ResetObs::metaworld);
+}
+
 TEST_CASE("dataset: a damaged file is refused by its checksum, one written before checksums still loads") {
   const std::string good = serialize_dataset(small_dataset());
   // A flipped bit in an observation is well-formed and in range: only the checksum can see it.

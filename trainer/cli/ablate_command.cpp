@@ -101,6 +101,7 @@ int run_ablate(const AblateArgs& args) {
       co.per_task = base.demos_per_task;
       co.seed = base.data_seed;
       co.threads = base.threads;
+      co.reset_obs = base.reset_obs;
       save_dataset(demos, collect_demonstrations(co, nullptr));
     }
     spec.settings.push_back(make_setting("--data", json::Value(demos), "--data"));

@@ -6,6 +6,7 @@
 #include "tdgr/checksum.hpp"
 #include "tdgr/task_registry.hpp"
 #include "trainer/atomic_file.hpp"
+#include "trainer/choices.hpp"
 
 #include "trainer/cli/commands.hpp"
 #include "trainer/expert_phases.hpp"
@@ -15,6 +16,7 @@ namespace tdgr {
 
 int run_collect(CollectArgs args) {
   args.options.clip_actions = !args.raw_actions;
+  args.options.reset_obs = parse_choice<ResetObs>(args.reset_obs);
   for (const std::string& name : args.options.tasks)
     if (!find_task(name))
       throw std::runtime_error("--tasks: unknown task '" + name + "'; valid tasks: " + task_names());
@@ -107,9 +109,11 @@ int run_data_info(const std::string& path, bool compare) {
   char checksum[96];
   describe_checksum(check_checksum_footer(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()),
                     checksum, sizeof checksum);
-  std::printf("%s: verified; %zu trajectories, %zu tasks, max_steps %u, actions %s, seed %llu\n",
-              path.c_str(), ds.trajectories.size(), ds.tasks.size(), ds.max_steps,
-              ds.actions_clipped ? "clipped" : "raw", static_cast<unsigned long long>(ds.seed));
+  std::printf(
+      "%s: verified; %zu trajectories, %zu tasks, max_steps %u, actions %s, seed %llu, reset-obs %s\n",
+      path.c_str(), ds.trajectories.size(), ds.tasks.size(), ds.max_steps,
+      ds.actions_clipped ? "clipped" : "raw", static_cast<unsigned long long>(ds.seed),
+      reset_obs_name(ds.reset_obs));
   std::printf("  checksum %s\n", checksum);
   for (size_t i = 0; i < ds.tasks.size(); ++i) {
     int n = 0;

@@ -14,6 +14,7 @@ struct CollectArgs {
   std::string out;
   CollectOptions options;
   bool raw_actions = false;
+  std::string reset_obs = "fresh";
 };
 
 // tdgr train: preset first, then the flags the user gave (recorded by name in `overrides`).

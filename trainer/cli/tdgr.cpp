@@ -81,6 +81,11 @@ int main(int argc, char** argv) {
   c->add_option("--threads", collect.options.threads, "worker threads")->check(CLI::Range(1, 256));
   c->add_flag("--raw-actions", collect.raw_actions,
               "store the experts' unclipped actions (as the reference data) instead of clipped to [-1, 1]");
+  c->add_option("--reset-obs", collect.reset_obs,
+                "first observation's previous frame: fresh (its current frame) or metaworld (the previous "
+                "attempt's last, as Meta-World)")
+      ->check(CLI::IsMember({"fresh", "metaworld"}))
+      ->capture_default_str();
 
   tdgr::TrainArgs train;
   CLI::App* tr = app.add_subcommand("train", "run the continual-learning protocol and write a run directory");

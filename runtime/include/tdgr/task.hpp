@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <memory>
 
+#include "tdgr/reset_obs.hpp"
 #include "tdgr/rng.hpp"
 #include "tdgr/scene.hpp"
 #include "tdgr/status.hpp"
@@ -64,6 +65,13 @@ class Task {
   // Meta-World reset (§1.3): simulator reset, 50 hand-settling iterations, seeded task placement,
   // forward kinematics, previous frame = current frame. Never allocates.
   void reset(std::uint64_t seed);
+  void set_reset_obs(ResetObs mode) { reset_obs_ = mode; }
+  ResetObs reset_obs() const { return reset_obs_; }
+  // With ResetObs::metaworld: the next reset's previous frame is the construction-time frame again.
+  void forget_previous_episode() {
+    last_frame_ = construction_frame_;
+    observed_ = false;
+  }
 
   // One env step (§1.2). The action is clipped to [-1, 1]. A non-finite action is rejected: nothing is
   // simulated and kFaultNonFiniteAction is returned. After any MuJoCo fault the episode is frozen
@@ -141,6 +149,11 @@ class Task {
   int right_tip_ = -1, left_tip_ = -1;
   std::array<int, mjNWARNING> warnings_seen_{};
   std::array<double, kObsDim> obs_{};
+  ResetObs reset_obs_ = ResetObs::fresh;
+  // ResetObs::metaworld: the frame the next reset puts in the previous-frame half (the last frame of the
+  // previous episode), and the frame of the scene's defaults (set when the task is bound).
+  std::array<double, kFrameDim> last_frame_{}, construction_frame_{};
+  bool observed_ = false;  // an episode has been reset since construction or forget_previous_episode()
   int steps_ = 0;
   bool frozen_ = false;
   std::uint32_t episode_faults_ = 0;
