@@ -8,7 +8,8 @@
 # smoke presets differ in that one value). THREADS (default 1) is every run's --threads; ONLY="tdgr dgr"
 # keeps the named points alone (e.g. THREADS=2 ONLY="tdgr dgr" EXTRA_FLAGS="--unet quarter": the
 # generator's thread team on a layout large enough to split); NEW_THREADS sets the new side's alone
-# (one binary against itself: THREADS=1 NEW_THREADS=2).
+# (one binary against itself: THREADS=1 NEW_THREADS=2). NEW_FIELDS="eval.reset_obs" leaves config.json
+# fields that only the new binary writes out of the comparison.
 set -euo pipefail
 old="$1"; new="$2"; data="${3:-}"
 work="$(mktemp -d)"
@@ -50,10 +51,18 @@ for point in "${points[@]}"; do
     mv "$work/run" "$work/$method-$side"
   done
   same=yes
-  config() {  # config.json, less the thread count when the sides' differ (it only sets the speed)
-    if [ -n "${NEW_THREADS:-}" ]; then
-      python3 -c 'import json, sys; c = json.load(open(sys.argv[1])); c.pop("threads", None); print(json.dumps(c))' "$1"
-    else cat "$1"; fi
+  config() {  # config.json, less the thread count when the sides' differ (it only sets the speed) and
+    # less the fields named in NEW_FIELDS (dotted, e.g. "eval.reset_obs": a setting the old binary lacks)
+    drop="${NEW_FIELDS:-}"; [ -n "${NEW_THREADS:-}" ] && drop="$drop threads"
+    python3 -c '
+import collections, json, sys
+c = json.load(open(sys.argv[1]), object_pairs_hook=collections.OrderedDict)
+for path in sys.argv[2].split():
+    *parents, leaf = path.split(".")
+    d = c
+    for p in parents: d = d.get(p, {})
+    d.pop(leaf, None)
+print(json.dumps(c))' "$1" "$drop"
   }
   [ "$(config "$work/$method-old/config.json")" = "$(config "$work/$method-new/config.json")" ] ||
     same="no (config.json)"
