@@ -74,7 +74,7 @@ TEST_CASE("learner input: 39 observation numbers then the task's one-hot") {
   for (int i = 0; i < kNumTasks; ++i) CHECK(in[kObsDim + i] == (i == 7 ? 1.0f : 0.0f));
 }
 
-TEST_CASE("reset obs: fresh starts prev = current; metaworld carries the previous episode's last frame") {
+TEST_CASE("reset obs: fresh starts prev = current, metaworld carries the previous episode's last frame") {
   auto fresh = test::make("push-wall"), mw = test::make("push-wall"), twin = test::make("push-wall");
   mw->set_reset_obs(ResetObs::metaworld);
   twin->set_reset_obs(ResetObs::metaworld);
