@@ -61,6 +61,7 @@ if [ -n "$run" ]; then
   section "Control loop latency ($run)" bench/loop_latency.sh "$run" "$episodes" "$build"
   section "Scaling projection to 64 threads ($run; a model)" python3 scripts/scaling-projection.py "$run"
 fi
+chmod 644 "$tmp"  # mktemp made it private
 mv -f "$tmp" "$out"
 trap - EXIT
 echo "bench-report.sh: wrote $out" >&2
