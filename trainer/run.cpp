@@ -400,7 +400,7 @@ class TrainingRun {
     if (held_out_.trajectories.empty()) {
       log_.status("collecting held-out demonstrations for the replay-fidelity measures");
       held_out_ = collect_held_out(cfg_.data_seed, std::min(kFidelityHeldOutPerTask, cfg_.demos_per_task),
-                                   cfg_.threads);
+                                   cfg_.threads, cfg_.reset_obs);  // collected as the run's data
     }
     return held_out_;
   }

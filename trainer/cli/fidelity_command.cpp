@@ -36,8 +36,8 @@ int run_fidelity(const std::string& run_dir, int stage) {
     method->load_state(ck.models, f);
     if (data.trajectories.empty()) {
       data = load_dataset(cfg.data_path);
-      held_out =
-          collect_held_out(cfg.data_seed, std::min(kFidelityHeldOutPerTask, cfg.demos_per_task), cfg.threads);
+      held_out = collect_held_out(cfg.data_seed, std::min(kFidelityHeldOutPerTask, cfg.demos_per_task),
+                                  cfg.threads, cfg.reset_obs);
     }
     for (const TaskFidelity& t : method->replay_fidelity(data, held_out))
       std::printf("| %u | %s | %.2f | %.4f (%.4f) | %.4f (%.4f) | %.3f |\n", ck.stages_done,

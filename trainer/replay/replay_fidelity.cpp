@@ -212,8 +212,9 @@ std::string fidelity_summary(const std::vector<TaskFidelity>& tasks) {
   return buf;
 }
 
-Dataset collect_held_out(std::uint64_t data_seed, int per_task, int threads) {
+Dataset collect_held_out(std::uint64_t data_seed, int per_task, int threads, ResetObs reset_obs) {
   CollectOptions co;
+  co.reset_obs = reset_obs;
   co.per_task = per_task;
   co.seed = derive_seed(data_seed, "fidelity/held-out");
   co.threads = threads;

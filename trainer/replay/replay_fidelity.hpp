@@ -64,8 +64,10 @@ std::string fidelity_summary(const std::vector<TaskFidelity>& tasks);
 
 // Held-out expert trajectories a task for the probes (fewer when a run collects fewer demonstrations).
 constexpr int kFidelityHeldOutPerTask = 20;
-// Held-out demonstrations for the probes: `per_task` fresh expert trajectories a task from a seed
-// stream disjoint from collection's and evaluation's.
-Dataset collect_held_out(std::uint64_t data_seed, int per_task, int threads);
+// Held-out demonstrations for the probes: `per_task` new expert trajectories a task from a seed
+// stream disjoint from collection's and evaluation's, their first observations made as the run's data
+// were (reset_obs).
+Dataset collect_held_out(std::uint64_t data_seed, int per_task, int threads,
+                         ResetObs reset_obs = ResetObs::fresh);
 
 }  // namespace tdgr
