@@ -98,7 +98,6 @@ Status bind_task(Task& task) {
   if (s) {  // Meta-World's construction-time previous frame: the scene's defaults
     mj_forward(m, task.data());
     task.write_frame(task.construction_frame_.data());
-    task.last_frame_ = task.construction_frame_;
   }
   return s;
 }
@@ -207,7 +206,9 @@ void Task::write_frame(double frame[kFrameDim]) const {
 void Task::reset(std::uint64_t seed) {
   const mjModel* m = model();
   mjData* d = data();
-  if (observed_) std::copy(obs_.begin(), obs_.begin() + kFrameDim, last_frame_.begin());
+  // Meta-World's previous frame: the last one observed (before write_frame below replaces it)
+  std::array<double, kFrameDim> previous = construction_frame_;
+  if (observed_) std::copy(obs_.begin(), obs_.begin() + kFrameDim, previous.begin());
   observed_ = true;
   mj_resetData(m, d);
   for (int i = 0; i < mjNWARNING; ++i) warnings_seen_[i] = d->warning[i].number;
@@ -222,7 +223,7 @@ void Task::reset(std::uint64_t seed) {
   steps_ = 0;
   write_frame(obs_.data());
   if (reset_obs_ == ResetObs::metaworld)
-    std::copy(last_frame_.begin(), last_frame_.end(), obs_.begin() + kFrameDim);
+    std::copy(previous.begin(), previous.end(), obs_.begin() + kFrameDim);
   else
     std::copy(obs_.begin(), obs_.begin() + kFrameDim, obs_.begin() + kFrameDim);
   std::copy(goal_.begin(), goal_.end(), obs_.begin() + 2 * kFrameDim);

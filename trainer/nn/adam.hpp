@@ -97,6 +97,7 @@ class Adam {
   Adam() = default;
   Adam(ParamList<T> params, AdamConfig cfg) : params_(std::move(params)), cfg_(cfg) {
     for (Param<T>* p : params_) {
+      total_ += p->value.size();
       m_.push_back(Matrix<T>::Zero(p->value.rows(), p->value.cols()));
       v_.push_back(Matrix<T>::Zero(p->value.rows(), p->value.cols()));
     }
@@ -107,9 +108,7 @@ class Adam {
   // whichever runs it).
   void step(ThreadTeam* team = nullptr) {
     const AdamKernel<T> kernel(begin_step());
-    Eigen::Index total = 0;
-    for (const Param<T>* p : params_) total += p->value.size();
-    if (total < team_tuning().min_optimizer_elements) team = nullptr;
+    if (total_ < team_tuning().min_optimizer_elements) team = nullptr;
     team_run(team, static_cast<int>(params_.size()), [&](int i) {
       kernel.run(params_[i]->value.data(), params_[i]->grad.data(), m_[i].data(), v_[i].data(),
                  params_[i]->value.size());
@@ -143,6 +142,7 @@ class Adam {
 
  private:
   ParamList<T> params_;
+  Eigen::Index total_ = 0;  // parameters in params_
   AdamConfig cfg_;
   std::vector<Matrix<T>> m_, v_;
   long long t_ = 0;

@@ -7,7 +7,7 @@
 // its rows are the kernel's columns, in blocks of 4; a run that starts on a multiple of the block keeps
 // every element in the kind of block it had, and the depth (the sum) is never split. Measured over
 // thousands of shapes for float and double with SSE2, AVX2 and AVX-512, and held by
-// tests/unit/test_team_product.cpp on every build (a future Eigen that broke it fails the test rather
+// tests/trainer/test_thread_team.cpp on every build (a future Eigen that broke it fails the test rather
 // than changing a run). So a product here is bit-identical to the plain `dst = lhs * rhs` for every number
 // of active workers, and so are the runs that use it.
 #include <algorithm>

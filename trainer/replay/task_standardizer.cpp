@@ -46,23 +46,24 @@ void TaskStandardizer::fit_new_tasks(const Dataset& ds, const std::vector<int>& 
   }
 }
 
+void TaskStandardizer::check_task(int k, const char* what) const {
+  if (k < 0 || k >= kNumTasks || !fitted(k))
+    throw std::logic_error(std::string("TaskStandardizer::") + what + ": task " + std::to_string(k) +
+                           " has no fitted standardisation");
+}
+
 void TaskStandardizer::check_row_tasks(const WindowSet& w, const char* what) const {
-  for (int k : w.task)
-    if (k < 0 || k >= kNumTasks || !fitted(k))
-      throw std::logic_error(std::string("TaskStandardizer::") + what + ": task " + std::to_string(k) +
-                             " has no fitted standardisation");
+  for (int k : w.task) check_task(k, what);
 }
 
 void TaskStandardizer::encode(WindowSet& w) const {
-  check_row_tasks(w, "encode");
+  check_row_tasks(w, "encode");  // every row first: a set is encoded whole or not at all
   for (Eigen::Index i = 0; i < w.size(); ++i)
     encode_window(w.x.row(i).data(), w.task[static_cast<size_t>(i)], w.horizon);
 }
 
 void TaskStandardizer::encode_window(float* x, int task, int horizon) const {
-  if (task < 0 || task >= kNumTasks || !fitted(task))
-    throw std::logic_error("TaskStandardizer::encode: task " + std::to_string(task) +
-                           " has no fitted standardisation");
+  check_task(task, "encode");
   for (int c = 0; c < kObsDim; ++c) {
     const float m = mean_(task, c), inv = 1.0f / scale_(task, c);
     for (int h = 0; h < horizon; ++h) x[c * horizon + h] = (x[c * horizon + h] - m) * inv;

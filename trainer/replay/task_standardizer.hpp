@@ -46,6 +46,7 @@ class TaskStandardizer {
   TaskStandardizer();
 
  private:
+  void check_task(int task, const char* what) const;
   void check_row_tasks(const WindowSet& w, const char* what) const;
   nn::Matrix<float> mean_, scale_;
 };

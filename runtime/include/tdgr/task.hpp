@@ -68,10 +68,7 @@ class Task {
   void set_reset_obs(ResetObs mode) { reset_obs_ = mode; }
   ResetObs reset_obs() const { return reset_obs_; }
   // With ResetObs::metaworld: the next reset's previous frame is the construction-time frame again.
-  void forget_previous_episode() {
-    last_frame_ = construction_frame_;
-    observed_ = false;
-  }
+  void forget_previous_episode() { observed_ = false; }
 
   // One env step (§1.2). The action is clipped to [-1, 1]. A non-finite action is rejected: nothing is
   // simulated and kFaultNonFiniteAction is returned. After any MuJoCo fault the episode is frozen
@@ -150,9 +147,9 @@ class Task {
   std::array<int, mjNWARNING> warnings_seen_{};
   std::array<double, kObsDim> obs_{};
   ResetObs reset_obs_ = ResetObs::fresh;
-  // ResetObs::metaworld: the frame the next reset puts in the previous-frame half (the last frame of the
-  // previous episode), and the frame of the scene's defaults (set when the task is bound).
-  std::array<double, kFrameDim> last_frame_{}, construction_frame_{};
+  // ResetObs::metaworld: the frame of the scene's defaults (set when the task is bound), which the next
+  // reset shows as the previous frame unless an episode was reset since (then: obs_'s current frame).
+  std::array<double, kFrameDim> construction_frame_{};
   bool observed_ = false;  // an episode has been reset since construction or forget_previous_episode()
   int steps_ = 0;
   bool frozen_ = false;
