@@ -81,7 +81,7 @@ if want cw20bb10; then  # tables (b) and (c): t-DGR and DGR on BB10 and CW20
   B="--data runs/cw10.tdgrd --preset default"
   for s in ${SEEDS:-1 2 3}; do
     for m in ${METHODS:-tdgr dgr}; do
-      for bench in bb10 cw20; do
+      for bench in ${BENCHES:-bb10 cw20}; do
         name=$m; [ "$m" = tdgr ] && name=tdgrcos
         scripts/experiment.sh runs/$name-$bench-s$s --method "$m" --seed "$s" $B --benchmark $bench
       done

@@ -86,8 +86,17 @@ float Learner::compute_gradients(const nn::Matrix<float>& x, const nn::Matrix<fl
 }
 
 void Learner::predict(const nn::Matrix<float>& x, nn::Matrix<float>& y) {
+  nn::ensure_shape(y, x.rows(), cfg_.output_dim);
+  predict_rows(x, 0, x.rows(), y);
+}
+
+void Learner::predict_rows(const nn::Matrix<float>& x, Eigen::Index first, Eigen::Index count,
+                           nn::Matrix<float>& y) {
   if (x.cols() != cfg_.input_dim)
     throw std::runtime_error("learner: predict needs " + std::to_string(cfg_.input_dim) + " inputs per row");
+  if (first < 0 || count < 0 || first + count > x.rows() || y.rows() != x.rows() ||
+      y.cols() != cfg_.output_dim)
+    throw std::logic_error("learner: predict_rows: rows out of range or y not shaped like x's outputs");
   std::vector<LayerRef>& refs = engine_->refs();
   for (size_t l = 0; l < layers_.size(); ++l) {
     refs[l].in = layers_[l].in();
@@ -95,11 +104,7 @@ void Learner::predict(const nn::Matrix<float>& x, nn::Matrix<float>& y) {
     refs[l].w = layers_[l].weight.value.data();
     refs[l].b = layers_[l].bias.value.data();
   }
-  if (x.rows() == 0) {
-    nn::ensure_shape(y, 0, cfg_.output_dim);
-    return;
-  }
-  engine_->predict(x, y);
+  if (count > 0) engine_->predict_rows(x, first, count, y);
 }
 
 MlpView Learner::view() const {

@@ -59,6 +59,9 @@ class Learner {
   float compute_gradients(const nn::Matrix<float>& x, const nn::Matrix<float>& target);
   // Batched forward (rows are samples), for labelling generated states and for losses.
   void predict(const nn::Matrix<float>& x, nn::Matrix<float>& y);
+  // Rows [first, first + count) of x into the same rows of y (y already x.rows() x output_dim), each as
+  // predict would give it for those rows alone.
+  void predict_rows(const nn::Matrix<float>& x, Eigen::Index first, Eigen::Index count, nn::Matrix<float>& y);
 
   MlpView view() const;
   nn::ParamList<float> params();

@@ -7,10 +7,15 @@
 
 namespace tdgr {
 
-SampleSet make_samples(const Dataset& ds, const std::vector<int>& trajectories) {
-  const std::vector<int> task_index = trajectory_task_indices(ds);
+Eigen::Index count_samples(const Dataset& ds, const std::vector<int>& trajectories) {
   Eigen::Index n = 0;
   for (int t : trajectories) n += ds.trajectories[t].length;
+  return n;
+}
+
+SampleSet make_samples(const Dataset& ds, const std::vector<int>& trajectories, Eigen::Index extra_rows) {
+  const std::vector<int> task_index = trajectory_task_indices(ds);
+  const Eigen::Index n = count_samples(ds, trajectories) + extra_rows;
   SampleSet s;
   s.inputs.setZero(n, kInputDim);
   s.targets.setZero(n, kActionDim);

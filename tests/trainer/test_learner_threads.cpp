@@ -7,6 +7,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include "tdgr/mlp.hpp"
@@ -233,6 +235,30 @@ TEST_CASE("learner threads: predict equals the runtime forward for batches of 1,
       CHECK(worst < 1e-5);
     }
   }
+}
+
+TEST_CASE("learner threads: predict_rows labels a row range as predict labels those rows alone") {
+  // A replay is labelled in the tail of the stage's training set: its rows must get the arithmetic they
+  // would get as a set of their own, across predict's 256-row chunks, bit for bit.
+  Learner learner(odd_config(2), 43);
+  Rng rng(44);
+  const nn::Matrix<float> all = random_batch(700, odd_config(2).input_dim, rng);
+  for (const auto& range : {std::pair<Eigen::Index, Eigen::Index>{0, 700}, {37, 600}, {450, 250}, {699, 1}}) {
+    const Eigen::Index first = range.first, count = range.second;
+    CAPTURE(first);
+    const nn::Matrix<float> part = all.middleRows(first, count);
+    nn::Matrix<float> alone,
+        tail = nn::Matrix<float>::Constant(all.rows(), learner.config().output_dim, -7.0f);
+    learner.predict(part, alone);
+    learner.predict_rows(all, first, count, tail);
+    CHECK(tail.middleRows(first, count) == alone);
+    CHECK((tail.topRows(first).array() == -7.0f).all());  // rows outside the range are left alone
+    CHECK((tail.bottomRows(all.rows() - first - count).array() == -7.0f).all());
+  }
+  nn::Matrix<float> wrong(3, learner.config().output_dim);
+  CHECK_THROWS_AS(learner.predict_rows(all, 0, 10, wrong), std::logic_error);
+  nn::Matrix<float> y(all.rows(), learner.config().output_dim);
+  CHECK_THROWS_AS(learner.predict_rows(all, 690, 20, y), std::logic_error);
 }
 
 TEST_CASE("learner threads: a learner's workers start and stop cleanly, idle or after work") {

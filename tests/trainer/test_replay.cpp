@@ -11,6 +11,7 @@
 #include "trainer/replay/replay_plan.hpp"
 #include "trainer/replay/window_generator.hpp"
 #include "trainer/replay/windows.hpp"
+#include "trainer/samples.hpp"
 
 using namespace tdgr;
 
@@ -199,6 +200,18 @@ TEST_CASE("replay plan: t-DGR whole trajectories, DGR i.i.d. windows") {
   CHECK(in.rows() == p.states());
   // row 16 is the second window's frame 8 (timestep 16) of the first hammer trajectory
   for (int c = 0; c < kObsDim; ++c) CHECK(in(16, c) == g.x(1, c * 16 + 8));
+  // written after a stage's real pairs, as the trainer does: the same rows, the real ones untouched
+  const std::vector<int> own = {1, 2};
+  const Eigen::Index real = count_samples(ds, own);
+  SampleSet joined = make_samples(ds, own, p.states());
+  const SampleSet real_only = make_samples(ds, own);
+  CHECK(joined.size() == real + p.states());
+  CHECK((joined.inputs.bottomRows(p.states()).array() == 0.0f).all());
+  write_planned_inputs(g, p, joined.inputs, real);
+  CHECK(joined.inputs.bottomRows(p.states()) == in);
+  CHECK(joined.inputs.topRows(real) == real_only.inputs);
+  CHECK(joined.targets.topRows(real) == real_only.targets);
+  CHECK_THROWS_AS(write_planned_inputs(g, p, joined.inputs, real + 1), std::logic_error);
 
   WindowGenerator d = make_unet_generator("tiny", 16, false, gt, 3);
   d.record_real(ds, {0, 1, 2});

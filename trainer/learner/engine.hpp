@@ -81,10 +81,11 @@ class Learner::Engine {
     return loss_;
   }
 
-  void predict(const nn::Matrix<float>& x, nn::Matrix<float>& y) {
-    nn::ensure_shape(y, x.rows(), dims_.back());
-    for (Index start = 0; start < x.rows(); start += kPredictChunk) {
-      const int B = static_cast<int>(std::min<Index>(kPredictChunk, x.rows() - start));
+  // Rows [first, first + count) of x into the same rows of y (shaped by the caller), in chunks counted
+  // from `first`: the rows get the arithmetic they would get as a matrix of their own.
+  void predict_rows(const nn::Matrix<float>& x, Index first, Index count, nn::Matrix<float>& y) {
+    for (Index start = first; start < first + count; start += kPredictChunk) {
+      const int B = static_cast<int>(std::min<Index>(kPredictChunk, first + count - start));
       reserve(B);
       B_ = B;
       stage_input(x.middleRows(start, B), B);

@@ -40,11 +40,13 @@ class GanReplay final : public Method {
     const RunConfig& cfg = ctx.config;
     const Stage& stage = ctx.stages[ctx.stage];
     StageReporter report(ctx);
-    SampleSet samples = make_samples(ctx.data, stage.trajectories);
+    SampleSet samples;  // the stage's real pairs, then the labelled replay
     WindowSet states = make_windows(ctx.data, stage.trajectories, 1);
     const std::vector<int> replayed = gan_.seen_tasks();
-    if (!replayed.empty()) {
-      const long long real = samples.size();
+    if (replayed.empty()) {
+      samples = make_samples(ctx.data, stage.trajectories);
+    } else {
+      const long long real = count_samples(ctx.data, stage.trajectories);
       ctx.replay_s = timed([&] {
         const long long share =
             replay_samples_per_task(cfg.replay_ratio, real, static_cast<int>(replayed.size()));
@@ -52,11 +54,12 @@ class GanReplay final : public Method {
             1, gan_.time_conditioned(), [this](int k) { return gan_.max_length(k); }, replayed, share);
         const WindowSet generated =
             gan_.sample(plan.tasks, plan.starts, stage_seed(cfg, ctx.stage, "replay/gan"));
-        SampleSet gen_samples = label_with_learner(ctx.learner, planned_inputs(generated, plan));
-        report.phase("replay", replay_record(replayed, real, static_cast<long long>(gen_samples.size())),
-                     "replay: " + std::to_string(gen_samples.size()) + " GAN states of " +
+        samples = make_samples(ctx.data, stage.trajectories, plan.states());
+        write_planned_inputs(generated, plan, samples.inputs, real);
+        label_replayed(ctx.learner, samples, real);
+        report.phase("replay", replay_record(replayed, real, plan.states()),
+                     "replay: " + std::to_string(plan.states()) + " GAN states of " +
                          std::to_string(replayed.size()) + " tasks");
-        append_samples(samples, gen_samples);
         append_windows(states, generated);
       });
     }

@@ -21,9 +21,11 @@
 //            stage's trajectories, as a method that stores real data must: the same results as the
 //            oracle, with the memory a growing replay buffer takes (the bounded-memory contrast).
 // Generated windows (with their starts) join the generator's training set for the stage, beside the
-// real windows of the stage's own data (read from the dataset as batches are drawn, not copied).
+// real windows of the stage's own data (read from the dataset as batches are drawn, not copied); the
+// labelled states are written straight after the stage's real pairs in the learner's training set.
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <memory>
 #include <stdexcept>
@@ -63,21 +65,23 @@ class WindowReplay final : public Method {
     const RunConfig& cfg = ctx.config;
     const Stage& stage = ctx.stages[ctx.stage];
     StageReporter report(ctx);
-    SampleSet samples = make_samples(ctx.data, stage.trajectories);
     // the stage's real windows, read from the dataset, then the generated ones (windows.hpp)
     WindowSource windows(ctx.data, stage.trajectories, gen_.horizon());
     WindowSet gen_windows;
+    SampleSet samples;  // the stage's real pairs, then the labelled replay
     const std::vector<int> replayed = gen_.seen_tasks();
-    if (!replayed.empty()) {
-      const long long real = samples.size();
+    if (replayed.empty()) {
+      samples = make_samples(ctx.data, stage.trajectories);
+    } else {
+      const long long real = count_samples(ctx.data, stage.trajectories);
       ctx.replay_s = timed([&] {
-        SampleSet gen_samples = generate(ctx, replayed, real, gen_windows);
-        json::Value f = replay_record(replayed, real, static_cast<long long>(gen_samples.size()));
+        samples = replay(ctx, replayed, real, gen_windows);
+        const long long generated = samples.size() - real;
+        json::Value f = replay_record(replayed, real, generated);
         f.set("generated_windows", static_cast<long long>(gen_windows.size()));
         report.phase("replay", f,
-                     "replay: " + std::to_string(gen_samples.size()) + " states of " +
+                     "replay: " + std::to_string(generated) + " states of " +
                          std::to_string(replayed.size()) + " tasks");
-        append_samples(samples, gen_samples);
         windows.append(gen_windows);
       });
     }
@@ -141,23 +145,31 @@ class WindowReplay final : public Method {
   }
 
  private:
-  SampleSet generate(StageContext& ctx, const std::vector<int>& replayed, long long real, WindowSet& out) {
+  // The stage's `real` pairs followed by the replayed states, labelled by the previous learner, and the
+  // generated windows (none from stored replay) into `out`. The set is allocated once, after the replay
+  // is drawn, at its final size: no second copy of it is held while the two are joined.
+  SampleSet replay(StageContext& ctx, const std::vector<int>& replayed, long long real, WindowSet& out) {
     const RunConfig& cfg = ctx.config;
+    const std::vector<int>& own = ctx.stages[ctx.stage].trajectories;
     const long long share =
         replay_samples_per_task(cfg.replay_ratio, real, static_cast<int>(replayed.size()));
-    if (buffered_) {
-      fill_buffer(ctx);
-      return label_with_learner(ctx.learner,
-                                oracle_replay_inputs(buffer_, buffer_stages_, ctx.stage, replayed, share,
-                                                     stage_seed(cfg, ctx.stage, "replay/oracle")));
+    SampleSet s;
+    if (oracle_) {
+      const std::uint64_t seed = stage_seed(cfg, ctx.stage, "replay/oracle");
+      if (buffered_) fill_buffer(ctx);
+      const nn::Matrix<float> inputs =
+          buffered_ ? oracle_replay_inputs(buffer_, buffer_stages_, ctx.stage, replayed, share, seed)
+                    : oracle_replay_inputs(ctx.data, ctx.stages, ctx.stage, replayed, share, seed);
+      s = make_samples(ctx.data, own, inputs.rows());
+      s.inputs.bottomRows(inputs.rows()) = inputs;
+    } else {
+      const ReplayPlan plan = plan_replay(gen_, replayed, share);
+      out = gen_.sample(plan.tasks, plan.starts, replay_sample_options(cfg, ctx.stage));
+      s = make_samples(ctx.data, own, plan.states());
+      write_planned_inputs(out, plan, s.inputs, real);
     }
-    if (oracle_)
-      return label_with_learner(ctx.learner,
-                                oracle_replay_inputs(ctx.data, ctx.stages, ctx.stage, replayed, share,
-                                                     stage_seed(cfg, ctx.stage, "replay/oracle")));
-    const ReplayPlan plan = plan_replay(gen_, replayed, share);
-    out = gen_.sample(plan.tasks, plan.starts, replay_sample_options(cfg, ctx.stage));
-    return label_with_learner(ctx.learner, planned_inputs(out, plan));
+    label_replayed(ctx.learner, s, real);
+    return s;
   }
 
   // Copies every stage before ctx.stage into the buffer (after a resume, all of them at once), keeping the

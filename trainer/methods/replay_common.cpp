@@ -37,14 +37,8 @@ json::Value replay_record(const std::vector<int>& replayed, long long real_pairs
   return f;
 }
 
-SampleSet label_with_learner(Learner& learner, nn::Matrix<float> inputs) {
-  SampleSet s;
-  s.inputs = std::move(inputs);
-  if (s.inputs.rows() > 0)
-    learner.predict(s.inputs, s.targets);
-  else
-    s.targets.resize(0, learner.config().output_dim);
-  return s;
+void label_replayed(Learner& learner, SampleSet& s, Eigen::Index first) {
+  learner.predict_rows(s.inputs, first, s.size() - first, s.targets);
 }
 
 void run_concurrently(const std::vector<std::function<void()>>& jobs) {

@@ -23,8 +23,9 @@ constexpr double kStandardizedClipRange = 5.0;
 // --prediction, --window-norm).
 GeneratorTraining replay_generator_training(const RunConfig& cfg);
 
-// Generated learner inputs (N x 49) with the previous learner's raw outputs as targets.
-SampleSet label_with_learner(Learner& learner, nn::Matrix<float> inputs);
+// Labels rows [first, s.size()) of s, replayed learner inputs, with the previous learner's raw outputs
+// as targets (the paper's algorithm 1), each row as it would be labelled in a set of the replay alone.
+void label_replayed(Learner& learner, SampleSet& s, Eigen::Index first);
 
 // The replay phase's progress record: the replayed tasks, the stage's real pairs and the generated
 // states added to them (each method adds its own fields).

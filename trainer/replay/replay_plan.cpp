@@ -39,16 +39,22 @@ ReplayPlan plan_replay(int H, bool time_conditioned, const std::function<int(int
 }
 
 nn::Matrix<float> planned_inputs(const WindowSet& generated, const ReplayPlan& plan) {
+  nn::Matrix<float> inputs(plan.states(), kInputDim);
+  write_planned_inputs(generated, plan, inputs, 0);
+  return inputs;
+}
+
+void write_planned_inputs(const WindowSet& generated, const ReplayPlan& plan, nn::Matrix<float>& inputs,
+                          Eigen::Index row) {
   if (generated.size() != static_cast<Eigen::Index>(plan.slots.size()))
     throw std::logic_error("planned_inputs: the window set does not match the plan");
-  nn::Matrix<float> inputs(plan.states(), kInputDim);
-  Eigen::Index row = 0;
+  if (inputs.cols() != kInputDim || row < 0 || row + plan.states() > inputs.rows())
+    throw std::logic_error("planned_inputs: the plan's rows do not fit the input matrix");
   for (size_t i = 0; i < plan.slots.size(); ++i) {
     const WindowSlot& w = plan.slots[i];
     window_frames_to_inputs(generated, static_cast<Eigen::Index>(i), w.from, w.upto, inputs, row);
     row += w.upto - w.from;
   }
-  return inputs;
 }
 
 }  // namespace tdgr

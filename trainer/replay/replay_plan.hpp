@@ -29,5 +29,8 @@ ReplayPlan plan_replay(int horizon, bool time_conditioned, const std::function<i
 // The new frames of every planned window of `generated` (sampled from `plan`), as learner inputs in
 // plan order.
 nn::Matrix<float> planned_inputs(const WindowSet& generated, const ReplayPlan& plan);
+// The same rows written to rows [row, row + plan.states()) of `inputs` (49 columns).
+void write_planned_inputs(const WindowSet& generated, const ReplayPlan& plan, nn::Matrix<float>& inputs,
+                          Eigen::Index row);
 
 }  // namespace tdgr
