@@ -338,6 +338,10 @@ Status load_policy(const void* data, std::size_t size, PolicyModel* out) {
           return invalid("provenance.trainer_success[%u]: expected a rate in [0, 1] or -1", i);
       }
     }
+    if (pr->reset_obs() > 1)
+      return invalid("provenance.reset_obs: expected 0 (fresh) or 1 (metaworld), found %u",
+                     static_cast<unsigned>(pr->reset_obs()));
+    m.reset_obs = pr->reset_obs() == 1 ? ResetObs::metaworld : ResetObs::fresh;
   }
   *out = m;
   return Status::success();

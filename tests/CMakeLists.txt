@@ -131,7 +131,7 @@ set_tests_properties(cli/tdgr-run-realtime-report PROPERTIES LABELS integration
   "realtime start-up:\n  pinned: CPU [0-9]+\n  memory locked: .*\n  stack pre-faulted: 256 KiB touched\n.*the platform's own jitter at [0-9]+ us")
 set_tests_properties(cli/tdgr-run-embed-compiles cli/tdgr-run-inspect-json PROPERTIES LABELS integration)
 set_tests_properties(cli/tdgr-run-inspect-json PROPERTIES PASS_REGULAR_EXPRESSION
-  "^\\{\"kind\": \"policy\".*\"inference\": \\{\"model_bytes\": 31232, \"model_alignment\": 8, \"arena_bytes\": 784, \"arena_alignment\": 64")
+  "^\\{\"kind\": \"policy\".*\"reset_obs\": \"fresh\", \"tasks\".*\"inference\": \\{\"model_bytes\": 31232, \"model_alignment\": 8, \"arena_bytes\": 784, \"arena_alignment\": 64")
 file(WRITE "${TDGR_CLI_TMP}/empty.tdgrd" "")
 tdgr_cli_error_test(tdgr-train-unknown-method "unknown method 'fintune'" $<TARGET_FILE:tdgr> train --method fintune
                     --out "${TDGR_CLI_TMP}/never")

@@ -231,7 +231,8 @@ std::string policy_file_bytes(const MlpView& mlp, const PolicyProvenance& p,
   auto prov = fb::CreateProvenance(
       b, b.CreateString(p.run_dir), b.CreateString(p.benchmark), b.CreateString(p.method),
       b.CreateString(p.preset), p.run_seed, static_cast<std::uint32_t>(p.stage), b.CreateString(p.stage_name),
-      static_cast<std::uint32_t>(p.eval_episodes), static_cast<std::uint32_t>(p.eval_max_steps), success);
+      static_cast<std::uint32_t>(p.eval_episodes), static_cast<std::uint32_t>(p.eval_max_steps), success,
+      static_cast<std::uint8_t>(p.reset_obs == ResetObs::metaworld ? 1 : 0));
   flatbuffers::Offset<flatbuffers::Vector<std::uint8_t>> limits = 0;
   if (!task_owner_limit.empty()) {
     std::vector<std::uint8_t> v;
@@ -275,6 +276,7 @@ ExportResult export_run(const ExportOptions& opt) {
   p.stage = r.stage;
   p.eval_episodes = cfg.eval_episodes;
   p.eval_max_steps = cfg.eval_max_steps;
+  p.reset_obs = cfg.reset_obs;
   const std::size_t stage = static_cast<std::size_t>(r.stage);
   if (r.stage >= 1 && stage <= metrics.stages.size()) p.stage_name = metrics.stages[stage - 1];
   if (r.stage >= 1 && stage <= metrics.success_matrix.size()) {

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "tdgr/mlp.hpp"
+#include "tdgr/reset_obs.hpp"
 
 namespace tdgr {
 
@@ -17,7 +18,8 @@ struct PolicyProvenance {
   std::uint64_t run_seed = 1;
   int stage = 0;
   int eval_episodes = 0, eval_max_steps = 0;
-  std::vector<double> trainer_success;  // per CW10 task; negative = not evaluated (empty: none)
+  std::vector<double> trainer_success;   // per CW10 task; negative = not evaluated (empty: none)
+  ResetObs reset_obs = ResetObs::fresh;  // how the trainer's evaluation started its episodes
 };
 
 // A policy file for an MLP over the CW10 input (39 observations, then the ten tasks' one-hot) with

@@ -40,7 +40,8 @@ struct Options {
   double deadline_us = 0;
   bool realtime = false;
   bool allow_faults = false;
-  std::string reset_obs = "fresh";  // the first observation's previous frame (tdgr/reset_obs.hpp)
+  // the first observation's previous frame (tdgr/reset_obs.hpp); empty: the policy's, else fresh
+  std::string reset_obs;
   // --realtime's start-up (tdgr/realtime.hpp) and pacing
   int cpu = -1;
   int fifo_priority = 0;
@@ -50,9 +51,10 @@ struct Options {
   int warmup_episodes = -1;  // -1: one with --realtime, none otherwise
 };
 
-tdgr::ResetObs reset_obs_of(const Options& opt) {
-  tdgr::ResetObs mode = tdgr::ResetObs::fresh;
-  tdgr::parse_reset_obs(opt.reset_obs.c_str(), &mode);  // checked by the flag
+// --reset-obs, else the mode the policy's trainer evaluated with (`fallback`; fresh for the experts).
+tdgr::ResetObs reset_obs_of(const Options& opt, tdgr::ResetObs fallback = tdgr::ResetObs::fresh) {
+  tdgr::ResetObs mode = fallback;
+  if (!opt.reset_obs.empty()) tdgr::parse_reset_obs(opt.reset_obs.c_str(), &mode);  // checked by the flag
   return mode;
 }
 
@@ -156,11 +158,12 @@ void print_policy_header(const std::string& path, const tdgr::PolicyModel& m) {
               m.producer(), m.mlp.num_layers, m.num_params, m.weight_bytes, m.file_bytes);
   print_checksum(m.checksum);
   if (const tdgr::fb::Provenance* p = m.root->provenance())
-    std::printf("  from %s: %s %s (preset %s, seed %llu), stage %u%s%s%s\n",
+    std::printf("  from %s: %s %s (preset %s, seed %llu, --reset-obs %s), stage %u%s%s%s\n",
                 p->run_dir() ? p->run_dir()->c_str() : "?", p->benchmark() ? p->benchmark()->c_str() : "?",
                 p->method() ? p->method()->c_str() : "?", p->preset() ? p->preset()->c_str() : "?",
-                static_cast<unsigned long long>(p->run_seed()), p->stage(), p->stage_name() ? " (" : "",
-                p->stage_name() ? p->stage_name()->c_str() : "", p->stage_name() ? ")" : "");
+                static_cast<unsigned long long>(p->run_seed()), tdgr::reset_obs_name(m.reset_obs), p->stage(),
+                p->stage_name() ? " (" : "", p->stage_name() ? p->stage_name()->c_str() : "",
+                p->stage_name() ? ")" : "");
 }
 
 struct TaskRun {
@@ -211,9 +214,15 @@ int run_model(const Options& opt, const std::vector<const tdgr::TaskEntry*>& ent
   if (!s) return fail(opt.model + ": " + s.what());
   std::uint64_t seed = opt.seed;
   if (!opt.seed_given && model.root->provenance()) seed = model.root->provenance()->run_seed();
+  const tdgr::ResetObs reset_obs = reset_obs_of(opt, model.reset_obs);
   print_policy_header(opt.model, model);
-  std::printf("  %d episodes per task, at most %d steps, evaluation seed %llu (the trainer's seeds)\n\n",
-              opt.episodes, opt.max_steps, static_cast<unsigned long long>(seed));
+  std::printf(
+      "  %d episodes per task, at most %d steps, evaluation seed %llu (the trainer's seeds), "
+      "--reset-obs %s (%s)\n\n",
+      opt.episodes, opt.max_steps, static_cast<unsigned long long>(seed), tdgr::reset_obs_name(reset_obs),
+      opt.reset_obs.empty()          ? "the trainer's"
+      : reset_obs == model.reset_obs ? "given, the trainer's"
+                                     : "given; the trainer evaluated with the other");
 
   tdgr::LoopOptions lo;
   lo.max_steps = opt.max_steps;
@@ -256,7 +265,7 @@ int run_model(const Options& opt, const std::vector<const tdgr::TaskEntry*>& ent
     tdgr::Status st;
     auto task = e->create(e->info, &st);
     if (!task) return fail(st.what());
-    task->set_reset_obs(reset_obs_of(opt));
+    task->set_reset_obs(reset_obs);
     TaskRun r;
     r.name = e->info.name;
     st = tdgr::plan_policy_run(model, task->model(), lo, &r.plan);
@@ -558,10 +567,10 @@ int inspect_json(const std::string& path) {
   std::snprintf(buf, sizeof buf,
                 ", \"file_bytes\": %zu, \"checksum\": \"%s\", \"producer\": %s, \"parameters\": %lld, "
                 "\"weight_bytes\": %zu, \"obs_dim\": %d, \"action_dim\": %d, \"input_dim\": %d, "
-                "\"clipped\": %s, \"masked\": %s",
+                "\"clipped\": %s, \"masked\": %s, \"reset_obs\": \"%s\"",
                 size, checksum_state(m.checksum), json_string(m.producer()).c_str(), m.num_params,
                 m.weight_bytes, m.obs_dim, m.action_dim, m.input_dim(), m.action_low ? "true" : "false",
-                m.masked() ? "true" : "false");
+                m.masked() ? "true" : "false", tdgr::reset_obs_name(m.reset_obs));
   out += buf;
   out += ", \"tasks\": [";
   for (int i = 0; i < m.num_tasks; ++i) out += (i ? ", " : "") + json_string(m.task_name(i));
@@ -643,9 +652,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 1000));
   app.add_option("--reset-obs", opt.reset_obs,
                  "the first observation's previous frame: fresh (its current frame) or metaworld (the "
-                 "previous episode's last, as Meta-World; match what the policy was trained on)")
-      ->check(CLI::IsMember({"fresh", "metaworld"}))
-      ->capture_default_str();
+                 "previous episode's last, as Meta-World); default: the mode the policy's trainer "
+                 "evaluated with (recorded in the file), fresh for the experts")
+      ->check(CLI::IsMember({"fresh", "metaworld"}));
   app.add_flag("--allow-faults", opt.allow_faults,
                "--model: exit 0 even when the run had faults (non-finite outputs, MuJoCo faults; with "
                "--realtime also deadline misses and overruns), which otherwise exit 3");

@@ -4,6 +4,7 @@
 #include <doctest/doctest.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -36,22 +37,25 @@ namespace {
 
 // A small dataset of the test case's own (CTest runs the cases as parallel processes, so a shared
 // folder would be emptied under another case's feet).
-std::string demos(const std::string& method) {
+std::string demos(const std::string& method, ResetObs reset_obs = ResetObs::fresh) {
   static std::map<std::string, std::string> made;  // once per process, although subcases rerun bodies
-  if (made.count(method)) return made[method];
-  const std::string d = std::string(TDGR_TEST_TMP) + "/export-data-" + method;
+  const std::string name = method + (reset_obs == ResetObs::metaworld ? "-metaworld" : "");
+  if (made.count(name)) return made[name];
+  const std::string d = std::string(TDGR_TEST_TMP) + "/export-data-" + name;
   fs::remove_all(d);
   fs::create_directories(d);
   CollectOptions co;
   co.per_task = 2;
+  co.reset_obs = reset_obs;
   save_dataset(d + "/demos.tdgrd", collect_demonstrations(co, nullptr));
-  return made[method] = d + "/demos.tdgrd";
+  return made[name] = d + "/demos.tdgrd";
 }
 
-RunConfig smoke(const std::string& method) {
+RunConfig smoke(const std::string& method, ResetObs reset_obs = ResetObs::fresh) {
   RunConfig c = preset_config("smoke");
   c.method = method;
-  c.data_path = demos(method);
+  c.reset_obs = reset_obs;
+  c.data_path = demos(method, reset_obs);
   c.hidden = {32, 32};
   c.eval_episodes = 3;
   c.eval_max_steps = 50;
@@ -187,6 +191,61 @@ TEST_CASE("export: a finished run exports its policy, which reaches the trainer'
     CHECK_THROWS_WITH_AS(export_run(eo), doctest::Contains("no checkpoint for --stage 11"),
                          std::runtime_error);
   }
+}
+
+TEST_CASE("export: a run evaluated with Meta-World's reset observation records it, and tdgr-run follows it") {
+  const std::string dir = std::string(TDGR_TEST_TMP) + "/export/finetune-metaworld";
+  const RunConfig cfg = smoke("finetune", ResetObs::metaworld);
+  fs::remove_all(dir);
+  const json::Value metrics = to_json(run_training(cfg, RunOptions{dir, false, true, 0}));
+  const std::string path = dir + "/export/policy.tdgrp";
+  File file(path);
+  PolicyModel model;
+  REQUIRE(load_policy(file.words.data(), file.size, &model).ok());
+  REQUIRE(model.root->provenance());
+  CHECK(model.root->provenance()->reset_obs() == 1);
+  CHECK(model.reset_obs == ResetObs::metaworld);
+
+  // the runtime's loop, started the recorded way, reaches the trainer's success task by task (the
+  // episodes of a task in order on one object, from a brand-new object's frame, as the trainer evaluates)
+  const json::Value& last = metrics.at("success_matrix").at(9);
+  LoopOptions lo;
+  lo.max_steps = cfg.eval_max_steps;
+  lo.latency_capacity = 1000;
+  for (int t = 0; t < task_count(); ++t) {
+    const char* name = task_entry(t).info.name;
+    CAPTURE(std::string(name));
+    Status st;
+    auto task = create_task(name, &st);
+    REQUIRE(task);
+    task->set_reset_obs(model.reset_obs);
+    RunPlan plan;
+    REQUIRE(plan_policy_run(model, task->model(), lo, &plan).ok());
+    std::vector<std::uint64_t> arena(plan.arena_bytes / 8 + 16);
+    auto* base = reinterpret_cast<unsigned char*>(arena.data());
+    base += (64 - reinterpret_cast<std::uintptr_t>(base) % 64) % 64;
+    PolicyLoop loop;
+    REQUIRE(loop.init(model, *task, lo, base, plan.arena_bytes).ok());
+    int successes = 0;
+    for (int e = 0; e < cfg.eval_episodes; ++e)
+      successes +=
+          loop.run_episode(policy_episode_seed(model.root->provenance()->run_seed(), name, e)).success;
+    CHECK(double(successes) / cfg.eval_episodes ==
+          doctest::Approx(last.at(static_cast<std::size_t>(t)).as_double()));
+  }
+
+  // tdgr-run takes the recorded mode unless told otherwise, and says which it used
+  const std::string out = dir + "/tdgr-run.out";
+  const auto run = [&](const std::string& flags) {
+    const std::string cmd = "'" + std::string(TDGR_RUN_BIN) + "' --model '" + path +
+                            "' --tasks push --episodes 1 --max-steps 20 --allow-faults " + flags + " >'" +
+                            out + "' 2>&1";
+    CHECK(std::system(cmd.c_str()) == 0);
+    return read_file(out);
+  };
+  CHECK(run("").find("--reset-obs metaworld (the trainer's)") != std::string::npos);
+  CHECK(run("--reset-obs fresh").find("--reset-obs fresh (given; the trainer evaluated with the other)") !=
+        std::string::npos);
 }
 
 TEST_CASE("export: a t-DGR run exports its generator's EMA weights with its layout and lengths") {

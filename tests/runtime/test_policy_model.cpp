@@ -55,6 +55,7 @@ struct Spec {
   bool normalization = false;
   float norm_poison = 0;
   const char* identifier = "TDGP";
+  std::uint8_t reset_obs = 0;  // provenance.reset_obs
 };
 
 std::string build(const Spec& s) {
@@ -88,7 +89,7 @@ std::string build(const Spec& s) {
     hi = b.CreateVector(std::vector<float>(s.action_dim, s.high));
   }
   auto succ = b.CreateVector(std::vector<float>(static_cast<std::size_t>(s.success_count), 0.5f));
-  auto prov = fb::CreateProvenance(b, 0, 0, 0, 0, 1, 1, 0, 1, 200, succ);
+  auto prov = fb::CreateProvenance(b, 0, 0, 0, 0, 1, 1, 0, 1, 200, succ, s.reset_obs);
   auto root = fb::CreatePolicy(b, s.version, b.CreateString(s.producer), s.obs_dim, s.action_dim, tv,
                                s.onehot_offset, lv, norm, 0, lo, hi, prov);
   b.FinishSizePrefixed(root, s.identifier);
@@ -281,6 +282,36 @@ TEST_CASE("policy file: inconsistent shapes") {
           s.producer = "tdgr \x1b]0;owned\x07";
         }).find("producer: a control character at byte 5") != std::string::npos);
   CHECK(with([](Spec& s) { s.obs_dim = 0; }).find("obs_dim: expected 1") != std::string::npos);
+  CHECK(with([](Spec& s) {
+          s.reset_obs = 2;
+        }).find("provenance.reset_obs: expected 0 (fresh) or 1 (metaworld), found 2") != std::string::npos);
+}
+
+TEST_CASE("policy file: the trainer's reset mode is read from the provenance, fresh when absent") {
+  for (std::uint8_t v : {std::uint8_t{0}, std::uint8_t{1}}) {
+    Spec s;
+    s.reset_obs = v;
+    const std::string bytes = build(s);
+    test::AlignedBytes a(bytes);
+    PolicyModel m;
+    const Status st = load_policy(a.data(), a.size, &m);
+    REQUIRE_MESSAGE(st.ok(), st.what());
+    CHECK(m.reset_obs == (v == 1 ? ResetObs::metaworld : ResetObs::fresh));
+  }
+  // the trainer's export writes it (FlatBuffers leaves the default out, so a fresh file is byte for byte
+  // what an export before the field wrote: scripts/compare-binaries.sh compares exports)
+  Learner l(test::learner_config({16, 16}), 5);
+  PolicyProvenance p = test::test_provenance();
+  const std::string fresh = policy_file_bytes(l.view(), p);
+  p.reset_obs = ResetObs::metaworld;
+  const std::string metaworld = policy_file_bytes(l.view(), p);
+  CHECK(metaworld != fresh);
+  for (const std::string* bytes : {&fresh, &metaworld}) {
+    test::AlignedBytes a(*bytes);
+    PolicyModel m;
+    REQUIRE(load_policy(a.data(), a.size, &m).ok());
+    CHECK(m.reset_obs == (bytes == &metaworld ? ResetObs::metaworld : ResetObs::fresh));
+  }
 }
 
 TEST_CASE("policy file: non-finite numbers") {

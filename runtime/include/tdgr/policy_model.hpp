@@ -9,6 +9,7 @@
 
 #include "tdgr/checksum.hpp"
 #include "tdgr/mlp.hpp"
+#include "tdgr/reset_obs.hpp"
 #include "tdgr/status.hpp"
 
 namespace tdgr {
@@ -44,6 +45,9 @@ struct PolicyModel {
   ChecksumCheck checksum;        // verified, or absent in a file written before checksums
   std::size_t weight_bytes = 0;  // bytes of weights, int8 scales and biases one forward reads
   long long num_params = 0;
+  // How the trainer's evaluation started its episodes (provenance.reset_obs; fresh without provenance):
+  // tdgr-run's default, so that its success compares with the trainer's.
+  ResetObs reset_obs = ResetObs::fresh;
 
   int input_dim() const { return mlp.input_dim(); }
   bool masked() const { return task_owner_limit != nullptr; }
