@@ -17,33 +17,9 @@
 #include <vector>
 
 #include "bench/bench_cli.hpp"
+#include "bench/heap_counter.hpp"
 #include "tdgr/rng.hpp"
 #include "trainer/learner.hpp"
-
-// Heap calls, counted through the C allocator (Eigen allocates with malloc, operator new ends there too).
-static std::atomic<long> g_heap_calls{0};
-#if defined(__GLIBC__)
-extern "C" {
-void* __libc_malloc(std::size_t);
-void* __libc_calloc(std::size_t, std::size_t);
-void* __libc_realloc(void*, std::size_t);
-void* malloc(std::size_t n) noexcept {
-  g_heap_calls.fetch_add(1, std::memory_order_relaxed);
-  return __libc_malloc(n);
-}
-void* calloc(std::size_t n, std::size_t s) noexcept {
-  g_heap_calls.fetch_add(1, std::memory_order_relaxed);
-  return __libc_calloc(n, s);
-}
-void* realloc(void* p, std::size_t n) noexcept {
-  g_heap_calls.fetch_add(1, std::memory_order_relaxed);
-  return __libc_realloc(p, n);
-}
-}
-#define TDGR_COUNTS_HEAP 1
-#else
-#define TDGR_COUNTS_HEAP 0
-#endif
 
 namespace {
 using Clock = std::chrono::steady_clock;
@@ -124,10 +100,10 @@ int main(int argc, char** argv) {
     for (Run& r : runs) {
       tdgr::Learner& l = *r.learner;
       l.enable_timing(true);
-      const long h0 = g_heap_calls.load();
+      const long h0 = tdgr::bench::heap_calls();
       const size_t n0 = r.step.size();
       sample([&] { l.train_step(x, t); }, slice, r.step);
-      r.heap_calls += g_heap_calls.load() - h0;
+      r.heap_calls += tdgr::bench::heap_calls() - h0;
       r.steps += static_cast<long>(r.step.size() - n0);
       l.enable_timing(false);
       sample([&] { l.compute_gradients(x, t); }, slice, r.grad);
@@ -201,7 +177,7 @@ int main(int argc, char** argv) {
   row("train step GFLOP/s", " %12.1f", [&](const Run& r) { return step_flops / median(r.step) / 1e9; });
   row("share of the 1-thread GEMM peak", " %11.0f%%",
       [&](const Run& r) { return 100 * step_flops / median(r.step) / 1e9 / peak; });
-  if (TDGR_COUNTS_HEAP)
+  if (tdgr::bench::kCountsHeap)
     row("heap calls per train step (steady state)", " %12.3f",
         [&](const Run& r) { return double(r.heap_calls) / double(r.steps); });
   std::printf("(32x512)x(512x512) Eigen GFLOP/s, 1 thread (peak): %.1f\n", peak);

@@ -38,6 +38,7 @@
 #include <vector>
 
 #include "bench/bench_cli.hpp"
+#include "bench/heap_counter.hpp"
 #include "tdgr/rng.hpp"
 #include "trainer/diffusion/gaussian_diffusion.hpp"
 #include "trainer/diffusion/temporal_unet.hpp"
@@ -94,7 +95,16 @@ struct Result {
   double train_steps_per_s = 0, windows_per_s = 0;          // wall clock
   double train_steps_per_cpu_s = 0, windows_per_cpu_s = 0;  // thread CPU time
   double peer_steps_per_s = 0, peer_windows_per_s = 0;      // 0: no peer number
+  double heap_per_step = 0, heap_per_eval = 0;              // heap calls, steady state (after warm-up)
 };
+
+// Heap calls per call of f, over `calls` calls after the timing's warm-up.
+template <class F>
+double heap_calls_per_call(F&& f, int calls) {
+  const long h0 = tdgr::bench::heap_calls();
+  for (int i = 0; i < calls; ++i) f();
+  return double(tdgr::bench::heap_calls() - h0) / calls;
+}
 
 std::string layout_of(const TemporalUnetConfig& c) {
   std::ostringstream s;
@@ -131,15 +141,15 @@ Result run(const std::string& name, const TemporalUnetConfig& cfg, double min_s,
   tdgr::diffusion::DenoiserInput<float> in{&x, &t, &j, &cond};
   tdgr::nn::Adam<float> adam(net.params(), tdgr::nn::AdamConfig{});
   const tdgr::nn::ParamList<float> params = net.params();
-  const Timing step = seconds_per_call(
-      [&] {
-        tdgr::nn::zero_grads(params);
-        net.forward(in, eps);
-        tdgr::nn::l1_loss(eps, target, &d_eps);
-        net.backward(d_eps);
-        adam.step(tdgr::active_team());
-      },
-      min_s, 3);
+  const auto train_step = [&] {
+    tdgr::nn::zero_grads(params);
+    net.forward(in, eps);
+    tdgr::nn::l1_loss(eps, target, &d_eps);
+    net.backward(d_eps);
+    adam.step(tdgr::active_team());
+  };
+  const Timing step = seconds_per_call(train_step, min_s, 3);
+  r.heap_per_step = heap_calls_per_call(train_step, 3);
   r.train_steps_per_s = 1.0 / step.wall;
   r.train_steps_per_cpu_s = 1.0 / step.cpu;
 
@@ -153,7 +163,9 @@ Result run(const std::string& name, const TemporalUnetConfig& cfg, double min_s,
     js[b] = static_cast<double>((b * 3) % 180);
   }
   tdgr::diffusion::DenoiserInput<float> ins{&xs, &ts, &js, &conds};
-  const Timing fwd = seconds_per_call([&] { net.forward(ins, out); }, min_s, 3);
+  const auto denoise = [&] { net.forward(ins, out); };
+  const Timing fwd = seconds_per_call(denoise, min_s, 3);
+  r.heap_per_eval = heap_calls_per_call(denoise, 3);
   r.windows_per_s = BS / fwd.wall;
   r.windows_per_cpu_s = BS / fwd.cpu;
   return r;
@@ -429,9 +441,11 @@ int main(int argc, char** argv) {
             "\"denoise_windows_per_s\": %.1f, \"train_steps_per_cpu_s\": %.2f, "
             "\"denoise_windows_per_cpu_s\": %.1f, "
             "\"peer_train_steps_per_s\": %.1f, "
-            "\"peer_denoise_windows_per_s\": %.0f}",
+            "\"peer_denoise_windows_per_s\": %.0f, \"heap_calls_per_train_step\": %.1f, "
+            "\"heap_calls_per_denoise\": %.1f}",
             i ? ", " : "", r.name.c_str(), r.layout.c_str(), r.params, r.train_steps_per_s, r.windows_per_s,
-            r.train_steps_per_cpu_s, r.windows_per_cpu_s, r.peer_steps_per_s, r.peer_windows_per_s);
+            r.train_steps_per_cpu_s, r.windows_per_cpu_s, r.peer_steps_per_s, r.peer_windows_per_s,
+            r.heap_per_step, r.heap_per_eval);
       }
       std::printf("]");
     }
@@ -462,15 +476,21 @@ int main(int argc, char** argv) {
     std::printf(
         "peer = PyTorch 1.13 torch_unet_peer.py, one thread, measured on this machine (see the source)\n");
     std::printf("(wall = wall clock; cpu = this thread's CPU time, steadier when the machine is shared)\n");
-    std::printf("%-8s %-28s %10s %10s %10s %10s %10s %10s %10s\n", "config", "layout", "params", "train/s",
-                "(cpu)", "windows/s", "(cpu)", "peer tr/s", "peer win/s");
+    std::printf(
+        "(heap/step, heap/eval = heap calls per training step and per denoising evaluation, steady "
+        "state%s)\n",
+        tdgr::bench::kCountsHeap ? "" : "; not counted without glibc");
+    std::printf("%-8s %-28s %10s %10s %10s %10s %10s %10s %10s %9s %9s\n", "config", "layout", "params",
+                "train/s", "(cpu)", "windows/s", "(cpu)", "peer tr/s", "peer win/s", "heap/step",
+                "heap/eval");
     for (const Result& r : results) {
       std::printf("%-8s %-28s %10lld %10.2f %10.2f %10.0f %10.0f", r.name.c_str(), r.layout.c_str(), r.params,
                   r.train_steps_per_s, r.train_steps_per_cpu_s, r.windows_per_s, r.windows_per_cpu_s);
       if (r.peer_steps_per_s > 0)
-        std::printf(" %10.1f %10.0f\n", r.peer_steps_per_s, r.peer_windows_per_s);
+        std::printf(" %10.1f %10.0f", r.peer_steps_per_s, r.peer_windows_per_s);
       else
-        std::printf(" %10s %10s\n", "-", "-");
+        std::printf(" %10s %10s", "-", "-");
+      std::printf(" %9.1f %9.1f\n", r.heap_per_step, r.heap_per_eval);
     }
   }
   if (sampling) print_sampling(sampling_rows, so);

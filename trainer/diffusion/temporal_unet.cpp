@@ -122,16 +122,16 @@ struct Projection {
   void init(Rng& rng) { lin.init(rng); }
   const Matrix<T>& forward(const Matrix<T>& M) {
     nn::ensure_shape(e, lin.out(), M.cols());
-    e.noalias() = lin.weight.value * M;
+    nn::product_into(e, lin.weight.value, M, nn::Accumulate::No);
     e.colwise() += lin.bias.value.row(0).transpose();
     return e;
   }
   // dY: the gradient of the activation E was added to; accumulates dM (emb x B).
   void backward(const Matrix<T>& M, const Matrix<T>& dY, Matrix<T>& dM) {
     sum_over_length(dY, M.cols(), de);
-    lin.weight.grad.noalias() += de * M.transpose();
+    nn::product_into(lin.weight.grad, de, M.transpose(), nn::Accumulate::Yes);
     lin.bias.grad.row(0) += de.rowwise().sum().transpose();
-    dM.noalias() += lin.weight.value.transpose() * de;
+    nn::product_into(dM, lin.weight.value.transpose(), de, nn::Accumulate::Yes);
   }
   nn::ParamList<T> params() { return lin.params(); }
 };

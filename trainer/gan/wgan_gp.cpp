@@ -1,6 +1,7 @@
 #include "trainer/gan/wgan_gp.hpp"
 
 #include "trainer/diffusion/gaussian_diffusion.hpp"
+#include "trainer/nn/gemm.hpp"
 #include "trainer/stream.hpp"
 
 #include <algorithm>
@@ -146,10 +147,10 @@ T Critic<T>::gradient_penalty(const nn::Matrix<T>& x, const std::vector<int>& ta
   }
   const T k = static_cast<T>(lambda) / static_cast<T>(b);
   u *= k;  // the batch mean and lambda folded into the adjoint
-  layers_[0].weight.grad.leftCols(sd).noalias() += v[0].transpose() * u;
+  nn::product_into(layers_[0].weight.grad.leftCols(sd), v[0].transpose(), u, nn::Accumulate::Yes);
   nn::Matrix<T> q = (s[0].array() * (u * w1x.transpose()).array()).matrix();  // b x h_1
   for (size_t l = 0; l + 1 < hidden; ++l) {
-    layers_[l + 1].weight.grad.noalias() += v[l + 1].transpose() * q;
+    nn::product_into(layers_[l + 1].weight.grad, v[l + 1].transpose(), q, nn::Accumulate::Yes);
     q = (s[l + 1].array() * (q * layers_[l + 1].weight.value.transpose()).array()).matrix();
   }
   layers_.back().weight.grad.row(0) += q.colwise().sum();

@@ -2,6 +2,7 @@
 // y = x W^T + b, W stored row-major as (out x in) so that the runtime can use it in place.
 #include <string>
 
+#include "trainer/nn/gemm.hpp"
 #include "trainer/nn/init.hpp"
 #include "trainer/nn/param.hpp"
 
@@ -26,18 +27,18 @@ class Linear {
   // x: batch x in  ->  y: batch x out
   void forward(const Matrix<T>& x, Matrix<T>& y) const {
     ensure_shape(y, x.rows(), out_);
-    y.noalias() = x * weight.value.transpose();
+    product_into(y, x, weight.value.transpose(), Accumulate::No);
     for (Eigen::Index r = 0; r < y.rows(); ++r) y.row(r) += bias.value.row(0);
   }
 
   // Accumulates dW, db; writes dx (skipped when dx is null, e.g. for the first layer).
   void backward(const Matrix<T>& x, const Matrix<T>& dy, Matrix<T>* dx) {
-    weight.grad.noalias() += dy.transpose() * x;
+    product_into(weight.grad, dy.transpose(), x, Accumulate::Yes);
     // Row by row into the bias gradient: no temporary for the column sums.
     for (Eigen::Index r = 0; r < dy.rows(); ++r) bias.grad.row(0) += dy.row(r);
     if (dx) {
       ensure_shape(*dx, x.rows(), in_);
-      dx->noalias() = dy * weight.value;
+      product_into(*dx, dy, weight.value, Accumulate::No);
     }
   }
 

@@ -24,6 +24,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "trainer/nn/gemm.hpp"
 #include "trainer/nn/init.hpp"
 #include "trainer/nn/param.hpp"
 
@@ -187,7 +188,7 @@ class LinearAttention {
     n_.array() = (xhat_.array().colwise() * norm_g.value.row(0).transpose().array()).colwise() +
                  norm_b.value.row(0).transpose().array();
     ensure_shape(qkv_, 3 * HD, N);
-    qkv_.noalias() = to_qkv.value * n_;
+    product_into(qkv_, to_qkv.value, n_, Accumulate::No);
     // Softmax of each key channel over the length, per sample (the batch runs in the lanes).
     ensure_shape(ks_, HD, N);
     ensure_shape(vec_, 1, B);
@@ -217,7 +218,7 @@ class LinearAttention {
                              N);
     }
     ensure_shape(Y, c_, N);
-    Y.noalias() = out_weight.value * o_;
+    product_into(Y, out_weight.value, o_, Accumulate::No);
     Y.colwise() += out_bias.value.row(0).transpose();
     Y += X;
   }
@@ -228,10 +229,10 @@ class LinearAttention {
     const Eigen::Index B = batch_, N = dY.cols(), L = N / B, D = dh_, HD = hidden();
     assert(dY.rows() == c_ && N == n_.cols());
     const T scale = static_cast<T>(1.0 / std::sqrt(static_cast<double>(dh_)));
-    out_weight.grad.noalias() += dY * o_.transpose();
+    product_into(out_weight.grad, dY, o_.transpose(), Accumulate::Yes);
     out_bias.grad.row(0) += dY.rowwise().sum().transpose();
     ensure_shape(do_, HD, N);
-    do_.noalias() = out_weight.value.transpose() * dY;
+    product_into(do_, out_weight.value.transpose(), dY, Accumulate::No);
     ensure_shape(dqkv_, 3 * HD, N);
     ensure_shape(dctx_, D * D, B);
     ensure_shape(dks_, D, N);
@@ -264,9 +265,9 @@ class LinearAttention {
               ksr.segment(l * B, B).array() * (dks.segment(l * B, B).array() - dot);
       }
     }
-    to_qkv.grad.noalias() += dqkv_ * n_.transpose();
+    product_into(to_qkv.grad, dqkv_, n_.transpose(), Accumulate::Yes);
     ensure_shape(dn_, c_, N);
-    dn_.noalias() = to_qkv.value.transpose() * dqkv_;
+    product_into(dn_, to_qkv.value.transpose(), dqkv_, Accumulate::No);
     norm_g.grad.row(0) += (dn_.array() * xhat_.array()).rowwise().sum().matrix().transpose();
     norm_b.grad.row(0) += dn_.rowwise().sum().transpose();
     if (!dX) return;

@@ -9,9 +9,11 @@
 // thousands of shapes for float and double with SSE2, AVX2 and AVX-512, and held by
 // tests/trainer/test_thread_team.cpp on every build (a future Eigen that broke it fails the test rather
 // than changing a run). So a product here is bit-identical to the plain `dst = lhs * rhs` for every number
-// of active workers, and so are the runs that use it.
+// of active workers, and so are the runs that use it. Each product runs through product_into (gemm.hpp):
+// Eigen's kernel with its packing buffers kept per thread, the same arithmetic without the heap.
 #include <algorithm>
 
+#include "trainer/nn/gemm.hpp"
 #include "trainer/nn/tensor.hpp"
 #include "trainer/thread_team.hpp"
 
@@ -55,8 +57,6 @@ class ScopedTeamTuning {
   TeamTuning saved_;
 };
 
-enum class Accumulate { No, Yes };  // dst = lhs * rhs, or dst += lhs * rhs
-
 // dst (+)= lhs * rhs with dst's columns (and rhs's) or dst's rows (and lhs's) split over `team`
 // (nullptr or one active worker: the plain product). dst has its final shape already; Dst may be a matrix
 // or a block of one. Each worker packs its share of one operand and all of the other, so the split is
@@ -68,10 +68,7 @@ void team_product(ThreadTeam* team, Dst&& dst, const Lhs& lhs, const Rhs& rhs, A
   const bool by_columns = n >= m && n >= 2 * kProductColumnRun;
   const bool by_rows = !by_columns && m >= 2 * kProductRowRun;
   if (active <= 1 || !(by_columns || by_rows) || lhs.cols() == 0 || m * lhs.cols() * n < min_split_macs()) {
-    if (acc == Accumulate::Yes)
-      dst.noalias() += lhs * rhs;
-    else
-      dst.noalias() = lhs * rhs;
+    product_into(dst, lhs, rhs, acc);
     return;
   }
   const Eigen::Index run = by_columns ? kProductColumnRun : kProductRowRun, extent = by_columns ? n : m;
@@ -82,17 +79,10 @@ void team_product(ThreadTeam* team, Dst&& dst, const Lhs& lhs, const Rhs& rhs, A
     // Whole runs for every part; the last also takes the ragged end (extent need not be a multiple).
     const Eigen::Index b = p * per, w = p + 1 == parts ? extent - b : std::min(per, extent - b);
     if (w <= 0) return;
-    if (by_columns) {
-      if (acc == Accumulate::Yes)
-        dst.middleCols(b, w).noalias() += lhs * rhs.middleCols(b, w);
-      else
-        dst.middleCols(b, w).noalias() = lhs * rhs.middleCols(b, w);
-    } else {
-      if (acc == Accumulate::Yes)
-        dst.middleRows(b, w).noalias() += lhs.middleRows(b, w) * rhs;
-      else
-        dst.middleRows(b, w).noalias() = lhs.middleRows(b, w) * rhs;
-    }
+    if (by_columns)
+      product_into(dst.middleCols(b, w), lhs, rhs.middleCols(b, w), acc);
+    else
+      product_into(dst.middleRows(b, w), lhs.middleRows(b, w), rhs, acc);
   });
 }
 
