@@ -98,6 +98,38 @@ std::string generator_refusal(const File& file, std::ptrdiff_t at, const void* b
   return load_generator(broken.words.data(), broken.size, &gb).what();
 }
 
+// The runtime's success on every task with the exported policy, episodes seeded as the trainer's and
+// started the way the policy records (a task's episodes in order on one object): checked against the
+// trainer's last row of the success matrix, task by task.
+void check_runtime_success(const PolicyModel& model, const RunConfig& cfg, const json::Value& metrics) {
+  const json::Value& last = metrics.at("success_matrix").at(9);
+  LoopOptions lo;
+  lo.max_steps = cfg.eval_max_steps;
+  lo.latency_capacity = 1000;
+  for (int t = 0; t < task_count(); ++t) {
+    const char* name = task_entry(t).info.name;
+    CAPTURE(std::string(name));
+    Status st;
+    auto task = create_task(name, &st);
+    REQUIRE(task);
+    task->set_reset_obs(model.reset_obs);
+    RunPlan plan;
+    REQUIRE(plan_policy_run(model, task->model(), lo, &plan).ok());
+    std::vector<std::uint64_t> arena(plan.arena_bytes / 8 + 16);
+    auto* base = reinterpret_cast<unsigned char*>(arena.data());
+    base += (64 - reinterpret_cast<std::uintptr_t>(base) % 64) % 64;
+    PolicyLoop loop;
+    REQUIRE(loop.init(model, *task, lo, base, plan.arena_bytes).ok());
+    int successes = 0;
+    for (int e = 0; e < cfg.eval_episodes; ++e)
+      successes +=
+          loop.run_episode(policy_episode_seed(model.root->provenance()->run_seed(), name, e)).success;
+    const double rate = double(successes) / cfg.eval_episodes;
+    CHECK(rate == doctest::Approx(last.at(static_cast<std::size_t>(t)).as_double()));
+    CHECK(model.trainer_success(t) == doctest::Approx(last.at(static_cast<std::size_t>(t)).as_double()));
+  }
+}
+
 }  // namespace
 
 TEST_CASE("export: a finished run exports its policy, which reaches the trainer's success in the runtime") {
@@ -122,30 +154,7 @@ TEST_CASE("export: a finished run exports its policy, which reaches the trainer'
   CHECK(p->method()->str() == "finetune");
   CHECK(p->stage_name()->str() == "peg-unplug-side");
 
-  const json::Value& last = metrics.at("success_matrix").at(9);
-  LoopOptions lo;
-  lo.max_steps = cfg.eval_max_steps;
-  lo.latency_capacity = 1000;
-  for (int t = 0; t < task_count(); ++t) {
-    const char* name = task_entry(t).info.name;
-    CAPTURE(std::string(name));
-    Status st;
-    auto task = create_task(name, &st);
-    REQUIRE(task);
-    RunPlan plan;
-    REQUIRE(plan_policy_run(model, task->model(), lo, &plan).ok());
-    std::vector<std::uint64_t> arena(plan.arena_bytes / 8 + 16);
-    auto* base = reinterpret_cast<unsigned char*>(arena.data());
-    base += (64 - reinterpret_cast<std::uintptr_t>(base) % 64) % 64;
-    PolicyLoop loop;
-    REQUIRE(loop.init(model, *task, lo, base, plan.arena_bytes).ok());
-    int successes = 0;
-    for (int e = 0; e < cfg.eval_episodes; ++e)
-      successes += loop.run_episode(policy_episode_seed(p->run_seed(), name, e)).success;
-    const double rate = double(successes) / cfg.eval_episodes;
-    CHECK(rate == doctest::Approx(last.at(static_cast<std::size_t>(t)).as_double()));
-    CHECK(model.trainer_success(t) == doctest::Approx(last.at(static_cast<std::size_t>(t)).as_double()));
-  }
+  check_runtime_success(model, cfg, metrics);
 
   SUBCASE("tdgr export picks a stage and an output directory") {
     ExportOptions eo;
@@ -208,31 +217,7 @@ TEST_CASE("export: a run evaluated with Meta-World's reset observation records i
 
   // the runtime's loop, started the recorded way, reaches the trainer's success task by task (the
   // episodes of a task in order on one object, from a brand-new object's frame, as the trainer evaluates)
-  const json::Value& last = metrics.at("success_matrix").at(9);
-  LoopOptions lo;
-  lo.max_steps = cfg.eval_max_steps;
-  lo.latency_capacity = 1000;
-  for (int t = 0; t < task_count(); ++t) {
-    const char* name = task_entry(t).info.name;
-    CAPTURE(std::string(name));
-    Status st;
-    auto task = create_task(name, &st);
-    REQUIRE(task);
-    task->set_reset_obs(model.reset_obs);
-    RunPlan plan;
-    REQUIRE(plan_policy_run(model, task->model(), lo, &plan).ok());
-    std::vector<std::uint64_t> arena(plan.arena_bytes / 8 + 16);
-    auto* base = reinterpret_cast<unsigned char*>(arena.data());
-    base += (64 - reinterpret_cast<std::uintptr_t>(base) % 64) % 64;
-    PolicyLoop loop;
-    REQUIRE(loop.init(model, *task, lo, base, plan.arena_bytes).ok());
-    int successes = 0;
-    for (int e = 0; e < cfg.eval_episodes; ++e)
-      successes +=
-          loop.run_episode(policy_episode_seed(model.root->provenance()->run_seed(), name, e)).success;
-    CHECK(double(successes) / cfg.eval_episodes ==
-          doctest::Approx(last.at(static_cast<std::size_t>(t)).as_double()));
-  }
+  check_runtime_success(model, cfg, metrics);
 
   // tdgr-run takes the recorded mode unless told otherwise, and says which it used
   const std::string out = dir + "/tdgr-run.out";
