@@ -41,14 +41,17 @@ for n in 1 2; do
   grep -qE "^\| cw10 tdgr \(r 0\.90, DDIM 4\) \[first_stage_epochs $n\] \| 1 \| " "$dir/report.out" \
     || fail "report: no row for r = 0.90 with $n first-stage epochs: $(cat "$dir/report.out")"
 done
-# the same rows as CSV (one line each, the paper's t-DGR numbers beside ours) and as LaTeX
+# the same rows as CSV (one line each, the paper's t-DGR numbers at the same ratio beside ours: its
+# table (d) for r = 0.5, table (a) for 0.9) and as LaTeX
 "$tdgr" report "$r50" "$r90" --format csv > "$dir/report.csv"
 head -1 "$dir/report.csv" | grep -q "^row,seeds,success,success_half,paper_success," || fail "csv header: $(head -1 "$dir/report.csv")"
-grep -qE '^"cw10 tdgr \(r 0\.50, DDIM 4\)",1,[0-9.]+,,81\.900000,3\.300000,' "$dir/report.csv" \
+grep -qE '^"cw10 tdgr \(r 0\.50, DDIM 4\)",1,[0-9.]+,,63\.200000,2\.600000,' "$dir/report.csv" \
   || fail "csv row: $(cat "$dir/report.csv")"
+grep -qE '^"cw10 tdgr \(r 0\.90, DDIM 4\)",1,[0-9.]+,,81\.900000,3\.300000,' "$dir/report.csv" \
+  || fail "csv row at r = 0.9: $(cat "$dir/report.csv")"
 [ "$(wc -l < "$dir/report.csv")" -eq 3 ] || fail "csv: expected a header and two rows: $(cat "$dir/report.csv")"
 "$tdgr" report "$r50" --format latex > "$dir/report.tex"
-grep -q '^cw10 tdgr (r 0.50, DDIM 4) & 1 & [0-9.]* & 81.9 $\\pm$ 3.3 &' "$dir/report.tex" || fail "latex: $(cat "$dir/report.tex")"
+grep -q '^cw10 tdgr (r 0.50, DDIM 4) & 1 & [0-9.]* & 63.2 $\\pm$ 2.6 &' "$dir/report.tex" || fail "latex: $(cat "$dir/report.tex")"
 if "$tdgr" report "$r50" --format html > /dev/null 2> "$dir/format.err"; then fail "--format html accepted"; fi
 grep -q "unknown format 'html'" "$dir/format.err" || fail "format error: $(cat "$dir/format.err")"
 if "$tdgr" report "$r90" "$r90/" > /dev/null 2> "$dir/report.err"; then

@@ -157,6 +157,7 @@ int run_report(const std::vector<std::string>& runs, const std::string& referenc
   struct Row {
     std::string base;                       // benchmark, method and (replay runs) ratio and sampler
     std::string benchmark, method, family;  // family: the generator family ("" for none)
+    double replay_ratio = std::nan("");     // replay runs' r (NaN: no replay, or no config.json)
     Settings settings;
     Cell sr, ft, f;
     std::vector<double> wall, rss, replay, learner, generator, eval;
@@ -195,6 +196,7 @@ int run_report(const std::vector<std::string>& runs, const std::string& referenc
     r.benchmark = m.benchmark;
     r.method = m.method;
     r.family = m.generator;
+    if (cfg && uses_generator(cfg->method)) r.replay_ratio = cfg->replay_ratio;
     r.settings = settings;
     if (cfg) {
       const auto [it, fresh] = r.run_of_seed.emplace(cfg->seed, dir);
@@ -247,7 +249,7 @@ int run_report(const std::vector<std::string>& runs, const std::string& referenc
     return extra.empty() ? row.base : row.base + " [" + extra + "]";
   };
   const PaperValue none{std::nan(""), std::nan("")};
-  auto paper = [&](const Row& r) { return paper_result(r.benchmark, r.method, r.family); };
+  auto paper = [&](const Row& r) { return paper_result(r.benchmark, r.method, r.family, r.replay_ratio); };
 
   if (format == "csv") {
     std::printf(
