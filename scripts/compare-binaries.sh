@@ -20,7 +20,7 @@ strip() {  # metrics.json less timing, memory and binary
 import collections, json, sys
 m = json.load(open(sys.argv[1]), object_pairs_hook=collections.OrderedDict)
 for k in ("timing_s", "peak_rss_bytes", "per_stage_peak_rss_bytes", "per_stage_learning_peak_rss_bytes",
-          "binary"):
+          "per_stage_start_rss_bytes", "binary"):
     m.pop(k, None)
 print(json.dumps(m))' "$1"
 }

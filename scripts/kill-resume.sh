@@ -37,7 +37,8 @@ same_as_whole() {
 import json, sys
 def comparable(p):
     m = json.load(open(p))
-    for k in ("timing_s", "peak_rss_bytes", "per_stage_peak_rss_bytes"):
+    for k in ("timing_s", "peak_rss_bytes", "per_stage_peak_rss_bytes", "per_stage_learning_peak_rss_bytes",
+              "per_stage_start_rss_bytes"):
         m.pop(k, None)
     return m
 a, b = comparable(sys.argv[1]), comparable(sys.argv[2])

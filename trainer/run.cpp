@@ -241,6 +241,7 @@ class TrainingRun {
       metrics_.replay_fidelity = saved.replay_fidelity;
     metrics_.per_stage_peak_rss_bytes = saved.per_stage_peak_rss_bytes;
     metrics_.per_stage_learning_peak_rss_bytes = saved.per_stage_learning_peak_rss_bytes;
+    metrics_.per_stage_start_rss_bytes = saved.per_stage_start_rss_bytes;
     metrics_.timing = saved.timing;
     previous_sessions_s_ = saved.timing.total;
     first_stage_ = static_cast<int>(ck.stages_done);
@@ -279,6 +280,7 @@ class TrainingRun {
     // that a stage's peak is what it holds live, not the fragments earlier stages left.
     malloc_trim(0);
     reset_peak_rss();
+    metrics_.per_stage_start_rss_bytes.push_back(peak_rss_bytes());  // the peak just reset: resident now
     const double stage_start = log_.elapsed_s();
     eta_model.stage_started();
     auto eta = [&] { return format_duration(eta_model.remaining(s, log_.elapsed_s() - stage_start)); };

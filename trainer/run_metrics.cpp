@@ -74,6 +74,7 @@ json::Value to_json(const RunMetrics& m) {
   v.set("peak_rss_bytes", m.peak_rss_bytes());
   v.set("per_stage_peak_rss_bytes", m.per_stage_peak_rss_bytes);
   v.set("per_stage_learning_peak_rss_bytes", m.per_stage_learning_peak_rss_bytes);
+  v.set("per_stage_start_rss_bytes", m.per_stage_start_rss_bytes);
   v.set("binary", m.binary);
   return v;
 }
@@ -120,6 +121,8 @@ RunMetrics run_metrics_from_json(const json::Value& v) {
   m.timing.total = t.at("total").as_double();
   if (const json::Value* r = v.find("per_stage_learning_peak_rss_bytes"))
     for (const json::Value& x : r->as_array()) m.per_stage_learning_peak_rss_bytes.push_back(x.as_int());
+  if (const json::Value* r = v.find("per_stage_start_rss_bytes"))
+    for (const json::Value& x : r->as_array()) m.per_stage_start_rss_bytes.push_back(x.as_int());
   if (const json::Value* r = v.find("per_stage_peak_rss_bytes"))
     for (const json::Value& x : r->as_array()) m.per_stage_peak_rss_bytes.push_back(x.as_int());
   if (m.per_stage_peak_rss_bytes.empty() && v.contains("peak_rss_bytes"))  // a file without the stages'

@@ -44,6 +44,9 @@ struct RunMetrics {
   // The same peak over the stage's learning alone (replay, learner, generator), before its evaluation and
   // measures, whose share grows with the tasks evaluated; empty in runs from before it.
   std::vector<long long> per_stage_learning_peak_rss_bytes;
+  // Resident memory at each stage's start, once freed heap is handed back: what the run holds between
+  // stages (its data, models and caches), the floor under the stage's peak; empty in runs from before it.
+  std::vector<long long> per_stage_start_rss_bytes;
   json::Value binary;  // build_info's binary_info() of the binary that wrote the file
 
   int stages_done() const { return static_cast<int>(success_matrix.size()); }

@@ -54,6 +54,7 @@ json::Value comparable(json::Value m) {
   m.set("peak_rss_bytes", nullptr);
   m.set("per_stage_peak_rss_bytes", nullptr);
   m.set("per_stage_learning_peak_rss_bytes", nullptr);
+  m.set("per_stage_start_rss_bytes", nullptr);
   return m;
 }
 }  // namespace

@@ -78,11 +78,13 @@ TEST_CASE("run metrics: absent optional parts read as absent, null ones too") {
   json::Value old;
   for (const auto& [key, value] : v.as_object())
     if (key != "replay_fidelity" && key != "binary" && key != "per_stage_peak_rss_bytes" &&
-        key != "per_stage_learning_peak_rss_bytes" && key != "reference_run")
+        key != "per_stage_learning_peak_rss_bytes" && key != "per_stage_start_rss_bytes" &&
+        key != "reference_run")
       old.set(key, value);
   const RunMetrics from_old = run_metrics_from_json(old);
   CHECK(from_old.peak_rss_bytes() == 3 << 20);
   CHECK(from_old.per_stage_learning_peak_rss_bytes.empty());
+  CHECK(from_old.per_stage_start_rss_bytes.empty());
   CHECK(from_old.binary.is_null());
 }
 

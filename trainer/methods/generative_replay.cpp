@@ -23,7 +23,6 @@
 // Generated windows (with their starts) join the generator's training set for the stage, beside the
 // real windows of the stage's own data (read from the dataset as batches are drawn, not copied); the
 // labelled states are written straight after the stage's real pairs in the learner's training set.
-#include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -128,12 +127,11 @@ class WindowReplay final : public Method {
   std::vector<TaskFidelity> replay_fidelity(const Dataset& data, const Dataset& held_out) override {
     if (oracle_) return {};
     std::vector<TaskFidelity> out;
-    for (int k : gen_.seen_tasks()) {
-      if (!fidelity_probe_[k])
-        fidelity_probe_[k] =
-            std::make_unique<FidelityProbe>(make_fidelity_probe(held_out, data, k, gen_.horizon()));
-      out.push_back(generator_fidelity(gen_, *fidelity_probe_[k], fidelity_sampling_));
-    }
+    // Each task's probe is made again at every stage and dropped after it (the same windows each time):
+    // kept, they would grow the run's resting memory by about a megabyte for every task it has seen.
+    for (int k : gen_.seen_tasks())
+      out.push_back(generator_fidelity(gen_, make_fidelity_probe(held_out, data, k, gen_.horizon()),
+                                       fidelity_sampling_));
     return out;
   }
 
@@ -195,7 +193,6 @@ class WindowReplay final : public Method {
   std::vector<Stage> buffer_stages_;
   std::vector<WindowSet> probe_;
   diffusion::SampleOptions fidelity_sampling_;
-  std::array<std::unique_ptr<FidelityProbe>, kNumTasks> fidelity_probe_;
   std::unique_ptr<ThreadTeam> team_;  // the generator's training threads
 };
 
