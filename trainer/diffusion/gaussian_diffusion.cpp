@@ -242,11 +242,13 @@ float GaussianDiffusion::train_step(Denoiser<float>& net, nn::Adam<float>& opt, 
   return loss;
 }
 
-double GaussianDiffusion::average_loss(Denoiser<float>& net, const MatF& data, const MatF* cond,
+double GaussianDiffusion::average_loss(const Denoiser<float>& model, const MatF& data, const MatF* cond,
                                        const std::vector<double>* traj_t, std::uint64_t seed,
                                        int repeats) const {
-  check_inputs(net, data, cond, traj_t, "average_loss");
+  check_inputs(model, data, cond, traj_t, "average_loss");
   if (data.rows() == 0 || repeats < 1) return 0.0;
+  const std::unique_ptr<Denoiser<float>> work = model.clone();
+  Denoiser<float>& net = *work;
   const Eigen::Index n = data.rows(), D = data.cols(), chunk = 256;
   NormalStream normal(seed);
   MatF x0, noise, xt, eps, cchunk, target;
@@ -374,7 +376,7 @@ void GaussianDiffusion::sample_chunk(Denoiser<float>& net, int begin, int end, c
   out.middleRows(begin, m) = x;
 }
 
-SampleResult GaussianDiffusion::sample(Denoiser<float>& net, int n, const MatF* cond,
+SampleResult GaussianDiffusion::sample(const Denoiser<float>& net, int n, const MatF* cond,
                                        const std::vector<double>* traj_t, const SampleOptions& opt) const {
   if (n < 0) throw std::invalid_argument("sample: negative sample count");
   if (net.cond_dim() > 0 && (!cond || cond->rows() != n || cond->cols() != net.cond_dim()))
@@ -390,9 +392,9 @@ SampleResult GaussianDiffusion::sample(Denoiser<float>& net, int n, const MatF* 
   const int chunks = (n + opt.chunk - 1) / opt.chunk;
   const int threads = std::max(1, std::min(opt.threads, chunks));
   std::vector<std::unique_ptr<Denoiser<float>>> clones;  // a denoiser per worker: its buffers are its own
-  for (int i = 1; i < threads; ++i) clones.push_back(net.clone());
+  for (int i = 0; i < threads; ++i) clones.push_back(net.clone());
   parallel_for(static_cast<size_t>(chunks), threads, [&](size_t c, int w) {
-    Denoiser<float>& d = w == 0 ? net : *clones[static_cast<size_t>(w - 1)];
+    Denoiser<float>& d = *clones[static_cast<size_t>(w)];
     const int begin = static_cast<int>(c) * opt.chunk;
     sample_chunk(d, begin, std::min(n, begin + opt.chunk), cond, traj_t, opt, res.x);
   });

@@ -141,11 +141,14 @@ class GaussianDiffusion {
 
   // The training loss averaged over held data (one t and noise draw per sample and repeat, all from
   // `seed`, so the value is reproducible); evaluated in chunks of 256, no gradients.
-  double average_loss(Denoiser<float>& net, const MatF& data, const MatF* cond,
+  // average_loss and sample only read `net`: they run on clones of it, freed on return, so no call leaves
+  // its activations in the net (a run's memory between and during stages does not depend on the last
+  // sampling's size).
+  double average_loss(const Denoiser<float>& net, const MatF& data, const MatF* cond,
                       const std::vector<double>* traj_t, std::uint64_t seed, int repeats = 1) const;
 
   // n samples; cond (n x cond_dim) and traj_t (n) may be null when the denoiser does not use them.
-  SampleResult sample(Denoiser<float>& net, int n, const MatF* cond, const std::vector<double>* traj_t,
+  SampleResult sample(const Denoiser<float>& net, int n, const MatF* cond, const std::vector<double>* traj_t,
                       const SampleOptions& opt) const;
 
   // The DDIM timesteps for K steps, descending: round(linspace(T-1, 0, K)), distinct.
