@@ -75,8 +75,28 @@ void copy_into(const TensorData& t, nn::Matrix<float>& m, const std::string& sou
   std::copy(t.data.begin(), t.data.end(), m.data());
 }
 
+namespace {
+
+// The checkpoint's size within a little: the builder starts there instead of doubling its way up (which
+// holds the old and the new buffer at once, three times the file's size at the last step).
+std::size_t checkpoint_size_estimate(const CheckpointData& c) {
+  std::size_t bytes = c.config_json.size() + c.metrics_json.size() + (64 << 10);
+  auto add = [&](const std::vector<TensorData>& ts) {
+    for (const TensorData& t : ts) bytes += t.data.size() * sizeof(float) + t.name.size() + 64;
+  };
+  for (const ModelState& m : c.models) {
+    add(m.params);
+    add(m.first_moments);
+    add(m.second_moments);
+    add(m.buffers);
+  }
+  return bytes;
+}
+
+}  // namespace
+
 void save_checkpoint(const std::string& path, const CheckpointData& c) {
-  flatbuffers::FlatBufferBuilder b(1 << 22);
+  flatbuffers::FlatBufferBuilder b(checkpoint_size_estimate(c));
   std::vector<flatbuffers::Offset<fb::ModelState>> models;
   for (const ModelState& m : c.models) {
     auto name = b.CreateString(m.name);

@@ -20,7 +20,11 @@ bool first_note_for(const std::string& path) {
 }  // namespace
 
 std::string checksummed_bytes(const void* data, std::size_t size) {
-  std::string out(static_cast<const char*>(data), size);
+  // Reserved first: appending the footer to an exact-size copy would reallocate it at twice the size, and
+  // a checkpoint (26 MB at the default preset) would briefly take three times its size.
+  std::string out;
+  out.reserve(size + kChecksumFooterBytes);
+  out.assign(static_cast<const char*>(data), size);
   std::uint8_t footer[kChecksumFooterBytes];
   write_checksum_footer(crc32c(data, size), footer);
   out.append(reinterpret_cast<const char*>(footer), sizeof footer);
