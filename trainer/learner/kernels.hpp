@@ -41,8 +41,11 @@ constexpr int kBwdRows = 6;
 constexpr int kGroupRows = 64;      // rows of weight gradient computed before their Adam update
 constexpr int kRowUnit = 8;         // a layer's rows are shared out in units of this many
 constexpr int kParts = 2;           // dx sums over the rows of W in two fixed parts, then adds them
-constexpr int kInitialBatch = 32;   // buffers are sized for this batch at construction
 constexpr int kPredictChunk = 256;  // predict() runs larger batches in chunks of this many rows
+// Buffers are sized for this batch at construction: predict's chunk, so that labelling the first replay
+// does not grow them in the middle of a run (its memory is set from the start; larger training batches
+// still grow them at their first step).
+constexpr int kInitialBatch = kPredictChunk;
 
 using Index = std::ptrdiff_t;
 inline Index round_up(Index n, Index m) { return (n + m - 1) / m * m; }
