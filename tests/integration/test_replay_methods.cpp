@@ -79,6 +79,15 @@ void check_shape(const json::Value& m, const RunConfig& cfg, int stages) {
   const json::Value& t = m.at("timing_s");
   for (const char* k : {"replay", "learner", "generator", "eval", "total"}) CHECK(t.at(k).as_double() >= 0);
   CHECK(m.at("peak_rss_bytes").as_int() > 0);
+  // every stage's resting memory, a stage's learning peak above it
+  const json::Array& rest = m.at("per_stage_start_rss_bytes").as_array();
+  const json::Array& learning = m.at("per_stage_learning_peak_rss_bytes").as_array();
+  REQUIRE(rest.size() == rows.size());
+  REQUIRE(learning.size() == rows.size());
+  for (size_t i = 0; i < rest.size(); ++i) {
+    CHECK(rest[i].as_int() > 0);
+    CHECK(learning[i].as_int() >= rest[i].as_int());
+  }
   const bool generative = cfg.method == "tdgr" || cfg.method == "dgr" || cfg.method == "cril";
   CHECK(m.at("generator").is_null() == !generative);
   if (cfg.method == "tdgr" || cfg.method == "dgr" || cfg.method == "cril")
