@@ -9,7 +9,7 @@
 set -euo pipefail
 
 packages=(build-essential cmake pkg-config libmujoco-dev libeigen3-dev libflatbuffers-dev flatbuffers-compiler
-          libcli11-dev doctest-dev libqhull-dev libgl-dev libopengl-dev)
+          libcli11-dev nlohmann-json3-dev doctest-dev libqhull-dev libgl-dev libopengl-dev)
 for arg in "$@"; do
   case "$arg" in
     --cross) packages+=(g++-aarch64-linux-gnu g++-arm-linux-gnueabihf qemu-user) ;;

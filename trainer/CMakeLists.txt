@@ -69,7 +69,9 @@ add_custom_target(tdgr_git_commit
 add_dependencies(tdgr_trainer tdgr_git_commit)
 target_include_directories(tdgr_trainer PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/generated")
 find_package(Threads REQUIRED)
-target_link_libraries(tdgr_trainer PUBLIC tdgr_runtime tdgr_schema Eigen3::Eigen Threads::Threads PRIVATE tdgr_options)
+find_package(nlohmann_json 3.11 REQUIRED)  # json.cpp's text; nothing else sees it
+target_link_libraries(tdgr_trainer PUBLIC tdgr_runtime tdgr_schema Eigen3::Eigen Threads::Threads PRIVATE tdgr_options
+                      nlohmann_json::nlohmann_json)
 
 add_executable(tdgr cli/tdgr.cpp)
 target_link_libraries(tdgr PRIVATE tdgr_trainer CLI11::CLI11 tdgr_options)

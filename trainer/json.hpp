@@ -1,19 +1,24 @@
 #pragma once
-// A small JSON library for configs (config.json), results (metrics.json) and progress logs (JSON
-// Lines).
+// JSON for configs (config.json), results (metrics.json) and progress logs (JSON Lines). The text is
+// nlohmann-json's (Debian's nlohmann-json3-dev): its parser and its printer. What is the project's own is
+// the tree and what it says when a file is wrong:
 //
 // - Value: null, bool, number, string, array, object. Numbers keep whether they are integers: an
 //   integer is held exactly as an int64 (or a uint64 above INT64_MAX, for seeds) and prints without
-//   ".0"; any other number is a double and always prints so that it reads back as a double (1.0 stays
+//   ".0"; any other number is a double and prints so that it reads back as the same double (1.0 stays
 //   "1.0"). Objects keep their members in insertion order; lookup is a linear scan by key.
-// - dump(): deterministic text; doubles in the shortest of %.15g/%.16g/%.17g that reads back
-//   identically; non-finite doubles as null; indent 0 gives one line with no spaces (JSON Lines).
-// - parse(): strict RFC 8259 (UTF-8 only, no comments, no trailing commas, no duplicate keys, no
-//   trailing garbage, nesting at most kMaxDepth). Errors throw std::runtime_error as
-//   "source:line:column: what was expected, found what" (column counts UTF-8 characters, from 1).
 // - Values that come from parse() know where they came from, so accessor errors name the file and
 //   the key path: `config.json: key "learner.batch_size": expected a number, found a string`.
 //   Values built in code have no source; relabel() gives a tree one.
+// - dump(): nlohmann's text: deterministic, doubles in its shortest round-trip form, non-finite doubles
+//   as null, invalid UTF-8 in a string as U+FFFD; indent 0 gives one line with no spaces (JSON Lines).
+// - parse(): strict RFC 8259 (nlohmann's grammar, UTF-8 and number checks, no comments, no trailing
+//   commas or garbage), and here: no duplicate keys, nesting at most kMaxDepth. Errors throw
+//   std::runtime_error as "source:line:column: what" (nlohmann's words), or "source: key "a.b": what"
+//   for a duplicate key.
+//
+// Why not nlohmann's json type throughout: its errors cannot name the file a value came from, and the
+// trainer reads about forty files' worth of settings and results through these labelled accessors.
 #include <cstddef>
 #include <cstdint>
 #include <initializer_list>

@@ -1,5 +1,5 @@
-// The JSON library: exact dump text, exact round trips, strict parsing with line:column errors, and
-// accessor errors that name the file and key.
+// The JSON layer over nlohmann-json: exact dump text, exact round trips, strict parsing with
+// file:line:column errors, and accessor errors that name the file and key.
 #include <doctest/doctest.h>
 
 #include <cmath>
@@ -177,8 +177,9 @@ TEST_CASE("json: integers round-trip exactly and print without a decimal point")
   // Integral doubles are accepted by the integer accessors; integers too big for uint64 become doubles.
   CHECK(parse("2.0", "t").as_int() == 2);
   CHECK(parse("1e3", "t").as_uint64() == 1000);
-  CHECK(parse("-0", "t").as_double() == 0.0);
-  CHECK(std::signbit(parse("-0", "t").as_double()));
+  CHECK(parse("-0", "t").as_int() ==
+        0);  // nlohmann reads "-0" as the integer 0 (a double -0.0 prints "-0.0")
+  CHECK(std::signbit(parse("-0.0", "t").as_double()));
   const Value huge = parse("123456789012345678901234567890", "t");
   CHECK_FALSE(huge.is_integer());
   CHECK(huge.as_double() == doctest::Approx(1.2345678901234568e29));
@@ -190,7 +191,7 @@ TEST_CASE("json: strings escape and unescape, UTF-8 passes through") {
   CHECK(dump(Value("a\"b\\c\n\t\r\b\f\x01\x1f/")) == R"("a\"b\\c\n\t\r\b\f\u0001\u001f/")");
   CHECK(dump(Value("h\xC3\xA9llo \xE2\x9C\x93 \xF0\x9F\x98\x80")) ==
         "\"h\xC3\xA9llo \xE2\x9C\x93 \xF0\x9F\x98\x80\"");
-  CHECK(dump(Value("bad \xFF byte")) == R"("bad \ufffd byte")");
+  CHECK(dump(Value("bad \xFF byte")) == "\"bad \xEF\xBF\xBD byte\"");  // U+FFFD
 
   const Value s = parse(R"("\u00e9\u2713\uD83D\uDE00 \"\\\/\b\f\n\r\t")", "t");
   CHECK(s.as_string() == "\xC3\xA9\xE2\x9C\x93\xF0\x9F\x98\x80 \"\\/\b\f\n\r\t");
@@ -228,90 +229,102 @@ TEST_CASE("json: nested structures round-trip at every indent") {
   CHECK(dump(v, 0).find(' ') == std::string::npos);
 }
 
-TEST_CASE("json: parse errors give line:column and what was expected") {
-  CHECK(parse_error("") == "config.json:1:1: expected a JSON value, found end of input");
-  CHECK(parse_error("   \n  ") == "config.json:2:3: expected a JSON value, found end of input");
-  // Truncated documents.
-  CHECK(parse_error(R"({"a": 1)") ==
-        "config.json:1:8: expected ',' or '}' after an object member, found end of input");
-  CHECK(parse_error(R"({"a": )") == "config.json:1:7: expected a value after ':', found end of input");
-  CHECK(parse_error("[1, 2") ==
-        "config.json:1:6: expected ',' or ']' after an array element, found end of input");
-  CHECK(parse_error(R"({"ab)") ==
-        "config.json:1:5: expected '\"' to close the string that begins at 1:2, found end of input");
-  CHECK(parse_error("\"ab\\") ==
-        "config.json:1:5: expected '\"' to close the string that begins at 1:1, found end of input");
-  CHECK(parse_error("{\n  \"learner\": {\n    \"lr\": 0.1\n    \"batch\": 3\n  }\n}") ==
-        "config.json:4:5: expected ',' or '}' after an object member, found '\"'");
-  CHECK(parse_error("{\n  \"a\" 1}") == "config.json:2:7: expected ':' after an object key, found '1'");
-  // Trailing commas.
-  CHECK(parse_error("[1, 2,]") == "config.json:1:7: expected a value after ',' in an array, found ']'");
-  CHECK(parse_error(R"({"a": 1,})") ==
-        "config.json:1:9: expected a string key after ',' in an object, found '}'");
-  CHECK(parse_error("{,}") == "config.json:1:2: expected a string key or '}', found ','");
-  CHECK(parse_error("[,]") == "config.json:1:2: expected a value or ']', found ','");
-  // Bad escapes and strings.
-  CHECK(starts_with(parse_error(R"(["ok", "a\qb"])"), "config.json:1:10: invalid escape '\\q' in a string"));
-  CHECK(parse_error(R"("\u12G4")") == "config.json:1:6: expected 4 hex digits after '\\u', found 'G'");
-  CHECK(parse_error("\"line\nbreak\"") ==
-        "config.json:1:6: control character 0x0A must be escaped in a string");
-  CHECK(parse_error("\"\xFF\"") == "config.json:1:2: invalid UTF-8 (byte 0xFF) in a string");
-  CHECK(parse_error("\"\xC0\xAF\"") == "config.json:1:2: invalid UTF-8 (byte 0xC0) in a string");  // overlong
-  CHECK(parse_error("\"\xED\xA0\x80\"") ==
-        "config.json:1:2: invalid UTF-8 (byte 0xED) in a string");  // surrogate
-  CHECK(parse_error("'single'") == "config.json:1:1: expected a JSON value, found '''");
-  // Lone surrogates.
-  CHECK(
-      starts_with(parse_error(R"("x\ud800")"), "config.json:1:3: unpaired UTF-16 high surrogate '\\uD800'"));
-  CHECK(starts_with(parse_error(R"("\ud800\u0041")"),
-                    "config.json:1:2: unpaired UTF-16 high surrogate '\\uD800'"));
-  CHECK(starts_with(parse_error(R"("\ud800\n")"), "config.json:1:2: unpaired UTF-16 high surrogate"));
-  CHECK(parse_error(R"("\uDC00")") == "config.json:1:2: unpaired UTF-16 low surrogate '\\uDC00' in a string");
-  // Numbers.
-  CHECK(parse_error("01") == "config.json:1:2: leading zeros are not allowed in a number");
-  CHECK(parse_error("[-007]") == "config.json:1:4: leading zeros are not allowed in a number");
-  CHECK(parse_error("1.") == "config.json:1:3: expected a digit after the decimal point, found end of input");
-  CHECK(parse_error(".5") == "config.json:1:1: expected a JSON value, found '.'");
-  CHECK(parse_error("-") == "config.json:1:2: expected a digit in a number, found end of input");
-  CHECK(parse_error("+1") == "config.json:1:1: expected a JSON value, found '+'");
-  CHECK(parse_error("1e+") ==
-        "config.json:1:4: expected a digit in the exponent of a number, found end of input");
-  CHECK(parse_error("[1e400]") == "config.json:1:2: number 1e400 is out of the range of a double");
-  CHECK(parse_error("NaN") == "config.json:1:1: expected a JSON value, found 'N'");
-  CHECK(parse_error("[Infinity]") == "config.json:1:2: expected a value or ']', found 'I'");
-  // Literals, garbage, duplicates, comments.
-  CHECK(parse_error("[tru]") == "config.json:1:2: expected 'true', found an invalid literal");
-  CHECK(parse_error("nul") == "config.json:1:1: expected 'null', found an invalid literal");
-  CHECK(parse_error("{} x") == "config.json:1:4: expected the end of input after the JSON value, found 'x'");
-  CHECK(parse_error("1 2") == "config.json:1:3: expected the end of input after the JSON value, found '2'");
-  CHECK(parse_error("truex") == "config.json:1:5: expected the end of input after the JSON value, found 'x'");
-  CHECK(parse_error("{\"a\": 1, \"a\": 2}") == "config.json:1:10: duplicate key \"a\" in an object");
-  CHECK(parse_error("{} // comment") ==
-        "config.json:1:4: expected the end of input after the JSON value, found '/'");
-  CHECK(parse_error(std::string("[1]\0", 4)) ==
-        "config.json:1:4: expected the end of input after the JSON value, found byte 0x00");
-  // Columns count characters, not bytes.
-  CHECK(parse_error("[\"\xC3\xA9\xC3\xA9\", x]") ==
-        "config.json:1:8: expected a value after ',' in an array, found 'x'");
+// The words after the position are nlohmann-json's; these name the position and what in them says why.
+namespace {
+struct ParseErrorCase {
+  std::string text;
+  const char* position;
+  const char* says;
+};
+}  // namespace
 
-  // Duplicate keys in big objects (the hashed path).
+TEST_CASE("json: parse errors give the file, line:column and what was wrong") {
+  const ParseErrorCase cases[] = {
+      {"", "1:1", "unexpected end of input"},
+      {"   \n  ", "2:3", "unexpected end of input"},
+      // Truncated documents.
+      {R"({"a": 1)", "1:8", "unexpected end of input; expected '}'"},
+      {R"({"a": )", "1:7", "unexpected end of input"},
+      {"[1, 2", "1:6", "unexpected end of input; expected ']'"},
+      {R"({"ab)", "1:5", "missing closing quote"},
+      {"\"ab\\", "1:5", "invalid string"},
+      {"{\n  \"learner\": {\n    \"lr\": 0.1\n    \"batch\": 3\n  }\n}", "4:11",
+       "unexpected string literal; expected '}'"},
+      {"{\n  \"a\" 1}", "2:7", "expected ':'"},
+      // Trailing commas.
+      {"[1, 2,]", "1:7", "unexpected ']'"},
+      {R"({"a": 1,})", "1:9", "unexpected '}'; expected string literal"},
+      {"{,}", "1:2", "unexpected ','"},
+      {"[,]", "1:2", "unexpected ','"},
+      // Bad escapes and strings.
+      {R"(["ok", "a\qb"])", "1:11", "forbidden character after backslash"},
+      {R"("\u12G4")", "1:6", "'\\u' must be followed by 4 hex digits"},
+      {"\"line\nbreak\"", "1:6", "control character U+000A (LF) must be escaped"},
+      {"\"\xFF\"", "1:2", "ill-formed UTF-8 byte"},
+      {"\"\xC0\xAF\"", "1:2", "ill-formed UTF-8 byte"},      // overlong
+      {"\"\xED\xA0\x80\"", "1:3", "ill-formed UTF-8 byte"},  // surrogate
+      {"'single'", "1:1", "invalid literal"},
+      // Lone surrogates.
+      {R"("x\ud800")", "1:9", "surrogate U+D800..U+DBFF must be followed by U+DC00..U+DFFF"},
+      {R"("\ud800\u0041")", "1:13", "must be followed by U+DC00..U+DFFF"},
+      {R"("\ud800\n")", "1:9", "must be followed by U+DC00..U+DFFF"},
+      {R"("\uDC00")", "1:7", "surrogate U+DC00..U+DFFF must follow U+D800..U+DBFF"},
+      // Numbers.
+      {"01", "1:2", "unexpected number literal; expected end of input"},
+      {"[-007]", "1:4", "unexpected number literal"},
+      {"1.", "1:3", "expected digit after '.'"},
+      {".5", "1:1", "invalid literal"},
+      {"-", "1:2", "expected digit after '-'"},
+      {"+1", "1:1", "invalid literal"},
+      {"1e+", "1:4", "expected digit after exponent sign"},
+      {"NaN", "1:1", "invalid literal"},
+      {"[Infinity]", "1:2", "invalid literal"},
+      // Literals, garbage, comments.
+      {"[tru]", "1:5", "invalid literal"},
+      {"nul", "1:4", "invalid literal"},
+      {"{} x", "1:4", "expected end of input"},
+      {"1 2", "1:3", "expected end of input"},
+      {"truex", "1:5", "expected end of input"},
+      {"{} // comment", "1:4", "expected end of input"},
+      // Columns count characters, not bytes.
+      {"[\"\xC3\xA9\xC3\xA9\", x]", "1:8", "invalid literal"},
+  };
+  for (const ParseErrorCase& c : cases) {
+    CAPTURE(c.text);
+    const std::string e = parse_error(c.text);
+    CAPTURE(e);
+    CHECK(starts_with(e, std::string("config.json:") + c.position + ": "));
+    CHECK(e.find(c.says) != std::string::npos);
+    CHECK(e.find('\n') == std::string::npos);  // one line
+  }
+  CHECK(parse_error("[1e400]") ==
+        "config.json: number overflow parsing '1e400'");  // nlohmann tells no position
+  CHECK(parse_error(std::string("[1]\0", 4)) ==
+        "config.json:1:4: a NUL byte (JSON text has none outside an escape)");
+  CHECK(parse_error(std::string("[\"a\0\"]", 6)) ==
+        "config.json:1:4: a NUL byte (JSON text has none outside an escape)");
+
+  // Duplicate keys: where they are is told by the key path.
+  CHECK(parse_error("{\"a\": 1, \"a\": 2}") == "config.json: duplicate key \"a\" in an object");
+  CHECK(parse_error(R"({"learner": {"lr": 1, "tasks": [{"n": 1, "n": 2}]}})") ==
+        "config.json: key \"learner.tasks[0]\": duplicate key \"n\" in an object");
+  CHECK(parse(R"([{"a": 1}, {"a": 2}])", "t").size() == 2);  // the same key in two objects is fine
   std::string big = "{";
   for (int i = 0; i < 40; ++i) big += "\"k" + std::to_string(i) + "\": " + std::to_string(i) + ", ";
   CHECK(parse(big + "\"last\": 0}", "t").size() == 41);
-  CHECK(starts_with(parse_error(big + "\"k3\": 0}"), "config.json:1:"));
-  CHECK(parse_error(big + "\"k3\": 0}").find("duplicate key \"k3\"") != std::string::npos);
+  CHECK(parse_error(big + "\"k3\": 0}") == "config.json: duplicate key \"k3\" in an object");
 }
 
 TEST_CASE("json: nesting depth is limited") {
   const int max = tdgr::json::kMaxDepth;
   const std::string ok = std::string(max, '[') + std::string(max, ']');
   CHECK(parse(ok, "t").is_array());
-  CHECK(parse_error(std::string(max + 1, '[') + std::string(max + 1, ']')) ==
-        "config.json:1:257: arrays and objects nested deeper than 256 levels");
+  const std::string too_deep = "config.json: arrays and objects nested deeper than 256 levels";
+  CHECK(parse_error(std::string(max + 1, '[') + std::string(max + 1, ']')) == too_deep);
   std::string objects;
   for (int i = 0; i < 100000; ++i) objects += "{\"a\":";
-  CHECK(parse_error(objects) == "config.json:1:1281: arrays and objects nested deeper than 256 levels");
-  CHECK(starts_with(parse_error(std::string(1000000, '[')), "config.json:1:257: arrays and objects nested"));
+  CHECK(parse_error(objects) == too_deep);
+  CHECK(parse_error(std::string(1000000, '[')) == too_deep);
 }
 
 TEST_CASE("json: garbage and mutated documents throw, never crash") {
@@ -457,7 +470,8 @@ TEST_CASE("json: JSON Lines") {
   CHECK(error_of([&] { rows[1].at("step").as_string(); }) ==
         "progress.jsonl:3: key \"step\": expected a string, found a number");
   CHECK(error_of([&] { tdgr::json::parse_lines("{}\n{}\n{\"a\": 1,\n{}", "p.jsonl"); }) ==
-        "p.jsonl:3:9: expected a string key after ',' in an object, found end of input");
+        "p.jsonl:3:9: syntax error while parsing object key - unexpected end of input; expected string "
+        "literal");
   CHECK(tdgr::json::parse_lines("", "p").empty());
   // dump at indent 0 writes one line per value.
   std::string log;
@@ -481,7 +495,7 @@ TEST_CASE("json: files") {
   const std::string bad = std::string(TDGR_TEST_TMP) + "/json_bad.json";
   tdgr::write_file_atomic(bad, "{\n  \"a\": 1,\n}\n");
   CHECK(error_of([&] { tdgr::json::parse_file(bad); }) ==
-        bad + ":3:1: expected a string key after ',' in an object, found '}'");
+        bad + ":3:1: syntax error while parsing object key - unexpected '}'; expected string literal");
   const std::string missing = std::string(TDGR_TEST_TMP) + "/json_missing.json";
   std::filesystem::remove(missing);
   CHECK(starts_with(error_of([&] { tdgr::json::parse_file(missing); }), missing + ": cannot open"));

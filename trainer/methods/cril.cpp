@@ -139,14 +139,10 @@ class StartStates {
   std::unique_ptr<gan::StateGan> gan_;
 };
 
-class Cril final : public Method {
+class Cril final : public ReplayMethod {
  public:
   explicit Cril(const RunConfig& cfg)
       : start_(cfg), dynamics_(dynamics_config(cfg), derive_seed(cfg.seed, "cril/dynamics")) {}
-
-  int learner_epochs(const RunConfig& cfg, int stage) const override {
-    return stage_learner_epochs(cfg, stage);
-  }
 
   void learn_stage(StageContext& ctx) override {
     const RunConfig& cfg = ctx.config;

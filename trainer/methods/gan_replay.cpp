@@ -27,14 +27,10 @@ gan::GanConfig gan_config(const RunConfig& cfg, bool time_conditioned) {
 
 namespace {
 
-class GanReplay final : public Method {
+class GanReplay final : public ReplayMethod {
  public:
   GanReplay(const RunConfig& cfg, bool time_conditioned)
       : gan_(gan_config(cfg, time_conditioned), derive_seed(cfg.seed, "generator")) {}
-
-  int learner_epochs(const RunConfig& cfg, int stage) const override {
-    return stage_learner_epochs(cfg, stage);
-  }
 
   void learn_stage(StageContext& ctx) override {
     const RunConfig& cfg = ctx.config;

@@ -43,7 +43,7 @@ namespace tdgr {
 
 namespace {
 
-class WindowReplay final : public Method {
+class WindowReplay final : public ReplayMethod {
  public:
   WindowReplay(const RunConfig& cfg, bool time_conditioned)
       : gen_(make_unet_generator(cfg.unet, cfg.horizon, time_conditioned, replay_generator_training(cfg),
@@ -54,10 +54,6 @@ class WindowReplay final : public Method {
         team_(std::make_unique<ThreadTeam>(cfg.threads)) {
     gen_.set_team(team_.get());
     fidelity_sampling_.seed = kProbeSeed;  // the same noise after every stage, so the rows compare
-  }
-
-  int learner_epochs(const RunConfig& cfg, int stage) const override {
-    return stage_learner_epochs(cfg, stage);
   }
 
   void learn_stage(StageContext& ctx) override {

@@ -51,6 +51,14 @@ class StageReporter {
 
 // Learner epochs of a stage: --first-stage-epochs at the first (when set), --epochs at the others.
 int stage_learner_epochs(const RunConfig& cfg, int stage);
+// The base of the replay methods (t-DGR, DGR, CRIL, and their GAN rows): a stage's learner epochs are
+// stage_learner_epochs'.
+class ReplayMethod : public Method {
+ public:
+  int learner_epochs(const RunConfig& cfg, int stage) const override {
+    return stage_learner_epochs(cfg, stage);
+  }
+};
 // Generator training steps of a stage: --gen-steps, plus --gen-warmup-steps at the first.
 long stage_generator_steps(const RunConfig& cfg, int stage);
 
