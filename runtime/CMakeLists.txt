@@ -65,6 +65,7 @@ if(NOT TDGR_CORE_ONLY)
     version.cpp
     scene.cpp
     task.cpp
+    hand_tracking.cpp
     task_registry.cpp
     policy_loop.cpp
     process_memory.cpp

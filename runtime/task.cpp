@@ -74,7 +74,7 @@ void Task::one_object_slots(const Vec3& p, double s[14]) {
 Status bind_task(Task& task) {
   const mjModel* m = task.model();
   Status s = task.find(mjOBJ_BODY, "hand", &task.hand_body_);
-  if (s) s = task.find_joint("hand_x", &task.hand_qpos_, nullptr);
+  if (s) s = task.find_joint("hand_x", &task.hand_qpos_, &task.hand_dof_);
   int qy = -1, qz = -1;
   if (s) s = task.find_joint("hand_y", &qy, nullptr);
   if (s) s = task.find_joint("hand_z", &qz, nullptr);
@@ -90,6 +90,7 @@ Status bind_task(Task& task) {
       s = Status::error(StatusCode::invalid_model, "%s: body 'mocap' is not a mocap body",
                         task.info_.scene_file);
   }
+  if (s) s = task.tracking_.bind(m, task.info_.scene_file);
   if (s) s = task.find(mjOBJ_SITE, "rightEndEffector", &task.right_tip_);
   if (s) s = task.find(mjOBJ_SITE, "leftEndEffector", &task.left_tip_);
   if (s && m->nu < 2)
@@ -187,7 +188,10 @@ void Task::settle_hand() {
     for (int i = 0; i < 4; ++i) d->mocap_quat[4 * mocap_id_ + i] = kDownQuat[i];
     d->ctrl[0] = -1;
     d->ctrl[1] = 1;
-    for (int s = 0; s < kSubsteps; ++s) mj_step(model(), d);
+    for (int s = 0; s < kSubsteps; ++s) {
+      tracking_.apply(model(), d, hand_body_, mocap_id_, hand_dof_);
+      mj_step(model(), d);
+    }
   }
 }
 
@@ -260,6 +264,7 @@ StepResult Task::step(const double action[kActionDim]) {
   d->ctrl[0] = a[3];
   d->ctrl[1] = -a[3];
   for (int s = 0; s < kSubsteps; ++s) {
+    tracking_.apply(m, d, hand_body_, mocap_id_, hand_dof_);
     mj_step(m, d);
     result.faults |= read_warnings();
   }

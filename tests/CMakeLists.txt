@@ -21,6 +21,7 @@ if(NOT TDGR_BUILD_TRAINER)
   # runtime's tests that need no trainer, and the experts through tdgr-run.
   file(GLOB TDGR_RUNTIME_ONLY_TESTS CONFIGURE_DEPENDS runtime/test_task_*.cpp)
   add_executable(tdgr_runtime_tests runtime/test_registry.cpp runtime/test_rng.cpp runtime/test_hand_dynamics.cpp
+                                    runtime/test_hand_tracking.cpp
                                     ${TDGR_RUNTIME_ONLY_TESTS})
   target_link_libraries(tdgr_runtime_tests PRIVATE tdgr_doctest_main tdgr_runtime tdgr_options)
   target_include_directories(tdgr_runtime_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")

@@ -103,7 +103,39 @@ void print_phase_comparison(const Dataset& ds) {
 }
 }  // namespace
 
-int run_data_info(const std::string& path, bool compare) {
+// One stored trajectory step by step: the hand, the grip reading, the first object and the action (the
+// contact and tracking calibration reads where two scenes part).
+void print_trace(const Dataset& ds, const std::string& spec, const std::string& path) {
+  const std::size_t colon = spec.find(':');
+  const std::string task = spec.substr(0, colon);
+  int wanted = 0;
+  if (colon != std::string::npos) {
+    const std::string k = spec.substr(colon + 1);
+    if (k.empty() || k.find_first_not_of("0123456789") != std::string::npos || k.size() > 6)
+      throw std::runtime_error("--trace: expected TASK or TASK:K with K a trajectory number, found '" + spec +
+                               "'");
+    wanted = std::stoi(k);
+  }
+  int seen = 0;
+  for (const Trajectory& t : ds.trajectories) {
+    if (t.task != task || seen++ != wanted) continue;
+    std::printf("\n  %s trajectory %d (seed %llu, %d steps)\n", task.c_str(), wanted,
+                static_cast<unsigned long long>(t.seed), t.length);
+    std::printf(
+        "  step    hand x  hand y  hand z   grip |   obj x   obj y   obj z |  act x  act y  act z   grip\n");
+    for (int i = 0; i < t.length; ++i) {
+      const float* o = t.observations.data() + static_cast<std::size_t>(i) * 39;
+      const float* a = t.actions.data() + static_cast<std::size_t>(i) * 4;
+      std::printf("  %4d  %7.4f %7.4f %7.4f  %5.3f | %7.4f %7.4f %7.4f | %6.2f %6.2f %6.2f %6.2f\n", i, o[0],
+                  o[1], o[2], o[3], o[4], o[5], o[6], a[0], a[1], a[2], a[3]);
+    }
+    return;
+  }
+  throw std::runtime_error(path + ": --trace " + spec + ": the dataset holds " + std::to_string(seen) +
+                           " trajectories of '" + task + "'");
+}
+
+int run_data_info(const std::string& path, bool compare, const std::string& trace) {
   const std::string bytes = read_file(path);
   const Dataset ds = parse_dataset(bytes, path);  // the checksum first, then the whole file
   char checksum[96];
@@ -124,6 +156,7 @@ int run_data_info(const std::string& path, bool compare) {
                 n ? double(steps) / n : 0.0);
   }
   if (compare) print_phase_comparison(ds);
+  if (!trace.empty()) print_trace(ds, trace, path);
   return 0;
 }
 

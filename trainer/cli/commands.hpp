@@ -69,7 +69,8 @@ int run_report(const std::vector<std::string>& runs, const std::string& referenc
                const std::string& figures_dir = "");
 // compare: per task, the demonstrations' lengths, manipulation phase and held grip reading beside the
 // reference data's and Meta-World's original scenes' (trainer/expert_phases.hpp).
-int run_data_info(const std::string& path, bool compare = false);
+// trace: "" or TASK[:K], one stored trajectory printed step by step.
+int run_data_info(const std::string& path, bool compare = false, const std::string& trace = "");
 // tdgr fidelity: the replay-fidelity table of a run's checkpoints (all, or the one after `stage` stages).
 int run_fidelity(const std::string& run_dir, int stage);
 

@@ -160,6 +160,11 @@ int main(int argc, char** argv) {
   info->add_flag("--compare", info_compare,
                  "per task: episode length, manipulation phase after the grasp and the held grip reading, "
                  "beside the reference data's and Meta-World's original scenes'");
+  std::string info_trace;
+  info->add_option(
+      "--trace", info_trace,
+      "print one trajectory step by step (hand, grip, first object, action): TASK or TASK:K, the "
+      "task's K-th trajectory (from 0)");
 
   tdgr::ToyArgs toy;
   CLI::App* ty = app.add_subcommand("toy", "the paper's figure 1: CRIL vs DGR vs t-DGR replay of a 2-D path");
@@ -235,7 +240,7 @@ int main(int argc, char** argv) {
     if (o->count()) train.overrides.push_back(o->get_name());
   try {
     if (*c) return tdgr::run_collect(collect);
-    if (*info) return tdgr::run_data_info(info_path, info_compare);
+    if (*info) return tdgr::run_data_info(info_path, info_compare, info_trace);
     if (*tr) return tdgr::run_train(train);
     if (*ty) return tdgr::run_toy(toy);
     if (*ab) return tdgr::run_ablate(ablate);

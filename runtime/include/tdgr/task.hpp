@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <memory>
 
+#include "tdgr/hand_tracking.hpp"
 #include "tdgr/reset_obs.hpp"
 #include "tdgr/rng.hpp"
 #include "tdgr/scene.hpp"
@@ -143,6 +144,8 @@ class Task {
   int hand_body_ = -1;
   int mocap_id_ = -1;
   int hand_qpos_ = -1;  // three slides x, y, z
+  int hand_dof_ = -1;
+  HandTracking tracking_;  // the arm's response, from the scene (none: the weld alone)
   int right_tip_ = -1, left_tip_ = -1;
   std::array<int, mjNWARNING> warnings_seen_{};
   std::array<double, kObsDim> obs_{};
