@@ -4,6 +4,7 @@
 #include <limits>
 #include <stdexcept>
 #include <type_traits>
+#include <utility>
 
 #include "tdgr/version.hpp"
 #include "trainer/choices.hpp"
@@ -29,22 +30,43 @@ bool section_may_be_absent(const char* section) {
          std::strcmp(section, "packnet") == 0;
 }
 
-template <class T>
-struct enum_of_member;
-template <class E>
-struct enum_of_member<E RunConfig::*> {
-  using type = E;
-};
+// The member First of RunConfig, or the member Second of its section First.
+template <auto First, auto Second>
+decltype(auto) member_of(RunConfig& c) {
+  if constexpr (std::is_same_v<decltype(Second), std::nullptr_t>)
+    return (c.*First);
+  else
+    return ((c.*First).*Second);
+}
+template <auto First, auto Second>
+decltype(auto) member_of(const RunConfig& c) {
+  if constexpr (std::is_same_v<decltype(Second), std::nullptr_t>)
+    return (c.*First);
+  else
+    return ((c.*First).*Second);
+}
+
+template <auto First, auto Second = nullptr>
+auto slot() {
+  using T = std::remove_cv_t<
+      std::remove_reference_t<decltype(member_of<First, Second>(std::declval<RunConfig&>()))>>;
+  return Slot<T>{[](const RunConfig& c) -> const T& { return member_of<First, Second>(c); },
+                 [](RunConfig& c) -> T& { return member_of<First, Second>(c); }};
+}
 
 }  // namespace
 
-template <auto Member>
+template <auto First, auto Second>
 ChoiceMember choice_member() {
-  using E = typename enum_of_member<decltype(Member)>::type;
-  return ChoiceMember{[](const RunConfig& c) { return choice_name(c.*Member); },
-                      [](RunConfig& c, const std::string& name) { c.*Member = parse_choice<E>(name); },
-                      [](const RunConfig& from, RunConfig& to) { to.*Member = from.*Member; },
-                      &choice_names<E>};
+  using E = std::remove_cv_t<
+      std::remove_reference_t<decltype(member_of<First, Second>(std::declval<RunConfig&>()))>>;
+  return ChoiceMember{
+      [](const RunConfig& c) { return choice_name(member_of<First, Second>(c)); },
+      [](RunConfig& c, const std::string& name) { member_of<First, Second>(c) = parse_choice<E>(name); },
+      [](const RunConfig& from, RunConfig& to) {
+        member_of<First, Second>(to) = member_of<First, Second>(from);
+      },
+      &choice_names<E>};
 }
 
 namespace {
@@ -55,77 +77,89 @@ using C = FlagCheck;
 
 const std::vector<ConfigField> kFields = {
     F{"", "benchmark", choice_member<&R::benchmark>(), "--benchmark", "benchmark"},
-    F{"", "method", &R::method, "--method", "continual-learning method", nullptr, C::none, false,
+    F{"", "method", slot<&R::method>(), "--method", "continual-learning method", nullptr, C::none, false,
       &method_name_list},
     F{"", "generator", &generator_text},
-    F{"", "preset", &R::preset},  // tdgr train's --preset picks the base, before any of these flags
-    F{"", "seed", &R::seed, "--seed", "run seed (learner init, shuffling, evaluation)", nullptr,
+    F{"", "preset", slot<&R::preset>()},  // tdgr train's --preset picks the base, before any of these flags
+    F{"", "seed", slot<&R::seed>(), "--seed", "run seed (learner init, shuffling, evaluation)", nullptr,
       C::unsigned_integer},
-    F{"", "threads", &R::threads, "--threads", "worker threads", nullptr, C::thread_count},
-    F{"data", "path", &R::data_path, "--data", "demonstrations (default: collect into the run)"},
-    F{"data", "demos_per_task", &R::demos_per_task, "--demos-per-task", "demonstrations to collect per task"},
-    F{"data", "collect_seed", &R::data_seed},
-    F{"data", "fnv1a64", &R::data_checksum},
-    F{"learner", "hidden", &R::hidden},
-    F{"learner", "lr", &R::lr, "--lr", "learner learning rate"},
-    F{"learner", "batch_size", &R::batch_size, "--batch-size", "learner batch size"},
-    F{"learner", "lr_schedule", choice_member<&R::lr_schedule>(), "--lr-schedule",
+    F{"", "threads", slot<&R::threads>(), "--threads", "worker threads", nullptr, C::thread_count},
+    F{"data", "path", slot<&R::data, &DataSettings::path>(), "--data",
+      "demonstrations (default: collect into the run)"},
+    F{"data", "demos_per_task", slot<&R::data, &DataSettings::demos_per_task>(), "--demos-per-task",
+      "demonstrations to collect per task"},
+    F{"data", "collect_seed", slot<&R::data, &DataSettings::collect_seed>()},
+    F{"data", "fnv1a64", slot<&R::data, &DataSettings::fnv1a64>()},
+    F{"learner", "hidden", slot<&R::learner, &LearnerSettings::hidden>()},
+    F{"learner", "lr", slot<&R::learner, &LearnerSettings::lr>(), "--lr", "learner learning rate"},
+    F{"learner", "batch_size", slot<&R::learner, &LearnerSettings::batch_size>(), "--batch-size",
+      "learner batch size"},
+    F{"learner", "lr_schedule", choice_member<&R::learner, &LearnerSettings::lr_schedule>(), "--lr-schedule",
       "learner lr over each stage (cosine: to 0)", "\"constant\""},
-    F{"learner", "epochs_per_stage", &R::epochs_per_stage, "--epochs", "learner epochs per stage"},
-    F{"learner", "multitask_epochs", &R::multitask_epochs, "--multitask-epochs",
-      "epochs of the multitask learner"},
-    F{"learner", "first_stage_epochs", &R::first_stage_epochs, "--first-stage-epochs",
-      "tdgr, dgr, cril: learner epochs at the first stage (0: --epochs)", "0"},
-    F{"ewc", "lambda", &R::ewc_lambda, "--ewc-lambda",
+    F{"learner", "epochs_per_stage", slot<&R::learner, &LearnerSettings::epochs_per_stage>(), "--epochs",
+      "learner epochs per stage"},
+    F{"learner", "multitask_epochs", slot<&R::learner, &LearnerSettings::multitask_epochs>(),
+      "--multitask-epochs", "epochs of the multitask learner"},
+    F{"learner", "first_stage_epochs", slot<&R::learner, &LearnerSettings::first_stage_epochs>(),
+      "--first-stage-epochs", "tdgr, dgr, cril: learner epochs at the first stage (0: --epochs)", "0"},
+    F{"ewc", "lambda", slot<&R::ewc, &EwcSettings::lambda>(), "--ewc-lambda",
       "oewc: penalty multiplier (the paper's 100; the reference ran 400)"},
-    F{"ewc", "gamma", &R::ewc_gamma, "--ewc-gamma",
+    F{"ewc", "gamma", slot<&R::ewc, &EwcSettings::gamma>(), "--ewc-gamma",
       "oewc: decay of the running Fisher per stage, in [0, 1] (the reference: 0)"},
-    F{"packnet", "first_prune", &R::packnet_first_prune, "--packnet-first-prune",
+    F{"packnet", "first_prune", slot<&R::packnet, &PacknetSettings::first_prune>(), "--packnet-first-prune",
       "packnet: share of the free weights pruned after the first stage (the reference: 0.5)"},
-    F{"packnet", "prune", &R::packnet_prune, "--packnet-prune",
+    F{"packnet", "prune", slot<&R::packnet, &PacknetSettings::prune>(), "--packnet-prune",
       "packnet: share of the free weights pruned after each later stage (the paper: 0.75)"},
-    F{"packnet", "retrain_epochs", &R::packnet_retrain_epochs, "--packnet-retrain-epochs",
-      "packnet: epochs retraining a stage's kept weights (-1: half of --epochs)"},
-    F{"packnet", "eval", choice_member<&R::packnet_eval>(), "--packnet-eval",
+    F{"packnet", "retrain_epochs", slot<&R::packnet, &PacknetSettings::retrain_epochs>(),
+      "--packnet-retrain-epochs", "packnet: epochs retraining a stage's kept weights (-1: half of --epochs)"},
+    F{"packnet", "eval", choice_member<&R::packnet, &PacknetSettings::eval>(), "--packnet-eval",
       "packnet: the weights a task acts with (task: its stages'; whole: all, the reference's quirk)",
       "\"task\""},
-    F{"", "keep_checkpoints", &R::keep_checkpoints, "--keep-checkpoints",
+    F{"", "keep_checkpoints", slot<&R::keep_checkpoints>(), "--keep-checkpoints",
       "keep only the N newest stage checkpoints (0: all)", "0"},
-    F{"eval", "episodes", &R::eval_episodes, "--eval-episodes", "evaluation episodes per task"},
-    F{"eval", "max_steps", &R::eval_max_steps},
+    F{"eval", "episodes", slot<&R::eval, &EvalSettings::episodes>(), "--eval-episodes",
+      "evaluation episodes per task"},
+    F{"eval", "max_steps", slot<&R::eval, &EvalSettings::max_steps>()},
     // runs before the option started every episode fresh
-    F{"eval", "reset_obs", choice_member<&R::reset_obs>(), "--reset-obs",
+    F{"eval", "reset_obs", choice_member<&R::eval, &EvalSettings::reset_obs>(), "--reset-obs",
       "the first observation's previous frame, in collection and evaluation (metaworld: the previous "
       "episode's last, as Meta-World)",
       "\"fresh\""},
-    F{"replay", "ratio", &R::replay_ratio, "--replay-ratio",
+    F{"replay", "ratio", slot<&R::replay, &ReplaySettings::ratio>(), "--replay-ratio",
       "generated share r of the learner's data (tdgr, dgr, cril)"},
-    F{"replay", "unet", &R::unet, "--unet", "generator U-net layout", nullptr, C::none, false,
-      &unet_layout_list},
-    F{"replay", "horizon", &R::horizon, "--horizon", "generator window length H"},
-    F{"replay", "gen_steps", &R::gen_steps, "--gen-steps", "generator training steps per stage"},
-    F{"replay", "gen_warmup_steps", &R::gen_warmup_steps, "--gen-warmup-steps",
-      "extra generator steps at the first stage"},
-    F{"replay", "gen_batch_size", &R::gen_batch_size, "--gen-batch-size", "generator batch size"},
-    F{"replay", "gen_lr", &R::gen_lr, "--gen-lr", "generator learning rate"},
-    F{"replay", "diffusion_steps", &R::diffusion_steps, "--diffusion-steps", "diffusion steps T"},
-    F{"replay", "sampler", choice_member<&R::sampler>(), "--sampler", "replay sampler"},
-    F{"replay", "ddim_steps", &R::ddim_steps, "--ddim-steps", "DDIM steps K (--sampler ddim)"},
+    F{"replay", "unet", slot<&R::replay, &ReplaySettings::unet>(), "--unet", "generator U-net layout",
+      nullptr, C::none, false, &unet_layout_list},
+    F{"replay", "horizon", slot<&R::replay, &ReplaySettings::horizon>(), "--horizon",
+      "generator window length H"},
+    F{"replay", "gen_steps", slot<&R::replay, &ReplaySettings::gen_steps>(), "--gen-steps",
+      "generator training steps per stage"},
+    F{"replay", "gen_warmup_steps", slot<&R::replay, &ReplaySettings::gen_warmup_steps>(),
+      "--gen-warmup-steps", "extra generator steps at the first stage"},
+    F{"replay", "gen_batch_size", slot<&R::replay, &ReplaySettings::gen_batch_size>(), "--gen-batch-size",
+      "generator batch size"},
+    F{"replay", "gen_lr", slot<&R::replay, &ReplaySettings::gen_lr>(), "--gen-lr", "generator learning rate"},
+    F{"replay", "diffusion_steps", slot<&R::replay, &ReplaySettings::diffusion_steps>(), "--diffusion-steps",
+      "diffusion steps T"},
+    F{"replay", "sampler", choice_member<&R::replay, &ReplaySettings::sampler>(), "--sampler",
+      "replay sampler"},
+    F{"replay", "ddim_steps", slot<&R::replay, &ReplaySettings::ddim_steps>(), "--ddim-steps",
+      "DDIM steps K (--sampler ddim)"},
     // the reference's target, which every run before the option had
-    F{"replay", "prediction", choice_member<&R::prediction>(), "--prediction", "generator target",
-      "\"epsilon\""},
+    F{"replay", "prediction", choice_member<&R::replay, &ReplaySettings::prediction>(), "--prediction",
+      "generator target", "\"epsilon\""},
     // runs before the option replayed raw generated windows
-    F{"replay", "window_norm", choice_member<&R::window_norm>(), "--window-norm",
+    F{"replay", "window_norm", choice_member<&R::replay, &ReplaySettings::window_norm>(), "--window-norm",
       "generator windows (task: standardised per task and channel; none: raw)", "\"none\""},
-    F{"replay", "source", choice_member<&R::replay_source>(), "--replay",
+    F{"replay", "source", choice_member<&R::replay, &ReplaySettings::source>(), "--replay",
       "tdgr, dgr: the replay (oracle: stored real trajectories, a diagnostic; buffer: the oracle's replay "
       "from "
       "a buffer of copies of every past stage's data, the memory a replay buffer takes)",
       "\"generator\""},
-    F{"replay", "generator", choice_member<&R::generator>(), "--generator",
+    F{"replay", "generator", choice_member<&R::replay, &ReplaySettings::generator>(), "--generator",
       "tdgr, dgr, cril: the generator (gan: WGAN-GP over single states)", "\"diffusion\""},
-    F{"replay", "gan_hidden", &R::gan_hidden, nullptr, nullptr, "[256, 512, 1024, 2048]"},
-    F{"", "reference_run", &R::reference_run, "--reference",
+    F{"replay", "gan_hidden", slot<&R::replay, &ReplaySettings::gan_hidden>(), nullptr, nullptr,
+      "[256, 512, 1024, 2048]"},
+    F{"", "reference_run", slot<&R::reference_run>(), "--reference",
       "a --method single run directory: the s_ref of forward transfer", nullptr, C::none, true},
     F{"version", "report", &version_report_text},
     F{"version", "tdgr", &version_text},
@@ -149,11 +183,11 @@ json::Value value_of(const ConfigField& f, const RunConfig& c) {
           return m(c);
         } else if constexpr (std::is_same_v<M, ChoiceMember>) {
           return json::Value(m.name(c));
-        } else if constexpr (std::is_same_v<M, std::string RunConfig::*>) {
-          if (f.null_when_empty && (c.*m).empty()) return json::Value();
-          return json::Value(c.*m);
+        } else if constexpr (std::is_same_v<M, Slot<std::string>>) {
+          if (f.null_when_empty && m.get(c).empty()) return json::Value();
+          return json::Value(m.get(c));
         } else {
-          return json::Value(c.*m);
+          return json::Value(m.get(c));
         }
       },
       f.member);
@@ -165,14 +199,14 @@ void read_into(const ConfigField& f, const json::Value& v, RunConfig& c) {
         using M = decltype(m);
         if constexpr (std::is_same_v<M, DerivedValue>) {
           // written for readers, recomputed from the rest
-        } else if constexpr (std::is_same_v<M, int RunConfig::*>) {
-          c.*m = whole_number<int>(v);
-        } else if constexpr (std::is_same_v<M, long RunConfig::*>) {
-          c.*m = whole_number<long>(v);
-        } else if constexpr (std::is_same_v<M, double RunConfig::*>) {
-          c.*m = v.as_double();
-        } else if constexpr (std::is_same_v<M, std::uint64_t RunConfig::*>) {
-          c.*m = v.as_uint64();
+        } else if constexpr (std::is_same_v<M, Slot<int>>) {
+          m.ref(c) = whole_number<int>(v);
+        } else if constexpr (std::is_same_v<M, Slot<long>>) {
+          m.ref(c) = whole_number<long>(v);
+        } else if constexpr (std::is_same_v<M, Slot<double>>) {
+          m.ref(c) = v.as_double();
+        } else if constexpr (std::is_same_v<M, Slot<std::uint64_t>>) {
+          m.ref(c) = v.as_uint64();
         } else if constexpr (std::is_same_v<M, ChoiceMember>) {
           const std::string& name = v.as_string();
           try {
@@ -180,12 +214,12 @@ void read_into(const ConfigField& f, const json::Value& v, RunConfig& c) {
           } catch (const std::runtime_error& e) {
             throw std::runtime_error(v.where() + ": " + e.what());  // config.json: key "replay.sampler": ...
           }
-        } else if constexpr (std::is_same_v<M, std::string RunConfig::*>) {
-          c.*m = (f.null_when_empty && v.is_null()) ? std::string() : v.as_string();
+        } else if constexpr (std::is_same_v<M, Slot<std::string>>) {
+          m.ref(c) = (f.null_when_empty && v.is_null()) ? std::string() : v.as_string();
         } else {
           std::vector<int> out;
           for (const json::Value& x : v.as_array()) out.push_back(whole_number<int>(x));
-          c.*m = out;
+          m.ref(c) = out;
         }
       },
       f.member);
@@ -208,7 +242,7 @@ void copy_field(const ConfigField& field, const RunConfig& from, RunConfig& to) 
         if constexpr (std::is_same_v<M, ChoiceMember>)
           m.copy(from, to);
         else if constexpr (!std::is_same_v<M, DerivedValue>)
-          to.*m = from.*m;
+          m.ref(to) = m.get(from);
       },
       field.member);
 }
@@ -264,7 +298,7 @@ std::string field_help(const ConfigField& field) {
 }
 
 bool is_text_field(const ConfigField& field) {
-  return std::holds_alternative<std::string RunConfig::*>(field.member) ||
+  return std::holds_alternative<Slot<std::string>>(field.member) ||
          std::holds_alternative<ChoiceMember>(field.member);
 }
 
@@ -285,7 +319,7 @@ RunConfig config_from_json(const json::Value& v) {
     }
     read_into(f, value ? *value : holder->at(f.key), c);  // at() throws naming the missing key
   }
-  c.unet = current_unet_layout_name(c.unet);  // a run from before the layout's rename
+  c.replay.unet = current_unet_layout_name(c.replay.unet);  // a run from before the layout's rename
   validate(c);
   return c;
 }

@@ -5,8 +5,6 @@
 // (resolve_run_config), to_json and config_from_json all walk this table, so a new setting is one struct
 // member, one row, and (when it has a range) one line of validate().
 //
-// RunConfig stays flat (`cfg.lr`, not `cfg.learner.lr`): its nesting is the rows' `section`, which is
-// what config.json shows, and the few hundred places that read a field keep their short names.
 #include <cstdint>
 #include <string>
 #include <variant>
@@ -21,8 +19,16 @@ namespace tdgr {
 // version that wrote the file).
 using DerivedValue = json::Value (*)(const RunConfig&);
 
+// Where a field lives in RunConfig: its member (slot<&RunConfig::seed>()) or a member of one of its
+// sections (slot<&RunConfig::learner, &LearnerSettings::lr>()), read and written through these.
+template <class T>
+struct Slot {
+  const T& (*get)(const RunConfig&);
+  T& (*ref)(RunConfig&);
+};
+
 // A setting that is one value of an enum of trainer/choices.hpp, read and written as its name:
-// choice_member<&RunConfig::sampler>().
+// choice_member<&RunConfig::replay, &ReplaySettings::sampler>().
 struct ChoiceMember {
   const char* (*name)(const RunConfig&);
   void (*set)(RunConfig&, const std::string& name);  // throws the choice's "unknown" line
@@ -30,12 +36,11 @@ struct ChoiceMember {
   std::string (*names)();  // "a, b, c"
 };
 
-template <auto Member>
+template <auto First, auto Second = nullptr>
 ChoiceMember choice_member();
 
-using ConfigMember =
-    std::variant<int RunConfig::*, long RunConfig::*, double RunConfig::*, std::uint64_t RunConfig::*,
-                 std::string RunConfig::*, std::vector<int> RunConfig::*, ChoiceMember, DerivedValue>;
+using ConfigMember = std::variant<Slot<int>, Slot<long>, Slot<double>, Slot<std::uint64_t>, Slot<std::string>,
+                                  Slot<std::vector<int>>, ChoiceMember, DerivedValue>;
 
 // How the command line checks a flag's text before it is converted (a seed "-1" must not wrap).
 enum class FlagCheck { none, unsigned_integer, thread_count };

@@ -73,10 +73,11 @@ std::string generator_file_bytes(const RunConfig& cfg, const ModelState& state, 
   const bool time_conditioned = method_info(cfg.method).time_conditioned;
   const GeneratorTraining training = replay_generator_training(cfg);
   // Rebuilding the generator and loading the state checks every name and shape against the layout.
-  WindowGenerator gen = make_unet_generator(cfg.unet, cfg.horizon, time_conditioned, training, cfg.seed);
+  WindowGenerator gen =
+      make_unet_generator(cfg.replay.unet, cfg.replay.horizon, time_conditioned, training, cfg.seed);
   gen.load_state(state, source);
-  diffusion::TemporalUnetConfig u = unet_layout(cfg.unet).with_traj_time(time_conditioned);
-  u.horizon = cfg.horizon;
+  diffusion::TemporalUnetConfig u = unet_layout(cfg.replay.unet).with_traj_time(time_conditioned);
+  u.horizon = cfg.replay.horizon;
 
   flatbuffers::FlatBufferBuilder b(1 << 20);
   std::vector<flatbuffers::Offset<fb::GeneratorTensor>> weights;
@@ -91,15 +92,15 @@ std::string generator_file_bytes(const RunConfig& cfg, const ModelState& state, 
   }
   std::vector<std::uint32_t> mults(u.dim_mults.begin(), u.dim_mults.end());
   auto unet = fb::CreateUnetConfig(
-      b, b.CreateString(cfg.unet), static_cast<std::uint32_t>(u.horizon),
+      b, b.CreateString(cfg.replay.unet), static_cast<std::uint32_t>(u.horizon),
       static_cast<std::uint32_t>(u.state_channels), static_cast<std::uint32_t>(u.cond_channels),
       static_cast<std::uint32_t>(u.dim), b.CreateVector(mults), u.attention, u.traj_time, u.input_skip);
   const diffusion::DiffusionConfig& d = training.diffusion;
-  auto schedule = fb::CreateSchedule(b, b.CreateString("cosine"), static_cast<std::uint32_t>(d.timesteps),
-                                     d.cosine_s, d.max_beta, b.CreateString(choice_name(cfg.prediction)),
-                                     b.CreateString(diffusion::loss_name(d.loss)), d.clip_denoised,
-                                     b.CreateString(choice_name(cfg.sampler)),
-                                     static_cast<std::uint32_t>(cfg.ddim_steps), d.clip_range);
+  auto schedule = fb::CreateSchedule(
+      b, b.CreateString("cosine"), static_cast<std::uint32_t>(d.timesteps), d.cosine_s, d.max_beta,
+      b.CreateString(choice_name(cfg.replay.prediction)), b.CreateString(diffusion::loss_name(d.loss)),
+      d.clip_denoised, b.CreateString(choice_name(cfg.replay.sampler)),
+      static_cast<std::uint32_t>(cfg.replay.ddim_steps), d.clip_range);
   // The trainer's generators run without a normaliser (trainer/diffusion/gaussian_diffusion.hpp).
   auto norm = fb::CreateNormalization(b, false);
   std::vector<flatbuffers::Offset<flatbuffers::String>> tasks;
@@ -261,8 +262,8 @@ ExportResult export_run(const ExportOptions& opt) {
   const ModelState* learner_state = find_model(ck, "learner");
   if (!learner_state) throw std::runtime_error(r.checkpoint + ": no model 'learner'");
   LearnerConfig lc;
-  lc.hidden = cfg.hidden;
-  lc.lr = cfg.lr;
+  lc.hidden = cfg.learner.hidden;
+  lc.lr = cfg.learner.lr;
   Learner learner(lc, 0);
   restore_model(*learner_state, learner.params(), nullptr, r.checkpoint);
   r.policy_params = learner.num_params();
@@ -274,9 +275,9 @@ ExportResult export_run(const ExportOptions& opt) {
   p.preset = cfg.preset;
   p.run_seed = cfg.seed;
   p.stage = r.stage;
-  p.eval_episodes = cfg.eval_episodes;
-  p.eval_max_steps = cfg.eval_max_steps;
-  p.reset_obs = cfg.reset_obs;
+  p.eval_episodes = cfg.eval.episodes;
+  p.eval_max_steps = cfg.eval.max_steps;
+  p.reset_obs = cfg.eval.reset_obs;
   const std::size_t stage = static_cast<std::size_t>(r.stage);
   if (r.stage >= 1 && stage <= metrics.stages.size()) p.stage_name = metrics.stages[stage - 1];
   if (r.stage >= 1 && stage <= metrics.success_matrix.size()) {
@@ -308,15 +309,15 @@ ExportResult export_run(const ExportOptions& opt) {
 
   std::string generator;
   if (const ModelState* g = find_model(ck, "generator"); g && method_info(cfg.method).window_replay &&
-                                                         cfg.replay_source == ReplaySource::Generator &&
-                                                         cfg.generator == GeneratorFamily::Diffusion) {
+                                                         cfg.replay.source == ReplaySource::Generator &&
+                                                         cfg.replay.generator == GeneratorFamily::Diffusion) {
     r.generator_path = out + "/generator.tdgrg";
     generator = generator_file_bytes(cfg, *g, r.stage, opt.run_dir, r.checkpoint, &r.generator_params);
     check_generator(generator, r.generator_path);
   }
   // A GAN run's generator: t-DGR's and DGR's "gan", CRIL's start-state "cril/start_gan".
   for (const char* model : {"gan", "cril/start_gan"})
-    if (generator.empty() && cfg.generator == GeneratorFamily::Gan && find_model(ck, model)) {
+    if (generator.empty() && cfg.replay.generator == GeneratorFamily::Gan && find_model(ck, model)) {
       r.generator_path = out + "/generator.tdgrg";
       generator = gan_generator_file_bytes(cfg, ck, model, method_info(cfg.method).time_conditioned, r.stage,
                                            opt.run_dir, r.checkpoint, &r.generator_params);
@@ -342,8 +343,9 @@ ExportResult export_run(const ExportOptions& opt) {
                 policy.size());
     if (!generator.empty())
       std::printf("  %s: generator (%s), %lld parameters, %zu bytes\n", r.generator_path.c_str(),
-                  cfg.generator == GeneratorFamily::Gan ? "WGAN-GP generator with its BatchNorm statistics"
-                                                        : "EMA weights",
+                  cfg.replay.generator == GeneratorFamily::Gan
+                      ? "WGAN-GP generator with its BatchNorm statistics"
+                      : "EMA weights",
                   r.generator_params, generator.size());
     if (!r.c_header_path.empty())
       std::printf("  %s, %s: the policy as C source for flash (sizes as #defines)\n", r.c_header_path.c_str(),

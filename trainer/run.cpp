@@ -41,39 +41,39 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // A run evaluates its tasks as its demonstrations were collected.
 void check_reset_obs(const Dataset& ds, const RunConfig& cfg, const std::string& path) {
-  if (ds.reset_obs != cfg.reset_obs)
+  if (ds.reset_obs != cfg.eval.reset_obs)
     throw std::runtime_error(path + ": collected with --reset-obs " + reset_obs_name(ds.reset_obs) +
-                             ", but the run's is " + reset_obs_name(cfg.reset_obs) + " (pass --reset-obs " +
-                             reset_obs_name(ds.reset_obs) + ")");
+                             ", but the run's is " + reset_obs_name(cfg.eval.reset_obs) +
+                             " (pass --reset-obs " + reset_obs_name(ds.reset_obs) + ")");
 }
 
 Dataset obtain_data(RunConfig& cfg, const RunFolder& folder, ProgressLog& log) {
-  std::string path = cfg.data_path;
+  std::string path = cfg.data.path;
   // A run folder that moved with the demonstrations it collected: they are where the folder is now.
-  if (!path.empty() && !fs::exists(path) && !cfg.data_checksum.empty() && fs::exists(folder.demos_path()))
+  if (!path.empty() && !fs::exists(path) && !cfg.data.fnv1a64.empty() && fs::exists(folder.demos_path()))
     path = folder.demos_path();
   if (path.empty()) {
     path = folder.demos_path();
     if (!fs::exists(path)) {
-      log.status("collecting " + std::to_string(cfg.demos_per_task) + " expert demonstrations per task");
+      log.status("collecting " + std::to_string(cfg.data.demos_per_task) + " expert demonstrations per task");
       CollectOptions co;
-      co.per_task = cfg.demos_per_task;
-      co.seed = cfg.data_seed;
+      co.per_task = cfg.data.demos_per_task;
+      co.seed = cfg.data.collect_seed;
       co.threads = cfg.threads;
-      co.reset_obs = cfg.reset_obs;
+      co.reset_obs = cfg.eval.reset_obs;
       save_dataset(path, collect_demonstrations(co, nullptr));
       json::Value f;
       f.set("file", path);
       log.record(0, "collect", f);
     }
   }
-  cfg.data_path = fs::absolute(path).lexically_normal().string();  // resumable from any working directory
+  cfg.data.path = fs::absolute(path).lexically_normal().string();  // resumable from any working directory
   const std::string bytes = read_file(path);
   const std::string checksum = fnv1a64_hex(bytes);
-  if (!cfg.data_checksum.empty() && cfg.data_checksum != checksum)
+  if (!cfg.data.fnv1a64.empty() && cfg.data.fnv1a64 != checksum)
     throw std::runtime_error(path + ": the dataset changed since the run started (checksum " + checksum +
-                             ", config.json has " + cfg.data_checksum + ")");
-  cfg.data_checksum = checksum;
+                             ", config.json has " + cfg.data.fnv1a64 + ")");
+  cfg.data.fnv1a64 = checksum;
   Dataset ds = parse_dataset(bytes, path);
   check_reset_obs(ds, cfg, path);
   return ds;
@@ -88,15 +88,15 @@ std::vector<StageWork> stage_work(const RunConfig& cfg, const Method& method,
     for (int t : stages[s].trajectories) pairs += data.trajectories[static_cast<size_t>(t)].length;
     StageWork w;
     const bool replays = uses_generator(cfg.method) && s > 0;
-    if (replays) w.replay_states = static_cast<double>(replay_samples(cfg.replay_ratio, pairs));
+    if (replays) w.replay_states = static_cast<double>(replay_samples(cfg.replay.ratio, pairs));
     const int epochs = method.learner_epochs(cfg, static_cast<int>(s));
     w.learner_samples = static_cast<double>(pairs + w.replay_states) * epochs;
-    if (uses_generator(cfg.method) && cfg.replay_source == ReplaySource::Generator)
+    if (uses_generator(cfg.method) && cfg.replay.source == ReplaySource::Generator)
       w.generator_steps = static_cast<double>(stage_generator_steps(cfg, static_cast<int>(s)));
-    w.eval_episodes = static_cast<double>(cfg.eval_episodes) *
+    w.eval_episodes = static_cast<double>(cfg.eval.episodes) *
                       static_cast<double>(method.eval_tasks(stages, static_cast<int>(s)).size());
     // stored replay is a copy, not a sampler: no replay time to speak of
-    if (cfg.replay_source != ReplaySource::Generator) w.replay_states = 0;
+    if (cfg.replay.source != ReplaySource::Generator) w.replay_states = 0;
     work.push_back(w);
   }
   return work;
@@ -155,9 +155,9 @@ RunStart open_run_folder(RunConfig cfg, const RunOptions& opt, const RunFolder& 
   } else {
     validate(cfg);
     // Absolute, so that `tdgr train --resume` finds it from any working directory.
-    if (!cfg.data_path.empty()) cfg.data_path = fs::absolute(cfg.data_path).lexically_normal().string();
+    if (!cfg.data.path.empty()) cfg.data.path = fs::absolute(cfg.data.path).lexically_normal().string();
     // a bad file, or one collected otherwise, fails before anything is written
-    if (!cfg.data_path.empty()) check_reset_obs(load_dataset(cfg.data_path), cfg, cfg.data_path);
+    if (!cfg.data.path.empty()) check_reset_obs(load_dataset(cfg.data.path), cfg, cfg.data.path);
     if (!cfg.reference_run.empty()) load_reference_success(cfg.reference_run);
     if (folder.checkpoint_dir_in_use())
       throw std::runtime_error(opt.out_dir +
@@ -171,8 +171,8 @@ RunStart open_run_folder(RunConfig cfg, const RunOptions& opt, const RunFolder& 
 
 LearnerConfig learner_config(const RunConfig& cfg) {
   LearnerConfig lc;
-  lc.hidden = cfg.hidden;
-  lc.lr = cfg.lr;
+  lc.hidden = cfg.learner.hidden;
+  lc.lr = cfg.learner.lr;
   // Bit-identical on any thread count.
   // Replay methods train their generator on another thread at the same time: the learner keeps one core.
   lc.threads = uses_generator(cfg.method) ? 1 : cfg.threads;
@@ -261,7 +261,7 @@ class TrainingRun {
     m.seed = cfg_.seed;
     for (int i = 0; i < kNumTasks; ++i) m.tasks.push_back(task_entry(i).info.name);
     for (const Stage& s : stages_) m.stages.push_back(s.name);
-    m.episodes_per_task = cfg_.eval_episodes;
+    m.episodes_per_task = cfg_.eval.episodes;
     m.reference_run = cfg_.reference_run;
     if (generator == GeneratorFamily::Diffusion) m.generator_loss_matrix.emplace();  // figure 4's losses
     if (method_->measures_fidelity()) m.replay_fidelity.emplace();
@@ -314,7 +314,7 @@ class TrainingRun {
     metrics_.timing.learner += learner_s;
     metrics_.timing.generator += ctx.generator_s;
 
-    log_.status(prefix + "evaluating " + std::to_string(cfg_.eval_episodes) +
+    log_.status(prefix + "evaluating " + std::to_string(cfg_.eval.episodes) +
                 " episodes per task | run time left ~" + eta());
     const double t1 = log_.elapsed_s();
     evaluate_stage(s, prefix);
@@ -326,9 +326,9 @@ class TrainingRun {
   // Success on the stage's evaluation tasks, the generator's loss and its replay's fidelity.
   void evaluate_stage(int s, const std::string& prefix) {
     EvalOptions eo;
-    eo.episodes = cfg_.eval_episodes;
-    eo.max_steps = cfg_.eval_max_steps;
-    eo.reset_obs = cfg_.reset_obs;
+    eo.episodes = cfg_.eval.episodes;
+    eo.max_steps = cfg_.eval.max_steps;
+    eo.reset_obs = cfg_.eval.reset_obs;
     eo.seed = cfg_.seed;
     std::vector<double> row(kNumTasks, kNaN);
     // the learning's peak (the stage's reset is at its start), then the evaluation's on its own
@@ -401,8 +401,9 @@ class TrainingRun {
   const Dataset& held_out() {
     if (held_out_.trajectories.empty()) {
       log_.status("collecting held-out demonstrations for the replay-fidelity measures");
-      held_out_ = collect_held_out(cfg_.data_seed, std::min(kFidelityHeldOutPerTask, cfg_.demos_per_task),
-                                   cfg_.threads, cfg_.reset_obs);  // collected as the run's data
+      held_out_ = collect_held_out(cfg_.data.collect_seed,
+                                   std::min(kFidelityHeldOutPerTask, cfg_.data.demos_per_task), cfg_.threads,
+                                   cfg_.eval.reset_obs);  // collected as the run's data
     }
     return held_out_;
   }
@@ -428,10 +429,10 @@ class TrainingRun {
 }  // namespace
 
 std::string run_configuration_difference(const RunConfig& stored, RunConfig given, const std::string& dir) {
-  if (!given.data_path.empty()) given.data_path = fs::absolute(given.data_path).lexically_normal().string();
+  if (!given.data.path.empty()) given.data.path = fs::absolute(given.data.path).lexically_normal().string();
   const std::string own = fs::absolute(RunFolder(dir).demos_path()).lexically_normal().string();
-  if (given.data_path.empty() && fs::absolute(stored.data_path).lexically_normal().string() == own)
-    given.data_path = stored.data_path;
+  if (given.data.path.empty() && fs::absolute(stored.data.path).lexically_normal().string() == own)
+    given.data.path = stored.data.path;
   return config_difference(stored, given);
 }
 

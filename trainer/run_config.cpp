@@ -56,7 +56,7 @@ std::vector<std::string> preset_names() {
 }
 
 int packnet_retrain_epochs(const RunConfig& c) {
-  return c.packnet_retrain_epochs >= 0 ? c.packnet_retrain_epochs : (c.epochs_per_stage + 1) / 2;
+  return c.packnet.retrain_epochs >= 0 ? c.packnet.retrain_epochs : (c.learner.epochs_per_stage + 1) / 2;
 }
 
 bool uses_generator(const std::string& method) {
@@ -66,7 +66,7 @@ bool uses_generator(const std::string& method) {
 
 std::optional<GeneratorFamily> generator_family(const RunConfig& c) {
   if (!uses_generator(c.method)) return std::nullopt;
-  return c.generator;
+  return c.replay.generator;
 }
 
 RunConfig preset_config(const std::string& preset) {
@@ -74,21 +74,21 @@ RunConfig preset_config(const std::string& preset) {
     if (preset != p.name) continue;
     RunConfig c;
     c.preset = p.name;
-    c.demos_per_task = p.demos_per_task;
-    c.epochs_per_stage = p.epochs_per_stage;
-    c.multitask_epochs = p.multitask_epochs;
-    c.eval_episodes = p.eval_episodes;
-    c.lr_schedule = p.lr_schedule;
-    c.unet = p.unet;
-    c.gen_steps = p.gen_steps;
-    c.gen_warmup_steps = p.gen_warmup_steps;
-    c.gen_batch_size = p.gen_batch_size;
-    c.gen_lr = p.gen_lr;
-    c.sampler = p.sampler;
-    c.ddim_steps = p.ddim_steps;
-    c.prediction = p.prediction;
-    c.window_norm = p.window_norm;
-    for (int& w : c.gan_hidden) w /= p.gan_width_divisor;
+    c.data.demos_per_task = p.demos_per_task;
+    c.learner.epochs_per_stage = p.epochs_per_stage;
+    c.learner.multitask_epochs = p.multitask_epochs;
+    c.eval.episodes = p.eval_episodes;
+    c.learner.lr_schedule = p.lr_schedule;
+    c.replay.unet = p.unet;
+    c.replay.gen_steps = p.gen_steps;
+    c.replay.gen_warmup_steps = p.gen_warmup_steps;
+    c.replay.gen_batch_size = p.gen_batch_size;
+    c.replay.gen_lr = p.gen_lr;
+    c.replay.sampler = p.sampler;
+    c.replay.ddim_steps = p.ddim_steps;
+    c.replay.prediction = p.prediction;
+    c.replay.window_norm = p.window_norm;
+    for (int& w : c.replay.gan_hidden) w /= p.gan_width_divisor;
     return c;
   }
   std::string names;
@@ -103,64 +103,66 @@ void validate(const RunConfig& c) {
                                std::to_string(v));
   };
   const MethodInfo& method = method_info(c.method);  // throws for an unknown name
-  positive("--batch-size", c.batch_size);
-  positive("--epochs", c.epochs_per_stage);
-  positive("--multitask-epochs", c.multitask_epochs);
-  if (c.first_stage_epochs < 0)
+  positive("--batch-size", c.learner.batch_size);
+  positive("--epochs", c.learner.epochs_per_stage);
+  positive("--multitask-epochs", c.learner.multitask_epochs);
+  if (c.learner.first_stage_epochs < 0)
     throw std::runtime_error("--first-stage-epochs: expected 0 (the same as --epochs) or more, found " +
-                             std::to_string(c.first_stage_epochs));
-  positive("--eval-episodes", c.eval_episodes);
-  positive("--demos-per-task", c.demos_per_task);
+                             std::to_string(c.learner.first_stage_epochs));
+  positive("--eval-episodes", c.eval.episodes);
+  positive("--demos-per-task", c.data.demos_per_task);
   positive("--threads", c.threads);
-  positive("eval max_steps", c.eval_max_steps);
+  positive("eval max_steps", c.eval.max_steps);
   if (c.keep_checkpoints < 0)
     throw std::runtime_error("--keep-checkpoints: expected a number >= 0, found " +
                              std::to_string(c.keep_checkpoints));
-  if (!(c.ewc_lambda >= 0) || !std::isfinite(c.ewc_lambda))
+  if (!(c.ewc.lambda >= 0) || !std::isfinite(c.ewc.lambda))
     throw std::runtime_error("--ewc-lambda: expected a finite number >= 0, found " +
-                             std::to_string(c.ewc_lambda));
-  if (!(c.ewc_gamma >= 0 && c.ewc_gamma <= 1))
+                             std::to_string(c.ewc.lambda));
+  if (!(c.ewc.gamma >= 0 && c.ewc.gamma <= 1))
     throw std::runtime_error("--ewc-gamma: expected a number in [0, 1], found " +
-                             std::to_string(c.ewc_gamma));
-  if (!(c.packnet_first_prune >= 0 && c.packnet_first_prune < 1))
+                             std::to_string(c.ewc.gamma));
+  if (!(c.packnet.first_prune >= 0 && c.packnet.first_prune < 1))
     throw std::runtime_error("--packnet-first-prune: expected a share in [0, 1), found " +
-                             std::to_string(c.packnet_first_prune));
-  if (!(c.packnet_prune >= 0 && c.packnet_prune < 1))
+                             std::to_string(c.packnet.first_prune));
+  if (!(c.packnet.prune >= 0 && c.packnet.prune < 1))
     throw std::runtime_error("--packnet-prune: expected a share in [0, 1), found " +
-                             std::to_string(c.packnet_prune));
-  if (c.packnet_retrain_epochs < -1)
+                             std::to_string(c.packnet.prune));
+  if (c.packnet.retrain_epochs < -1)
     throw std::runtime_error("--packnet-retrain-epochs: expected -1 (half of --epochs) or more, found " +
-                             std::to_string(c.packnet_retrain_epochs));
-  if (!(c.replay_ratio > 0 && c.replay_ratio < 1))
+                             std::to_string(c.packnet.retrain_epochs));
+  if (!(c.replay.ratio > 0 && c.replay.ratio < 1))
     throw std::runtime_error("--replay-ratio: expected a number in (0, 1), found " +
-                             std::to_string(c.replay_ratio));
-  unet_layout(c.unet);  // throws naming the valid layouts
-  const bool stored_replay = c.replay_source != ReplaySource::Generator;
-  const bool gan = c.generator == GeneratorFamily::Gan;
+                             std::to_string(c.replay.ratio));
+  unet_layout(c.replay.unet);  // throws naming the valid layouts
+  const bool stored_replay = c.replay.source != ReplaySource::Generator;
+  const bool gan = c.replay.generator == GeneratorFamily::Gan;
   if (gan && !method.generator)
     throw std::runtime_error("--generator gan: only for a method with a generator (tdgr, dgr, cril); " +
                              c.method + " has none");
   if (gan && stored_replay)
-    throw std::runtime_error(std::string("--replay ") + choice_name(c.replay_source) +
+    throw std::runtime_error(std::string("--replay ") + choice_name(c.replay.source) +
                              ": with --generator diffusion only (it stands in for the windows)");
   if (stored_replay && !method.window_replay)
-    throw std::runtime_error(std::string("--replay ") + choice_name(c.replay_source) +
+    throw std::runtime_error(std::string("--replay ") + choice_name(c.replay.source) +
                              ": only for --method tdgr or dgr (it replays through their budget)");
-  positive("--horizon", c.horizon);
-  positive("--gen-steps", c.gen_steps);
-  if (c.gen_warmup_steps < 0) throw std::runtime_error("--gen-warmup-steps: expected 0 or more");
-  positive("--gen-batch-size", c.gen_batch_size);
-  positive("--diffusion-steps", c.diffusion_steps);
-  positive("--ddim-steps", c.ddim_steps);
-  if (c.ddim_steps > c.diffusion_steps)
+  positive("--horizon", c.replay.horizon);
+  positive("--gen-steps", c.replay.gen_steps);
+  if (c.replay.gen_warmup_steps < 0) throw std::runtime_error("--gen-warmup-steps: expected 0 or more");
+  positive("--gen-batch-size", c.replay.gen_batch_size);
+  positive("--diffusion-steps", c.replay.diffusion_steps);
+  positive("--ddim-steps", c.replay.ddim_steps);
+  if (c.replay.ddim_steps > c.replay.diffusion_steps)
     throw std::runtime_error("--ddim-steps: expected at most --diffusion-steps (" +
-                             std::to_string(c.diffusion_steps) + "), found " + std::to_string(c.ddim_steps));
-  if (!(c.gen_lr > 0)) throw std::runtime_error("--gen-lr: expected a positive number");
-  if (!(c.lr > 0)) throw std::runtime_error("--lr: expected a positive number");
-  if (c.hidden.empty()) throw std::runtime_error("learner.hidden: expected at least one layer");
-  if (c.gan_hidden.empty() || *std::min_element(c.gan_hidden.begin(), c.gan_hidden.end()) < 1)
+                             std::to_string(c.replay.diffusion_steps) + "), found " +
+                             std::to_string(c.replay.ddim_steps));
+  if (!(c.replay.gen_lr > 0)) throw std::runtime_error("--gen-lr: expected a positive number");
+  if (!(c.learner.lr > 0)) throw std::runtime_error("--lr: expected a positive number");
+  if (c.learner.hidden.empty()) throw std::runtime_error("learner.hidden: expected at least one layer");
+  if (c.replay.gan_hidden.empty() ||
+      *std::min_element(c.replay.gan_hidden.begin(), c.replay.gan_hidden.end()) < 1)
     throw std::runtime_error("replay.gan_hidden: expected at least one positive width");
-  for (int h : c.hidden) positive("learner.hidden", h);
+  for (int h : c.learner.hidden) positive("learner.hidden", h);
 }
 
 // to_json and config_from_json walk the field table (config_fields.cpp).

@@ -54,15 +54,15 @@ std::string demos(const std::string& method, ResetObs reset_obs = ResetObs::fres
 RunConfig smoke(const std::string& method, ResetObs reset_obs = ResetObs::fresh) {
   RunConfig c = preset_config("smoke");
   c.method = method;
-  c.reset_obs = reset_obs;
-  c.data_path = demos(method, reset_obs);
-  c.hidden = {32, 32};
-  c.eval_episodes = 3;
-  c.eval_max_steps = 50;
-  c.epochs_per_stage = 2;
-  c.unet = "tiny";
-  c.gen_steps = 8;
-  c.gen_warmup_steps = 4;
+  c.eval.reset_obs = reset_obs;
+  c.data.path = demos(method, reset_obs);
+  c.learner.hidden = {32, 32};
+  c.eval.episodes = 3;
+  c.eval.max_steps = 50;
+  c.learner.epochs_per_stage = 2;
+  c.replay.unet = "tiny";
+  c.replay.gen_steps = 8;
+  c.replay.gen_warmup_steps = 4;
   return c;
 }
 
@@ -104,7 +104,7 @@ std::string generator_refusal(const File& file, std::ptrdiff_t at, const void* b
 void check_runtime_success(const PolicyModel& model, const RunConfig& cfg, const json::Value& metrics) {
   const json::Value& last = metrics.at("success_matrix").at(9);
   LoopOptions lo;
-  lo.max_steps = cfg.eval_max_steps;
+  lo.max_steps = cfg.eval.max_steps;
   lo.latency_capacity = 1000;
   for (int t = 0; t < task_count(); ++t) {
     const char* name = task_entry(t).info.name;
@@ -121,10 +121,10 @@ void check_runtime_success(const PolicyModel& model, const RunConfig& cfg, const
     PolicyLoop loop;
     REQUIRE(loop.init(model, *task, lo, base, plan.arena_bytes).ok());
     int successes = 0;
-    for (int e = 0; e < cfg.eval_episodes; ++e)
+    for (int e = 0; e < cfg.eval.episodes; ++e)
       successes +=
           loop.run_episode(policy_episode_seed(model.root->provenance()->run_seed(), name, e)).success;
-    const double rate = double(successes) / cfg.eval_episodes;
+    const double rate = double(successes) / cfg.eval.episodes;
     CHECK(rate == doctest::Approx(last.at(static_cast<std::size_t>(t)).as_double()));
     CHECK(model.trainer_success(t) == doctest::Approx(last.at(static_cast<std::size_t>(t)).as_double()));
   }
@@ -254,13 +254,13 @@ TEST_CASE("export: a t-DGR run exports its generator's EMA weights with its layo
   const Status s = load_generator(file.words.data(), file.size, &g);
   REQUIRE_MESSAGE(s.ok(), s.what());
   diffusion::TemporalUnetConfig u = unet_layout("tiny").with_traj_time(true);
-  u.horizon = cfg.horizon;
+  u.horizon = cfg.replay.horizon;
   CHECK(g.num_params == u.parameter_count());
   CHECK(g.root->unet()->traj_time());
   CHECK(g.root->unet()->layout()->str() == "tiny");
-  CHECK(g.root->schedule()->timesteps() == static_cast<unsigned>(cfg.diffusion_steps));
+  CHECK(g.root->schedule()->timesteps() == static_cast<unsigned>(cfg.replay.diffusion_steps));
   CHECK(g.num_params == er.generator_params);
-  CHECK(g.root->training_steps() == cfg.gen_warmup_steps + 2 * cfg.gen_steps);
+  CHECK(g.root->training_steps() == cfg.replay.gen_warmup_steps + 2 * cfg.replay.gen_steps);
   for (unsigned k = 0; k < 10; ++k)  // the two tasks it has seen: hammer, push-wall
     CHECK((g.root->max_trajectory_length()->Get(k) > 0) == (k < 2));
   // The per-task standardisation travels with it: a scale for every channel of a seen task, 0 elsewhere.
@@ -324,7 +324,7 @@ TEST_CASE(
   // The trainer's forward on the final checkpoint's learner and masks, as its evaluation runs it.
   const CheckpointData ck = load_checkpoint(dir + "/checkpoints/stage-010.tdgrc");
   LearnerConfig lc;
-  lc.hidden = cfg.hidden;
+  lc.hidden = cfg.learner.hidden;
   Learner learner(lc, 0);
   PackNetMasks masks;
   for (const ModelState& m : ck.models)
@@ -368,7 +368,7 @@ TEST_CASE(
   const std::string dir = std::string(TDGR_TEST_TMP) + "/export/tdgr-gan";
   fs::remove_all(dir);
   RunConfig cfg = smoke("tdgr");
-  cfg.generator = GeneratorFamily::Gan;
+  cfg.replay.generator = GeneratorFamily::Gan;
   run_training(cfg, RunOptions{dir, false, true, 2});
   ExportOptions eo;
   eo.run_dir = dir;
@@ -386,7 +386,7 @@ TEST_CASE(
   CHECK(g.root->unet() == nullptr);
   CHECK(g.num_params == er.generator_params);
   for (unsigned k = 0; k < 10; ++k) CHECK((g.root->max_trajectory_length()->Get(k) > 0) == (k < 2));
-  CHECK(g.root->training_steps() == cfg.gen_warmup_steps + 2 * cfg.gen_steps);  // critic steps
+  CHECK(g.root->training_steps() == cfg.replay.gen_warmup_steps + 2 * cfg.replay.gen_steps);  // critic steps
 
   // Well-formed but wrong: a renamed tensor, a negative running variance, a foreign architecture.
   auto offset_of = [&](const void* p) { return offset_in(file, p); };

@@ -37,12 +37,12 @@ RunConfig smoke(const std::string& method, Benchmark benchmark = Benchmark::CW10
   RunConfig c = preset_config("smoke");
   c.method = method;
   c.benchmark = benchmark;
-  c.data_path = demos();
-  c.hidden = {32, 32};
-  c.eval_episodes = 1;
-  c.eval_max_steps = 40;
-  c.gen_steps = 8;
-  c.gen_warmup_steps = 4;
+  c.data.path = demos();
+  c.learner.hidden = {32, 32};
+  c.eval.episodes = 1;
+  c.eval.max_steps = 40;
+  c.replay.gen_steps = 8;
+  c.replay.gen_warmup_steps = 4;
   return c;
 }
 
@@ -175,8 +175,8 @@ TEST_CASE("smoke runs of tdgr, dgr and cril on cw10: metrics.json and replay rec
 TEST_CASE("tdgr: --first-stage-epochs trains the learner longer at the first stage only") {
   begin_case("first-stage-epochs");
   RunConfig cfg = smoke("tdgr");
-  cfg.epochs_per_stage = 1;
-  cfg.first_stage_epochs = 3;
+  cfg.learner.epochs_per_stage = 1;
+  cfg.learner.first_stage_epochs = 3;
   const std::string dir = out_dir("tdgr");
   run_training(cfg, RunOptions{dir, false, true, 2});
   std::vector<std::int64_t> epochs_by_stage(2, 0);
@@ -193,7 +193,7 @@ TEST_CASE("tdgr: --first-stage-epochs trains the learner longer at the first sta
 TEST_CASE("tdgr --replay oracle: real trajectories through the same budget, no generator trained") {
   begin_case("oracle");
   RunConfig cfg = smoke("tdgr");
-  cfg.replay_source = ReplaySource::Oracle;
+  cfg.replay.source = ReplaySource::Oracle;
   const std::string dir = out_dir("oracle");
   const json::Value m = to_json(run_training(cfg, RunOptions{dir, false, true, 0}));
   check_shape(m, cfg, 10);
@@ -211,7 +211,7 @@ TEST_CASE("tdgr --replay oracle: real trajectories through the same budget, no g
   CHECK(!fs::exists(dir + "/export/generator.tdgrg"));
   // a diagnostic for the window methods only
   RunConfig bad = smoke("cril");
-  bad.replay_source = ReplaySource::Oracle;
+  bad.replay.source = ReplaySource::Oracle;
   CHECK_THROWS_WITH(run_training(bad, RunOptions{out_dir("oracle-cril"), false, true, 0}),
                     doctest::Contains("--replay oracle"));
 }
@@ -232,7 +232,7 @@ TEST_CASE("tdgr on cw20 replays all ten tasks in the second pass and dgr on bb10
   begin_case("cw20-bb10");
   {
     RunConfig cfg = smoke("tdgr", Benchmark::CW20);
-    cfg.eval_max_steps = 5;
+    cfg.eval.max_steps = 5;
     const std::string dir = out_dir("cw20-tdgr");
     const json::Value m = to_json(run_training(cfg, RunOptions{dir, false, true, 0}));
     check_shape(m, cfg, 20);
@@ -275,7 +275,7 @@ TEST_CASE(
   for (const char* method : {"tdgr", "dgr", "cril"}) {
     CAPTURE(std::string(method));
     RunConfig cfg = smoke(method);
-    cfg.generator = GeneratorFamily::Gan;
+    cfg.replay.generator = GeneratorFamily::Gan;
     const std::string whole = out_dir(std::string(method) + "-whole"),
                       part = out_dir(std::string(method) + "-part");
     const json::Value a = to_json(run_training(cfg, RunOptions{whole, false, true, 0}));

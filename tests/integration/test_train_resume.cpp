@@ -40,11 +40,11 @@ std::string tiny_dataset(const std::string& dir, int per_task) {
 
 RunConfig tiny_config(const std::string& data) {
   RunConfig c = preset_config("smoke");
-  c.data_path = data;
-  c.hidden = {32, 32};
-  c.eval_episodes = 1;
-  c.eval_max_steps = 60;
-  c.epochs_per_stage = 2;
+  c.data.path = data;
+  c.learner.hidden = {32, 32};
+  c.eval.episodes = 1;
+  c.eval.max_steps = 60;
+  c.learner.epochs_per_stage = 2;
   return c;
 }
 
@@ -89,7 +89,7 @@ TEST_CASE("train: stop after 4 stages, resume, and match the uninterrupted run")
 TEST_CASE("train: a torn newest checkpoint falls back to the one before") {
   const std::string dir = tmp_dir("torn");
   RunConfig cfg = tiny_config(tiny_dataset(dir, 1));
-  cfg.epochs_per_stage = 1;
+  cfg.learner.epochs_per_stage = 1;
   run_training(cfg, RunOptions{dir + "/run", false, true, 3});
   fs::resize_file(dir + "/run/checkpoints/stage-003.tdgrc", 100);  // as if killed mid-write
   const json::Value m = to_json(run_training(RunConfig{}, RunOptions{dir + "/run", true, true, 0}));
@@ -100,7 +100,7 @@ TEST_CASE(
     "train: a damaged newest checkpoint (a flipped byte, a zeroed block) is skipped for the one before") {
   const std::string dir = tmp_dir("damaged");
   RunConfig cfg = tiny_config(tiny_dataset(dir, 1));
-  cfg.epochs_per_stage = 1;
+  cfg.learner.epochs_per_stage = 1;
   const json::Value whole = to_json(run_training(cfg, RunOptions{dir + "/whole", false, true, 0}));
   for (const bool zero_block : {false, true}) {
     const std::string run = dir + (zero_block ? "/zeroed" : "/flipped");
@@ -126,11 +126,11 @@ TEST_CASE(
 
 TEST_CASE("config: a config.json from before the U-net layout's rename reads with today's name") {
   RunConfig c = preset_config("smoke");
-  c.unet = "quarter";
+  c.replay.unet = "quarter";
   json::Value v = to_json(c);
   CHECK(v.at("replay").at("unet").as_string() == "quarter");
   v.at("replay").set("unet", "default");  // what such a run wrote
-  CHECK(config_from_json(v).unet == "quarter");
+  CHECK(config_from_json(v).replay.unet == "quarter");
   CHECK(json::dump(to_json(config_from_json(v))) == json::dump(to_json(c)));
 }
 
@@ -138,7 +138,7 @@ TEST_CASE("train: oewc stops after 3 stages, resumes with its anchor, and matche
   const std::string dir = tmp_dir("oewc");
   RunConfig cfg = tiny_config(tiny_dataset(dir, 2));
   cfg.method = "oewc";
-  cfg.ewc_lambda = 1e4;  // strong enough to move the weights of this tiny run
+  cfg.ewc.lambda = 1e4;  // strong enough to move the weights of this tiny run
   const json::Value a = to_json(run_training(cfg, RunOptions{dir + "/whole", false, true, 0}));
   run_training(cfg, RunOptions{dir + "/part", false, true, 3});
   const json::Value b = to_json(run_training(RunConfig{}, RunOptions{dir + "/part", true, true, 0}));
@@ -157,7 +157,7 @@ TEST_CASE("train: oewc stops after 3 stages, resumes with its anchor, and matche
     CHECK(anchor);
     return w;
   };
-  cfg.ewc_lambda = 0;
+  cfg.ewc.lambda = 0;
   run_training(cfg, RunOptions{dir + "/no-anchor", false, true, 0});
   CHECK(learner_weights(dir + "/whole") == learner_weights(dir + "/part"));
   CHECK(learner_weights(dir + "/whole") != learner_weights(dir + "/no-anchor"));
@@ -166,8 +166,8 @@ TEST_CASE("train: oewc stops after 3 stages, resumes with its anchor, and matche
 TEST_CASE("train: a run resumes from another working directory and after its folder moved") {
   const std::string dir = fs::absolute(tmp_dir("moved")).string();
   RunConfig cfg = tiny_config("");
-  cfg.demos_per_task = 1;  // collected into the run folder
-  cfg.epochs_per_stage = 1;
+  cfg.data.demos_per_task = 1;  // collected into the run folder
+  cfg.learner.epochs_per_stage = 1;
   cfg.keep_checkpoints = 2;
   const fs::path cwd = fs::current_path();
   fs::current_path(dir);
@@ -231,7 +231,7 @@ TEST_CASE("train: packnet resumes with its masks, and no later stage moves an ea
 TEST_CASE("train: a run whose loss turns non-finite stops with one line and is never called complete") {
   const std::string dir = tmp_dir("diverged");
   RunConfig cfg = tiny_config(tiny_dataset(dir, 1));
-  cfg.lr = 1e12;  // Adam's steps of ~lr overflow the activations within a few steps
+  cfg.learner.lr = 1e12;  // Adam's steps of ~lr overflow the activations within a few steps
   CHECK_THROWS_WITH_AS(run_training(cfg, RunOptions{dir + "/run", false, true, 0}),
                        doctest::Contains("learner: the training loss is not finite at epoch 1"),
                        std::runtime_error);
@@ -243,7 +243,7 @@ TEST_CASE("train: a run whose loss turns non-finite stops with one line and is n
 TEST_CASE("train: a checkpoint holding a NaN is refused at load, naming the tensor, and skipped on resume") {
   const std::string dir = tmp_dir("nan-checkpoint");
   RunConfig cfg = tiny_config(tiny_dataset(dir, 1));
-  cfg.epochs_per_stage = 1;
+  cfg.learner.epochs_per_stage = 1;
   run_training(cfg, RunOptions{dir + "/run", false, true, 2});
   const std::string path = dir + "/run/checkpoints/stage-002.tdgrc";
   CheckpointData ck = load_checkpoint(path);
@@ -261,7 +261,7 @@ TEST_CASE("train: a checkpoint holding a NaN is refused at load, naming the tens
 TEST_CASE("train: one writer per run folder, a killed writer's lock and temporaries do not block the next") {
   const std::string dir = tmp_dir("lock");
   RunConfig cfg = tiny_config(tiny_dataset(dir, 1));
-  cfg.epochs_per_stage = 1;
+  cfg.learner.epochs_per_stage = 1;
   const std::string run = dir + "/run";
   {
     const RunLock other(run);  // another writer holds the folder

@@ -35,9 +35,9 @@ TEST_CASE("sweep: the product of the axes, first axis slowest, each point named 
   CHECK(points[3].name == "method-dgr_seed-1");
   CHECK(points[4].config.method == "dgr");
   CHECK(points[4].config.seed == 2);
-  CHECK(points[4].config.eval_episodes == 2);
-  CHECK(points[4].config.replay_ratio == 0.5);
-  CHECK(points[4].config.epochs_per_stage == preset_config("smoke").epochs_per_stage);
+  CHECK(points[4].config.eval.episodes == 2);
+  CHECK(points[4].config.replay.ratio == 0.5);
+  CHECK(points[4].config.learner.epochs_per_stage == preset_config("smoke").learner.epochs_per_stage);
   // The command runs the same point again, resumes it or reads it back: --continue, never --resume.
   const std::vector<std::string> args = train_arguments(spec, points[4], "/x/runs/" + points[4].name, 1);
   const std::vector<std::string> want{
@@ -76,8 +76,8 @@ TEST_CASE("sweep: an axis value that sets several flags at once (the sampler stu
   REQUIRE(points.size() == 2);
   CHECK(points[0].name == "sampler-ddpm_seed-4");
   CHECK(points[1].name == "sampler-ddim-10_seed-4");
-  CHECK(points[1].config.sampler == Sampler::DDIM);
-  CHECK(points[1].config.ddim_steps == 10);
+  CHECK(points[1].config.replay.sampler == Sampler::DDIM);
+  CHECK(points[1].config.replay.ddim_steps == 10);
   CHECK(points[1].config.seed == 4);
   auto refused = [](const std::string& text, const std::string& message) {
     try {

@@ -49,13 +49,14 @@ std::string ratio_label(double r) {
 // values overridden, and its table must say so.
 std::string shared_settings(const RunConfig& c) {
   char first[48] = "";
-  if (c.first_stage_epochs > 0)
-    std::snprintf(first, sizeof first, " (%d at the first)", c.first_stage_epochs);
+  if (c.learner.first_stage_epochs > 0)
+    std::snprintf(first, sizeof first, " (%d at the first)", c.learner.first_stage_epochs);
   char buf[256];
   std::snprintf(buf, sizeof buf,
                 "learner %d epochs a stage%s, generator %ld steps a stage (+%ld at the first), %d evaluation "
                 "episodes a task",
-                c.epochs_per_stage, first, c.gen_steps, c.gen_warmup_steps, c.eval_episodes);
+                c.learner.epochs_per_stage, first, c.replay.gen_steps, c.replay.gen_warmup_steps,
+                c.eval.episodes);
   return buf;
 }
 
@@ -92,16 +93,16 @@ int run_ablate(const AblateArgs& args) {
   SweepSpec spec;
   spec.preset = args.base.preset;
   const int threads = add_flag_settings(args.base, spec);
-  if (base.data_path.empty()) {
+  if (base.data.path.empty()) {
     const std::string demos = out + "/demos.tdgrd";
     if (!fs::exists(demos)) {
       std::fprintf(stderr, "tdgr ablate: collecting %d demonstrations per task into %s\n",
-                   base.demos_per_task, demos.c_str());
+                   base.data.demos_per_task, demos.c_str());
       CollectOptions co;
-      co.per_task = base.demos_per_task;
-      co.seed = base.data_seed;
+      co.per_task = base.data.demos_per_task;
+      co.seed = base.data.collect_seed;
       co.threads = base.threads;
-      co.reset_obs = base.reset_obs;
+      co.reset_obs = base.eval.reset_obs;
       save_dataset(demos, collect_demonstrations(co, nullptr));
     }
     spec.settings.push_back(make_setting("--data", json::Value(demos), "--data"));
@@ -157,13 +158,13 @@ int run_ablate(const AblateArgs& args) {
   } else {
     table =
         method_label(methods[0]) + " by replay sampler, " + header + "\n" + shared_settings(base) +
-        ", replay ratio " + ratio_label(base.replay_ratio) +
+        ", replay ratio " + ratio_label(base.replay.ratio) +
         "\n\n| sampler | network evaluations per window | success % | forgetting % | replay s | total s |\n"
         "|---|---|---|---|---|---|\n";
     for (size_t i = 0; i < points.size(); ++i) {
       const RunMetrics& m = results[i];
       const RunConfig& c = points[i].config;
-      const int evals = c.sampler == Sampler::DDPM ? c.diffusion_steps : c.ddim_steps;
+      const int evals = c.replay.sampler == Sampler::DDPM ? c.replay.diffusion_steps : c.replay.ddim_steps;
       char row[256];
       std::snprintf(row, sizeof row, "| %s | %d | %s | %s | %.0f | %.0f |\n", samplers[i].c_str(), evals,
                     percent_text(m.summary.average_success).c_str(),

@@ -32,12 +32,13 @@ int run_fidelity(const std::string& run_dir, int stage) {
     std::unique_ptr<Method> method = make_method(cfg);
     if (!method->measures_fidelity())
       throw std::runtime_error(run_dir + ": method '" + cfg.method + "' (replay " +
-                               choice_name(cfg.replay_source) + ") has no window generator to measure");
+                               choice_name(cfg.replay.source) + ") has no window generator to measure");
     method->load_state(ck.models, f);
     if (data.trajectories.empty()) {
-      data = load_dataset(cfg.data_path);
-      held_out = collect_held_out(cfg.data_seed, std::min(kFidelityHeldOutPerTask, cfg.demos_per_task),
-                                  cfg.threads, cfg.reset_obs);
+      data = load_dataset(cfg.data.path);
+      held_out =
+          collect_held_out(cfg.data.collect_seed, std::min(kFidelityHeldOutPerTask, cfg.data.demos_per_task),
+                           cfg.threads, cfg.eval.reset_obs);
     }
     for (const TaskFidelity& t : method->replay_fidelity(data, held_out))
       std::printf("| %u | %s | %.2f | %.4f (%.4f) | %.4f (%.4f) | %.3f |\n", ck.stages_done,

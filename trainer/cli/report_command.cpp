@@ -90,7 +90,8 @@ void flatten(const json::Value& v, const std::string& prefix, Settings& out) {
 // method without a generator has no replay settings, and a method has no other method's own section
 // (MethodInfo::settings_section: oEWC's "ewc", PackNet's "packnet").
 Settings settings_of(RunConfig c) {
-  c.first_stage_epochs = uses_generator(c.method) ? stage_learner_epochs(c, 0) : c.epochs_per_stage;
+  c.learner.first_stage_epochs =
+      uses_generator(c.method) ? stage_learner_epochs(c, 0) : c.learner.epochs_per_stage;
   const json::Value v = to_json(c);
   Settings all, kept;
   flatten(v, "", all);
@@ -180,11 +181,11 @@ int run_report(const std::vector<std::string>& runs, const std::string& referenc
     if (fs::exists(folder.config_path())) cfg = config_from_json(json::parse_file(folder.config_path()));
     if (cfg && uses_generator(cfg->method)) {
       char buf[96];
-      const std::string sampler = cfg->generator == GeneratorFamily::Gan ? std::string("GAN")
-                                  : cfg->sampler == Sampler::DDPM
-                                      ? "DDPM " + std::to_string(cfg->diffusion_steps)
-                                      : "DDIM " + std::to_string(cfg->ddim_steps);
-      std::snprintf(buf, sizeof buf, " (r %.2f, %s)", cfg->replay_ratio, sampler.c_str());
+      const std::string sampler = cfg->replay.generator == GeneratorFamily::Gan ? std::string("GAN")
+                                  : cfg->replay.sampler == Sampler::DDPM
+                                      ? "DDPM " + std::to_string(cfg->replay.diffusion_steps)
+                                      : "DDIM " + std::to_string(cfg->replay.ddim_steps);
+      std::snprintf(buf, sizeof buf, " (r %.2f, %s)", cfg->replay.ratio, sampler.c_str());
       base += buf;
     }
     const Settings settings = cfg ? settings_of(*cfg) : Settings{};
@@ -196,7 +197,7 @@ int run_report(const std::vector<std::string>& runs, const std::string& referenc
     r.benchmark = m.benchmark;
     r.method = m.method;
     r.family = m.generator;
-    if (cfg && uses_generator(cfg->method)) r.replay_ratio = cfg->replay_ratio;
+    if (cfg && uses_generator(cfg->method)) r.replay_ratio = cfg->replay.ratio;
     r.settings = settings;
     if (cfg) {
       const auto [it, fresh] = r.run_of_seed.emplace(cfg->seed, dir);

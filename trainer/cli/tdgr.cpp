@@ -52,7 +52,7 @@ void add_run_flags(CLI::App* app, tdgr::TrainArgs& args, std::vector<CLI::Option
                 },
                 tdgr::field_help(f));
           } else {
-            return app->add_option(f.flag, args.given.*m, tdgr::field_help(f));
+            return app->add_option(f.flag, m.ref(args.given), tdgr::field_help(f));
           }
         },
         f.member);

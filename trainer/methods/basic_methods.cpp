@@ -30,8 +30,9 @@ namespace {
 void train_on_stage(StageContext& ctx, int epochs) {
   const SampleSet samples = make_samples(ctx.data, ctx.stages[ctx.stage].trajectories);
   train_epochs(
-      ctx.learner, samples, epochs, ctx.config.batch_size, stage_seed(ctx.config, ctx.stage, "learner"),
-      [&](const EpochReport& r) { ctx.on_epoch("learner", r); }, ctx.config.lr_schedule);
+      ctx.learner, samples, epochs, ctx.config.learner.batch_size,
+      stage_seed(ctx.config, ctx.stage, "learner"), [&](const EpochReport& r) { ctx.on_epoch("learner", r); },
+      ctx.config.learner.lr_schedule);
 }
 
 class Finetune final : public Method {
@@ -44,7 +45,7 @@ class Multitask final : public Method {
   std::vector<Stage> stream(const RunConfig&, const Dataset& data) const override {
     return make_multitask_stream(data);
   }
-  int learner_epochs(const RunConfig& cfg, int) const override { return cfg.multitask_epochs; }
+  int learner_epochs(const RunConfig& cfg, int) const override { return cfg.learner.multitask_epochs; }
   void learn_stage(StageContext& ctx) override { train_on_stage(ctx, learner_epochs(ctx.config, ctx.stage)); }
 };
 

@@ -44,9 +44,9 @@ WindowGenerator make_start_generator(const RunConfig& cfg) {
 LearnerConfig dynamics_config(const RunConfig& cfg) {
   LearnerConfig c;
   c.input_dim = kDynamicsInput;
-  c.hidden = cfg.hidden;  // the reference: 4 x 512, as the learner
+  c.hidden = cfg.learner.hidden;  // the reference: 4 x 512, as the learner
   c.output_dim = kObsDim;
-  c.lr = cfg.lr;
+  c.lr = cfg.learner.lr;
   c.threads = 1;
   return c;
 }
@@ -94,7 +94,7 @@ WindowSet real_start_states(const Dataset& ds, const std::vector<int>& trajector
 class StartStates {
  public:
   explicit StartStates(const RunConfig& cfg) {
-    if (cfg.generator == GeneratorFamily::Gan)
+    if (cfg.replay.generator == GeneratorFamily::Gan)
       gan_ =
           std::make_unique<gan::StateGan>(gan_config(cfg, false), derive_seed(cfg.seed, "cril/start/init"));
     else
@@ -176,9 +176,9 @@ class Cril final : public ReplayMethod {
         [&] {
           dynamics_s = timed([&] {
             train_epochs(
-                dynamics_, transitions, cfg.epochs_per_stage, cfg.batch_size,
+                dynamics_, transitions, cfg.learner.epochs_per_stage, cfg.learner.batch_size,
                 stage_seed(cfg, ctx.stage, "cril/dynamics"),
-                [&](const EpochReport& r) { report.epoch("dynamics", r); }, cfg.lr_schedule);
+                [&](const EpochReport& r) { report.epoch("dynamics", r); }, cfg.learner.lr_schedule);
           });
         },
         [&] {
@@ -224,7 +224,7 @@ class Cril final : public ReplayMethod {
                SampleSet& transitions, WindowSet& gen_starts) {
     const RunConfig& cfg = ctx.config;
     const long long share =
-        replay_samples_per_task(cfg.replay_ratio, real, static_cast<int>(replayed.size()));
+        replay_samples_per_task(cfg.replay.ratio, real, static_cast<int>(replayed.size()));
     std::vector<int> tasks;
     for (int k : replayed) {
       const int L = start_.max_length(k);

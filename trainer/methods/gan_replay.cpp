@@ -20,8 +20,8 @@ namespace tdgr {
 gan::GanConfig gan_config(const RunConfig& cfg, bool time_conditioned) {
   gan::GanConfig g;
   g.time_conditioned = time_conditioned;
-  g.batch_size = cfg.gen_batch_size;
-  g.generator_hidden = cfg.gan_hidden;
+  g.batch_size = cfg.replay.gen_batch_size;
+  g.generator_hidden = cfg.replay.gan_hidden;
   return g;
 }
 
@@ -45,7 +45,7 @@ class GanReplay final : public ReplayMethod {
       const long long real = count_samples(ctx.data, stage.trajectories);
       ctx.replay_s = timed([&] {
         const long long share =
-            replay_samples_per_task(cfg.replay_ratio, real, static_cast<int>(replayed.size()));
+            replay_samples_per_task(cfg.replay.ratio, real, static_cast<int>(replayed.size()));
         const ReplayPlan plan = plan_replay(
             1, gan_.time_conditioned(), [this](int k) { return gan_.max_length(k); }, replayed, share);
         const WindowSet generated =

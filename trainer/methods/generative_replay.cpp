@@ -46,10 +46,10 @@ namespace {
 class WindowReplay final : public ReplayMethod {
  public:
   WindowReplay(const RunConfig& cfg, bool time_conditioned)
-      : gen_(make_unet_generator(cfg.unet, cfg.horizon, time_conditioned, replay_generator_training(cfg),
-                                 derive_seed(cfg.seed, "generator"))),
-        oracle_(cfg.replay_source != ReplaySource::Generator),
-        buffered_(cfg.replay_source == ReplaySource::Buffer),
+      : gen_(make_unet_generator(cfg.replay.unet, cfg.replay.horizon, time_conditioned,
+                                 replay_generator_training(cfg), derive_seed(cfg.seed, "generator"))),
+        oracle_(cfg.replay.source != ReplaySource::Generator),
+        buffered_(cfg.replay.source == ReplaySource::Buffer),
         fidelity_sampling_(replay_sample_options(cfg, 0)),
         team_(std::make_unique<ThreadTeam>(cfg.threads)) {
     gen_.set_team(team_.get());
@@ -146,7 +146,7 @@ class WindowReplay final : public ReplayMethod {
     const RunConfig& cfg = ctx.config;
     const std::vector<int>& own = ctx.stages[ctx.stage].trajectories;
     const long long share =
-        replay_samples_per_task(cfg.replay_ratio, real, static_cast<int>(replayed.size()));
+        replay_samples_per_task(cfg.replay.ratio, real, static_cast<int>(replayed.size()));
     SampleSet s;
     if (oracle_) {
       const std::uint64_t seed = stage_seed(cfg, ctx.stage, "replay/oracle");
@@ -194,11 +194,11 @@ class WindowReplay final : public ReplayMethod {
 
 // --generator gan: the same methods over single states (gan_replay.cpp).
 std::unique_ptr<Method> make_tdgr(const RunConfig& cfg) {
-  if (cfg.generator == GeneratorFamily::Gan) return make_gan_replay(cfg, true);
+  if (cfg.replay.generator == GeneratorFamily::Gan) return make_gan_replay(cfg, true);
   return std::make_unique<WindowReplay>(cfg, true);
 }
 std::unique_ptr<Method> make_dgr(const RunConfig& cfg) {
-  if (cfg.generator == GeneratorFamily::Gan) return make_gan_replay(cfg, false);
+  if (cfg.replay.generator == GeneratorFamily::Gan) return make_gan_replay(cfg, false);
   return std::make_unique<WindowReplay>(cfg, false);
 }
 

@@ -41,7 +41,9 @@ class Method {
   // CW10 indices to evaluate after the stage (default: all ten).
   virtual std::vector<int> eval_tasks(const std::vector<Stage>& stages, int stage) const;
   // Learner epochs of a stage (for the time-left estimate; learn_stage trains that many).
-  virtual int learner_epochs(const RunConfig& cfg, int /*stage*/) const { return cfg.epochs_per_stage; }
+  virtual int learner_epochs(const RunConfig& cfg, int /*stage*/) const {
+    return cfg.learner.epochs_per_stage;
+  }
   // After a stage: the diffusion generator's average loss on each task's real data (the paper's figure
   // 4), NaN for tasks it has not seen; empty for methods without a diffusion generator.
   virtual std::vector<double> generator_losses(const Dataset& /*data*/) { return {}; }

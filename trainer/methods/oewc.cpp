@@ -18,12 +18,12 @@ class Oewc final : public Method {
     const SampleSet samples = make_samples(ctx.data, ctx.stages[ctx.stage].trajectories);
     LossTerm anchor;
     if (penalty_.active())
-      anchor = [this, &cfg](Learner& learner) { return penalty_.add_gradient(learner, cfg.ewc_lambda); };
+      anchor = [this, &cfg](Learner& learner) { return penalty_.add_gradient(learner, cfg.ewc.lambda); };
     train_epochs(
-        ctx.learner, samples, learner_epochs(cfg, ctx.stage), cfg.batch_size,
+        ctx.learner, samples, learner_epochs(cfg, ctx.stage), cfg.learner.batch_size,
         stage_seed(cfg, ctx.stage, "learner"), [&](const EpochReport& r) { ctx.on_epoch("learner", r); },
-        cfg.lr_schedule, anchor);
-    penalty_.consolidate(ctx.learner, samples, cfg.batch_size, cfg.ewc_gamma);
+        cfg.learner.lr_schedule, anchor);
+    penalty_.consolidate(ctx.learner, samples, cfg.learner.batch_size, cfg.ewc.gamma);
   }
 
   std::vector<ModelState> save_state() override { return penalty_.save_state(); }

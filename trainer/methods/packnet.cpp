@@ -19,14 +19,14 @@ namespace {
 class PackNet final : public Method {
  public:
   int learner_epochs(const RunConfig& cfg, int) const override {
-    return cfg.epochs_per_stage + packnet_retrain_epochs(cfg);
+    return cfg.learner.epochs_per_stage + packnet_retrain_epochs(cfg);
   }
 
   void learn_stage(StageContext& ctx) override {
     const RunConfig& cfg = ctx.config;
     const int s = ctx.stage;
     const SampleSet samples = make_samples(ctx.data, ctx.stages[s].trajectories);
-    const LrSchedule schedule = cfg.lr_schedule;
+    const LrSchedule schedule = cfg.learner.lr_schedule;
     const int retrain = packnet_retrain_epochs(cfg);
     const AfterStep keep_frozen = [this](Learner& learner) { masks_.keep_frozen(learner); };
     // Epochs are reported as one count over both phases.
@@ -40,15 +40,16 @@ class PackNet final : public Method {
     };
 
     masks_.begin(ctx.learner, s, PackNetMasks::Phase::train);
-    train_epochs(ctx.learner, samples, cfg.epochs_per_stage, cfg.batch_size, stage_seed(cfg, s, "learner"),
-                 report(0), schedule, {}, keep_frozen);
-    masks_.prune(ctx.learner, s, s == 0 ? cfg.packnet_first_prune : cfg.packnet_prune);
+    train_epochs(ctx.learner, samples, cfg.learner.epochs_per_stage, cfg.learner.batch_size,
+                 stage_seed(cfg, s, "learner"), report(0), schedule, {}, keep_frozen);
+    masks_.prune(ctx.learner, s, s == 0 ? cfg.packnet.first_prune : cfg.packnet.prune);
     masks_.begin(ctx.learner, s, PackNetMasks::Phase::retrain);
     if (retrain > 0)
-      train_epochs(ctx.learner, samples, retrain, cfg.batch_size, stage_seed(cfg, s, "learner/retrain"),
-                   report(cfg.epochs_per_stage), schedule, {}, keep_frozen);
+      train_epochs(ctx.learner, samples, retrain, cfg.learner.batch_size,
+                   stage_seed(cfg, s, "learner/retrain"), report(cfg.learner.epochs_per_stage), schedule, {},
+                   keep_frozen);
     // --packnet-eval whole: every task acts with everything learnt so far, as a stage of no task of its own
-    masks_.finish_stage(s, cfg.packnet_eval == PacknetEval::Whole ? -1 : ctx.stages[s].own_task, kNumTasks);
+    masks_.finish_stage(s, cfg.packnet.eval == PacknetEval::Whole ? -1 : ctx.stages[s].own_task, kNumTasks);
   }
 
   PolicyMasks policy_masks() const override { return masks_.policy_masks(); }

@@ -8,8 +8,8 @@ namespace tdgr {
 
 diffusion::SampleOptions replay_sample_options(const RunConfig& cfg, int stage) {
   diffusion::SampleOptions o;
-  o.sampler = cfg.sampler;
-  o.ddim_steps = cfg.ddim_steps;
+  o.sampler = cfg.replay.sampler;
+  o.ddim_steps = cfg.replay.ddim_steps;
   o.threads = cfg.threads;
   o.seed = stage_seed(cfg, stage, "replay/sample");
   return o;
@@ -17,14 +17,14 @@ diffusion::SampleOptions replay_sample_options(const RunConfig& cfg, int stage) 
 
 GeneratorTraining replay_generator_training(const RunConfig& cfg) {
   GeneratorTraining g;
-  g.diffusion.timesteps = cfg.diffusion_steps;
-  g.diffusion.prediction = cfg.prediction;
+  g.diffusion.timesteps = cfg.replay.diffusion_steps;
+  g.diffusion.prediction = cfg.replay.prediction;
   // Standardised windows have unit spread per channel: clamping x0 to [-1, 1] would cut a third of
   // them; +-5 sd keeps what the data holds and still stops a runaway sample.
-  g.standardize = cfg.window_norm == WindowNorm::Task;
+  g.standardize = cfg.replay.window_norm == WindowNorm::Task;
   if (g.standardize) g.diffusion.clip_range = kStandardizedClipRange;
-  g.lr = cfg.gen_lr;
-  g.batch_size = cfg.gen_batch_size;
+  g.lr = cfg.replay.gen_lr;
+  g.batch_size = cfg.replay.gen_batch_size;
   return g;
 }
 
@@ -67,11 +67,12 @@ void StageReporter::phase(const char* phase, const json::Value& fields, const st
 }
 
 long stage_generator_steps(const RunConfig& cfg, int stage) {
-  return cfg.gen_steps + (stage == 0 ? cfg.gen_warmup_steps : 0);
+  return cfg.replay.gen_steps + (stage == 0 ? cfg.replay.gen_warmup_steps : 0);
 }
 
 int stage_learner_epochs(const RunConfig& cfg, int stage) {
-  return stage == 0 && cfg.first_stage_epochs > 0 ? cfg.first_stage_epochs : cfg.epochs_per_stage;
+  return stage == 0 && cfg.learner.first_stage_epochs > 0 ? cfg.learner.first_stage_epochs
+                                                          : cfg.learner.epochs_per_stage;
 }
 
 std::function<void()> learner_job(StageContext& ctx, const SampleSet& samples, StageReporter& report) {
@@ -79,9 +80,9 @@ std::function<void()> learner_job(StageContext& ctx, const SampleSet& samples, S
     const RunConfig& cfg = ctx.config;
     ctx.learner_s = timed([&] {
       train_epochs(
-          ctx.learner, samples, stage_learner_epochs(cfg, ctx.stage), cfg.batch_size,
+          ctx.learner, samples, stage_learner_epochs(cfg, ctx.stage), cfg.learner.batch_size,
           stage_seed(cfg, ctx.stage, "learner"), [&](const EpochReport& r) { report.epoch("learner", r); },
-          cfg.lr_schedule);
+          cfg.learner.lr_schedule);
     });
   };
 }
