@@ -34,9 +34,8 @@ Status HandTracking::bind(const mjModel* m, const char* scene_file) {
   return Status{};
 }
 
-void HandTracking::apply(const mjModel* m, mjData* d, int hand_body, int mocap_id, int dof0) const {
+void HandTracking::apply(mjData* d, int hand_body, int mocap_id, int dof0) const {
   if (!enabled) return;
-  (void)m;
   const mjtNum* hand = d->xpos + 3 * hand_body;
   const mjtNum* target = d->mocap_pos + 3 * mocap_id;
   const double up = hand[2] - shoulder_height;

@@ -189,7 +189,7 @@ void Task::settle_hand() {
     d->ctrl[0] = -1;
     d->ctrl[1] = 1;
     for (int s = 0; s < kSubsteps; ++s) {
-      tracking_.apply(model(), d, hand_body_, mocap_id_, hand_dof_);
+      tracking_.apply(d, hand_body_, mocap_id_, hand_dof_);
       mj_step(model(), d);
     }
   }
@@ -264,7 +264,7 @@ StepResult Task::step(const double action[kActionDim]) {
   d->ctrl[0] = a[3];
   d->ctrl[1] = -a[3];
   for (int s = 0; s < kSubsteps; ++s) {
-    tracking_.apply(m, d, hand_body_, mocap_id_, hand_dof_);
+    tracking_.apply(d, hand_body_, mocap_id_, hand_dof_);
     mj_step(m, d);
     result.faults |= read_warnings();
   }

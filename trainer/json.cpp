@@ -437,7 +437,10 @@ Value parse_text(std::string_view text, const std::string& source_name, std::siz
   }
   TreeBuilder builder(text, source_name, first_line);
   // strict: nothing may follow the value; comments are not JSON
-  Text::sax_parse(text.begin(), text.end(), &builder, nlohmann::detail::input_format_t::json, true, false);
+  if (!Text::sax_parse(text.begin(), text.end(), &builder, nlohmann::detail::input_format_t::json, true,
+                       false))
+    throw std::runtime_error(source_name +
+                             ": the JSON parser stopped early");  // every handler returns true or throws
   return builder.take();
 }
 

@@ -31,7 +31,7 @@ struct HandTracking {
   Status bind(const mjModel* m, const char* scene_file);
   // Writes the force into qfrc_applied of the hand's three slide dofs (dof0, dof0 + 1, dof0 + 2), from
   // the hand body's position and the mocap's; nothing when disabled.
-  void apply(const mjModel* m, mjData* d, int hand_body, int mocap_id, int dof0) const;
+  void apply(mjData* d, int hand_body, int mocap_id, int dof0) const;
 };
 
 }  // namespace tdgr
