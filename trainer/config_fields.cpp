@@ -30,26 +30,23 @@ bool section_may_be_absent(const char* section) {
          std::strcmp(section, "packnet") == 0;
 }
 
-// The member First of RunConfig, or the member Second of its section First.
-template <auto First, auto Second>
-decltype(auto) member_of(RunConfig& c) {
-  if constexpr (std::is_same_v<decltype(Second), std::nullptr_t>)
-    return (c.*First);
-  else
-    return ((c.*First).*Second);
-}
-template <auto First, auto Second>
-decltype(auto) member_of(const RunConfig& c) {
+// The member First of a RunConfig (C: RunConfig or const RunConfig), or the member Second of its section
+// First.
+template <auto First, auto Second, class C>
+decltype(auto) member_of(C& c) {
   if constexpr (std::is_same_v<decltype(Second), std::nullptr_t>)
     return (c.*First);
   else
     return ((c.*First).*Second);
 }
 
+template <auto First, auto Second>
+using MemberType =
+    std::remove_cv_t<std::remove_reference_t<decltype(member_of<First, Second>(std::declval<RunConfig&>()))>>;
+
 template <auto First, auto Second = nullptr>
 auto slot() {
-  using T = std::remove_cv_t<
-      std::remove_reference_t<decltype(member_of<First, Second>(std::declval<RunConfig&>()))>>;
+  using T = MemberType<First, Second>;
   return Slot<T>{[](const RunConfig& c) -> const T& { return member_of<First, Second>(c); },
                  [](RunConfig& c) -> T& { return member_of<First, Second>(c); }};
 }
@@ -58,8 +55,7 @@ auto slot() {
 
 template <auto First, auto Second>
 ChoiceMember choice_member() {
-  using E = std::remove_cv_t<
-      std::remove_reference_t<decltype(member_of<First, Second>(std::declval<RunConfig&>()))>>;
+  using E = MemberType<First, Second>;
   return ChoiceMember{
       [](const RunConfig& c) { return choice_name(member_of<First, Second>(c)); },
       [](RunConfig& c, const std::string& name) { member_of<First, Second>(c) = parse_choice<E>(name); },
