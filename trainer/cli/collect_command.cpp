@@ -124,8 +124,8 @@ void print_trace(const Dataset& ds, const std::string& spec, const std::string& 
     std::printf(
         "  step    hand x  hand y  hand z   grip |   obj x   obj y   obj z |  act x  act y  act z   grip\n");
     for (int i = 0; i < t.length; ++i) {
-      const float* o = t.observations.data() + static_cast<std::size_t>(i) * 39;
-      const float* a = t.actions.data() + static_cast<std::size_t>(i) * 4;
+      const float* o = t.observations.data() + static_cast<std::size_t>(i) * kObsDim;
+      const float* a = t.actions.data() + static_cast<std::size_t>(i) * kActionDim;
       std::printf("  %4d  %7.4f %7.4f %7.4f  %5.3f | %7.4f %7.4f %7.4f | %6.2f %6.2f %6.2f %6.2f\n", i, o[0],
                   o[1], o[2], o[3], o[4], o[5], o[6], a[0], a[1], a[2], a[3]);
     }
