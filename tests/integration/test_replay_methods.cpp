@@ -79,14 +79,17 @@ void check_shape(const json::Value& m, const RunConfig& cfg, int stages) {
   const json::Value& t = m.at("timing_s");
   for (const char* k : {"replay", "learner", "generator", "eval", "total"}) CHECK(t.at(k).as_double() >= 0);
   CHECK(m.at("peak_rss_bytes").as_int() > 0);
-  // every stage's resting memory, a stage's learning peak above it
+  // Every stage's resting memory, a stage's learning peak above it. Linux keeps RSS in per-CPU counters
+  // read approximately (a batch of 32+ pages a CPU may be unflushed; CI saw a peak one page under the
+  // resting figure it was reset to), so "above" allows a slack of 4 MiB: far less than any real stage.
+  const long long counter_slack = 4ll << 20;
   const json::Array& rest = m.at("per_stage_start_rss_bytes").as_array();
   const json::Array& learning = m.at("per_stage_learning_peak_rss_bytes").as_array();
   REQUIRE(rest.size() == rows.size());
   REQUIRE(learning.size() == rows.size());
   for (size_t i = 0; i < rest.size(); ++i) {
     CHECK(rest[i].as_int() > 0);
-    CHECK(learning[i].as_int() >= rest[i].as_int());
+    CHECK(learning[i].as_int() + counter_slack >= rest[i].as_int());
   }
   const bool generative = cfg.method == "tdgr" || cfg.method == "dgr" || cfg.method == "cril";
   CHECK(m.at("generator").is_null() == !generative);
