@@ -40,10 +40,6 @@ class FaucetCloseTask final : public Task {
 
 }  // namespace
 
-std::unique_ptr<Task> create_faucet_close(const TaskInfo& info, Status* status) {
-  return make_task<FaucetCloseTask>(info, status);
-}
-
 void faucet_close_expert(const double obs[kObsDim], double a[kActionDim]) {
   const ExpertView v(obs);
   const Vec3 f = v.obj1 + Vec3{0.04, 0, 0.03};
@@ -61,7 +57,7 @@ void faucet_close_expert(const double obs[kObsDim], double a[kActionDim]) {
 // name, CW10 index, scene (models/), hand start, mocap box (cw10-tasks.md §3), the expert's gain
 TDGR_DEFINE_TASK(faucet_close){
     {"faucet-close", 2, "faucet_close.xml", kHandNear, {-0.5, 0.40, -0.15}, kHandHigh, 25},
-    create_faucet_close,
+    make_task<FaucetCloseTask>,
     faucet_close_expert};
 
 }  // namespace tdgr

@@ -48,10 +48,6 @@ class HammerTask final : public Task {
 
 }  // namespace
 
-std::unique_ptr<Task> create_hammer(const TaskInfo& info, Status* status) {
-  return make_task<HammerTask>(info, status);
-}
-
 void hammer_expert(const double obs[kObsDim], double a[kActionDim]) {
   const ExpertView v(obs);
   const Vec3 grasp = v.obj1 + Vec3{-0.04, 0, -0.01};
@@ -72,6 +68,6 @@ void hammer_expert(const double obs[kObsDim], double a[kActionDim]) {
 
 // name, CW10 index, scene (models/), hand start, mocap box (cw10-tasks.md §3), the expert's gain
 TDGR_DEFINE_TASK(hammer){
-    {"hammer", 0, "hammer.xml", kHandNear, kHandLow, kHandHigh, 10}, create_hammer, hammer_expert};
+    {"hammer", 0, "hammer.xml", kHandNear, kHandLow, kHandHigh, 10}, make_task<HammerTask>, hammer_expert};
 
 }  // namespace tdgr

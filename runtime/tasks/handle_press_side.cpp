@@ -44,10 +44,6 @@ class HandlePressSideTask final : public Task {
 
 }  // namespace
 
-std::unique_ptr<Task> create_handle_press_side(const TaskInfo& info, Status* status) {
-  return make_task<HandlePressSideTask>(info, status);
-}
-
 void handle_press_side_expert(const double obs[kObsDim], double a[kActionDim]) {
   const ExpertView v(obs);
   const Vec3 target = xy_dist(v.hand, v.obj1) > 0.02 ? v.obj1 + Vec3{0, 0, 0.2} : v.obj1 + Vec3{0, 0, -0.5};
@@ -57,7 +53,7 @@ void handle_press_side_expert(const double obs[kObsDim], double a[kActionDim]) {
 // name, CW10 index, scene (models/), hand start, mocap box (cw10-tasks.md §3), the expert's gain
 TDGR_DEFINE_TASK(handle_press_side){
     {"handle-press-side", 5, "handle_press_side.xml", kHandMid, kHandLow, kHandHigh, 25},
-    create_handle_press_side,
+    make_task<HandlePressSideTask>,
     handle_press_side_expert};
 
 }  // namespace tdgr

@@ -40,10 +40,6 @@ class PegUnplugSideTask final : public Task {
 
 }  // namespace
 
-std::unique_ptr<Task> create_peg_unplug_side(const TaskInfo& info, Status* status) {
-  return make_task<PegUnplugSideTask>(info, status);
-}
-
 void peg_unplug_side_expert(const double obs[kObsDim], double a[kActionDim]) {
   const ExpertView v(obs);
   const Vec3 e = v.obj1 + Vec3{-0.02, 0, 0.035};
@@ -62,7 +58,7 @@ void peg_unplug_side_expert(const double obs[kObsDim], double a[kActionDim]) {
 // name, CW10 index, scene (models/), hand start, mocap box (cw10-tasks.md §3), the expert's gain
 TDGR_DEFINE_TASK(peg_unplug_side){
     {"peg-unplug-side", 9, "peg_unplug_side.xml", kHandMid, kHandLow, kHandHigh, 25},
-    create_peg_unplug_side,
+    make_task<PegUnplugSideTask>,
     peg_unplug_side_expert};
 
 }  // namespace tdgr

@@ -35,10 +35,6 @@ class PushTask final : public Task {
 
 }  // namespace
 
-std::unique_ptr<Task> create_push(const TaskInfo& info, Status* status) {
-  return make_task<PushTask>(info, status);
-}
-
 void push_expert(const double obs[kObsDim], double a[kActionDim]) {
   const ExpertView v(obs);
   const Vec3 p = v.obj1 + Vec3{-0.005, 0, 0};
@@ -55,6 +51,7 @@ void push_expert(const double obs[kObsDim], double a[kActionDim]) {
 }
 
 // name, CW10 index, scene (models/), hand start, mocap box (cw10-tasks.md §3), the expert's gain
-TDGR_DEFINE_TASK(push){{"push", 6, "push.xml", kHandMid, kHandLow, kHandHigh, 10}, create_push, push_expert};
+TDGR_DEFINE_TASK(push){
+    {"push", 6, "push.xml", kHandMid, kHandLow, kHandHigh, 10}, make_task<PushTask>, push_expert};
 
 }  // namespace tdgr

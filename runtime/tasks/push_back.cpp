@@ -37,10 +37,6 @@ class PushBackTask final : public Task {
 
 }  // namespace
 
-std::unique_ptr<Task> create_push_back(const TaskInfo& info, Status* status) {
-  return make_task<PushBackTask>(info, status);
-}
-
 void push_back_expert(const double obs[kObsDim], double a[kActionDim]) {
   const ExpertView v(obs);
   const Vec3& block = v.obj1;
@@ -57,7 +53,8 @@ void push_back_expert(const double obs[kObsDim], double a[kActionDim]) {
 }
 
 // name, CW10 index, scene (models/), hand start, mocap box (cw10-tasks.md §3), the expert's gain
-TDGR_DEFINE_TASK(push_back){
-    {"push-back", 3, "push_back.xml", kHandMid, kHandLow, kHandHigh, 10}, create_push_back, push_back_expert};
+TDGR_DEFINE_TASK(push_back){{"push-back", 3, "push_back.xml", kHandMid, kHandLow, kHandHigh, 10},
+                            make_task<PushBackTask>,
+                            push_back_expert};
 
 }  // namespace tdgr

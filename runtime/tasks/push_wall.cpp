@@ -40,10 +40,6 @@ bool in_open(double v, double lo, double hi) { return v > lo && v < hi; }
 
 }  // namespace
 
-std::unique_ptr<Task> create_push_wall(const TaskInfo& info, Status* status) {
-  return make_task<PushWallTask>(info, status);
-}
-
 void push_wall_expert(const double obs[kObsDim], double a[kActionDim]) {
   const ExpertView v(obs);
   const Vec3 p = v.obj1 + Vec3{-0.005, 0, 0};
@@ -64,7 +60,8 @@ void push_wall_expert(const double obs[kObsDim], double a[kActionDim]) {
 }
 
 // name, CW10 index, scene (models/), hand start, mocap box (cw10-tasks.md §3), the expert's gain
-TDGR_DEFINE_TASK(push_wall){
-    {"push-wall", 1, "push_wall.xml", kHandMid, kHandLow, kHandHigh, 10}, create_push_wall, push_wall_expert};
+TDGR_DEFINE_TASK(push_wall){{"push-wall", 1, "push_wall.xml", kHandMid, kHandLow, kHandHigh, 10},
+                            make_task<PushWallTask>,
+                            push_wall_expert};
 
 }  // namespace tdgr

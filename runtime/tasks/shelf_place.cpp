@@ -46,10 +46,6 @@ class ShelfPlaceTask final : public Task {
 
 }  // namespace
 
-std::unique_ptr<Task> create_shelf_place(const TaskInfo& info, Status* status) {
-  return make_task<ShelfPlaceTask>(info, status);
-}
-
 void shelf_place_expert(const double obs[kObsDim], double a[kActionDim]) {
   const ExpertView v(obs);
   const Vec3 k = v.obj1 + Vec3{-0.005, 0, 0.015};  // grasp point
@@ -72,7 +68,7 @@ void shelf_place_expert(const double obs[kObsDim], double a[kActionDim]) {
 
 // name, CW10 index, scene (models/), hand start, mocap box (cw10-tasks.md §3), the expert's gain
 TDGR_DEFINE_TASK(shelf_place){{"shelf-place", 7, "shelf_place.xml", kHandMid, kHandLow, kHandHigh, 25},
-                              create_shelf_place,
+                              make_task<ShelfPlaceTask>,
                               shelf_place_expert};
 
 }  // namespace tdgr

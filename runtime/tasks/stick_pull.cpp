@@ -59,10 +59,6 @@ class StickPullTask final : public Task {
 
 }  // namespace
 
-std::unique_ptr<Task> create_stick_pull(const TaskInfo& info, Status* status) {
-  return make_task<StickPullTask>(info, status);
-}
-
 void stick_pull_expert(const double obs[kObsDim], double a[kActionDim]) {
   const ExpertView v(obs);
   const Vec3 s = v.obj1 + Vec3{-0.015, 0, 0.03};  // grasp point on the stick
@@ -90,7 +86,7 @@ void stick_pull_expert(const double obs[kObsDim], double a[kActionDim]) {
 
 // name, CW10 index, scene (models/), hand start, mocap box (cw10-tasks.md §3), the expert's gain
 TDGR_DEFINE_TASK(stick_pull){{"stick-pull", 4, "stick_pull.xml", kHandMid, {-0.5, 0.35, 0.05}, kHandHigh, 25},
-                             create_stick_pull,
+                             make_task<StickPullTask>,
                              stick_pull_expert};
 
 }  // namespace tdgr

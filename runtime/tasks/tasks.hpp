@@ -1,7 +1,8 @@
 #pragma once
-// What a task's file (one under runtime/tasks/) defines: its factory, its scripted expert and its
-// registry row (TDGR_DEFINE_TASK), and the hand settings the rows share. runtime/task_registry.cpp lists
-// the rows by id, in CW10 order; adding a task is its file, its scene under models/ and that one id.
+// What a task's file (one under runtime/tasks/) defines: its Task subclass, its scripted expert and its
+// registry row (TDGR_DEFINE_TASK, whose factory is make_task<ThatSubclass>), and the hand settings the
+// rows share. runtime/task_registry.cpp lists the rows by id, in CW10 order; adding a task is its file,
+// its scene under models/ and that one id.
 #include <memory>
 
 #include "tdgr/expert.hpp"

@@ -38,10 +38,6 @@ class WindowCloseTask final : public Task {
 
 }  // namespace
 
-std::unique_ptr<Task> create_window_close(const TaskInfo& info, Status* status) {
-  return make_task<WindowCloseTask>(info, status);
-}
-
 void window_close_expert(const double obs[kObsDim], double a[kActionDim]) {
   const ExpertView v(obs);
   const Vec3 q = v.obj1 + Vec3{0.03, -0.03, -0.08};
@@ -58,7 +54,7 @@ void window_close_expert(const double obs[kObsDim], double a[kActionDim]) {
 
 // name, CW10 index, scene (models/), hand start, mocap box (cw10-tasks.md §3), the expert's gain
 TDGR_DEFINE_TASK(window_close){{"window-close", 8, "window_close.xml", kHandNear, kHandLow, kHandHigh, 25},
-                               create_window_close,
+                               make_task<WindowCloseTask>,
                                window_close_expert};
 
 }  // namespace tdgr

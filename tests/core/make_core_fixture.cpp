@@ -43,6 +43,49 @@ void put_floats(std::string& s, const float* v, int n) {
   s.append(reinterpret_cast<const char*>(v), 4 * static_cast<std::size_t>(n));
 }
 
+// The provenance the fixture policies carry.
+tdgr::PolicyProvenance fixture_provenance(const char* preset) {
+  tdgr::PolicyProvenance p;
+  p.run_dir = "tests/core/fixtures";
+  p.benchmark = "cw10";
+  p.method = "finetune";
+  p.preset = preset;
+  p.run_seed = 1;
+  p.stage = 1;
+  p.stage_name = "synthetic";
+  return p;
+}
+
+// A policy file loaded, planned and initialised by the runtime core, as a target would.
+struct CoreInference {
+  std::vector<std::uint64_t> aligned;  // the file, 8-byte aligned
+  tdgr::PolicyModel model;
+  tdgr::InferencePlan plan;
+  tdgr::PolicyInference inference;
+  bool ready(const std::string& policy) {
+    aligned.assign(policy.size() / 8 + 1, 0);
+    std::memcpy(aligned.data(), policy.data(), policy.size());
+    tdgr::Status s = tdgr::load_policy(aligned.data(), policy.size(), &model);
+    if (s) s = tdgr::plan_policy_inference(model, &plan);
+    alignas(64) static unsigned char arena[1 << 16];
+    if (s) s = inference.init(model, arena, sizeof arena);
+    if (!s) std::fprintf(stderr, "tdgr_make_core_fixture: %s\n", s.what());
+    return s.ok();
+  }
+};
+
+// cases.bin's header: magic, version, counts and the arena the core planned.
+std::string cases_header(std::uint32_t count, std::uint32_t obs_dim, std::uint32_t action_dim,
+                         std::size_t arena_bytes) {
+  std::string out("TDGC", 4);
+  put_u32(out, 1);
+  put_u32(out, count);
+  put_u32(out, obs_dim);
+  put_u32(out, action_dim);
+  put_u32(out, static_cast<std::uint32_t>(arena_bytes));
+  return out;
+}
+
 bool read_all(const std::string& path, std::vector<std::uint64_t>* words, std::size_t* size) {
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (!f) return false;
@@ -71,40 +114,17 @@ int make_int8_fixture(const std::string& dir) {
     std::fprintf(stderr, "tdgr_make_core_fixture: %s\n", s ? "cases.bin does not parse" : s.what());
     return 1;
   }
-  tdgr::PolicyProvenance p;
-  p.run_dir = "tests/core/fixtures";
-  p.benchmark = "cw10";
-  p.method = "finetune";
-  p.preset = "core-fixture-int8";
-  p.run_seed = 1;
-  p.stage = 1;
-  p.stage_name = "synthetic";
-  const std::string policy = tdgr::policy_file_bytes(float_model.mlp, p, {}, true);
-  std::vector<std::uint64_t> aligned(policy.size() / 8 + 1);
-  std::memcpy(aligned.data(), policy.data(), policy.size());
-  tdgr::PolicyModel model;
-  s = tdgr::load_policy(aligned.data(), policy.size(), &model);
-  tdgr::InferencePlan plan;
-  if (s) s = tdgr::plan_policy_inference(model, &plan);
-  alignas(64) static unsigned char arena[1 << 16];
-  tdgr::PolicyInference inference;
-  if (s) s = inference.init(model, arena, sizeof arena);
-  if (!s) {
-    std::fprintf(stderr, "tdgr_make_core_fixture: %s\n", s.what());
-    return 1;
-  }
-  std::string out("TDGC", 4);
-  put_u32(out, 1);
-  put_u32(out, cases.count);
-  put_u32(out, cases.obs_dim);
-  put_u32(out, cases.action_dim);
-  put_u32(out, static_cast<std::uint32_t>(plan.arena_bytes));
+  const std::string policy =
+      tdgr::policy_file_bytes(float_model.mlp, fixture_provenance("core-fixture-int8"), {}, true);
+  CoreInference core;
+  if (!core.ready(policy)) return 1;
+  std::string out = cases_header(cases.count, cases.obs_dim, cases.action_dim, core.plan.arena_bytes);
   double max_diff = 0;
   for (std::uint32_t c = 0; c < cases.count; ++c) {
     float obs[kObs], action[kActions], float_action[kActions];
     cases.obs(c, obs);
     cases.action(c, float_action);
-    if (!inference.act(static_cast<int>(cases.task(c)), obs, action)) return 1;
+    if (!core.inference.act(static_cast<int>(cases.task(c)), obs, action)) return 1;
     for (int k = 0; k < kActions; ++k)
       max_diff = std::max(max_diff, static_cast<double>(std::fabs(action[k] - float_action[k])));
     put_u32(out, cases.task(c));
@@ -119,7 +139,7 @@ int make_int8_fixture(const std::string& dir) {
   std::printf(
       "%s/policy_int8.tdgrp: %zu bytes (float: %zu); cases_int8.bin: %u cases, arena %zu bytes, "
       "max |int8 - float| %.4g\n",
-      dir.c_str(), policy.size(), policy_size, cases.count, plan.arena_bytes, max_diff);
+      dir.c_str(), policy.size(), policy_size, cases.count, core.plan.arena_bytes, max_diff);
   return 0;
 }
 
@@ -151,44 +171,19 @@ int main(int argc, char** argv) {
     loss = learner.train_step(x, y);
   }
 
-  tdgr::PolicyProvenance p;
-  p.run_dir = "tests/core/fixtures";
-  p.benchmark = "cw10";
-  p.method = "finetune";
-  p.preset = "core-fixture";
-  p.run_seed = 1;
-  p.stage = 1;
-  p.stage_name = "synthetic";
-  const std::string policy = tdgr::policy_file_bytes(learner.view(), p);
-
-  std::vector<std::uint64_t> aligned(policy.size() / 8 + 1);
-  std::memcpy(aligned.data(), policy.data(), policy.size());
-  tdgr::PolicyModel model;
-  tdgr::Status s = tdgr::load_policy(aligned.data(), policy.size(), &model);
-  tdgr::InferencePlan plan;
-  if (s) s = tdgr::plan_policy_inference(model, &plan);
-  alignas(64) static unsigned char arena[1 << 16];
-  tdgr::PolicyInference inference;
-  if (s) s = inference.init(model, arena, sizeof arena);
-  if (!s) {
-    std::fprintf(stderr, "tdgr_make_core_fixture: %s\n", s.what());
-    return 1;
-  }
+  const std::string policy = tdgr::policy_file_bytes(learner.view(), fixture_provenance("core-fixture"));
+  CoreInference core;
+  if (!core.ready(policy)) return 1;
 
   const int count = 40;
-  std::string cases("TDGC", 4);
-  put_u32(cases, 1);
-  put_u32(cases, count);
-  put_u32(cases, kObs);
-  put_u32(cases, kActions);
-  put_u32(cases, static_cast<std::uint32_t>(plan.arena_bytes));
+  std::string cases = cases_header(count, kObs, kActions, core.plan.arena_bytes);
   tdgr::Rng case_rng(tdgr::derive_seed(1, "core-fixture/cases"));
   int clipped = 0;
   for (int c = 0; c < count; ++c) {
     float obs[kObs], action[kActions];
     for (float& o : obs) o = static_cast<float>(case_rng.uniform(-1.0, 1.0));
     const int task = c % kTasks;
-    if (!inference.act(task, obs, action)) {
+    if (!core.inference.act(task, obs, action)) {
       std::fprintf(stderr, "tdgr_make_core_fixture: non-finite action in case %d\n", c);
       return 1;
     }
@@ -203,8 +198,8 @@ int main(int argc, char** argv) {
     return 1;
   }
   std::printf("%s/policy.tdgrp: %zu bytes, %lld parameters, final training loss %.4f\n", dir.c_str(),
-              policy.size(), model.num_params, loss);
+              policy.size(), core.model.num_params, loss);
   std::printf("%s/cases.bin: %d cases (%d of %d actions at the clip), arena %zu bytes\n", dir.c_str(), count,
-              clipped, count * kActions, plan.arena_bytes);
+              clipped, count * kActions, core.plan.arena_bytes);
   return 0;
 }

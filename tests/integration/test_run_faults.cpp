@@ -8,10 +8,7 @@
 #include <filesystem>
 #include <string>
 
-#include "aligned_arena.hpp"
-#include "runtime/policy_test_util.hpp"
-#include "tdgr/policy_loop.hpp"
-#include "tdgr/task_registry.hpp"
+#include "runtime/policy_loop_fixture.hpp"
 #include "trainer/atomic_file.hpp"
 
 using namespace tdgr;
@@ -27,23 +24,14 @@ std::string constant_policy(float w, float b) {
 }
 
 FaultCounts faults_of(const std::string& bytes, int steps) {
-  test::AlignedBytes file(bytes);
-  PolicyModel model;
-  REQUIRE(load_policy(file.data(), file.size, &model).ok());
-  Status s;
-  auto task = create_task("push", &s);
-  REQUIRE(task);
+  const test::LoadedPolicy policy(bytes);
   LoopOptions lo;
   lo.latency_capacity = 64;
   lo.max_steps = steps;
   lo.stop_at_success = false;
-  RunPlan plan;
-  REQUIRE(plan_policy_run(model, task->model(), lo, &plan).ok());
-  test::Arena64 arena(plan.arena_bytes);
-  PolicyLoop loop;
-  REQUIRE(loop.init(model, *task, lo, arena.base, plan.arena_bytes).ok());
-  loop.run_episode(1);
-  return loop.faults();
+  test::LoopFixture f(policy.model, "push", lo);
+  f.loop.run_episode(1);
+  return f.loop.faults();
 }
 
 struct Outcome {

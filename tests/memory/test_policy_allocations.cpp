@@ -8,14 +8,10 @@
 #include <cstring>
 #include <vector>
 
-#include "aligned_arena.hpp"
 #include "memory/alloc_counter.hpp"
-#include "runtime/policy_test_util.hpp"
-#include "tdgr/policy_loop.hpp"
-#include "tdgr/task_registry.hpp"
+#include "runtime/policy_loop_fixture.hpp"
 
 using namespace tdgr;
-using tdgr::test::Arena64;
 
 namespace {
 
@@ -50,21 +46,15 @@ const test::AlignedBytes& step_policy() {
 // 10,000 steps and 100 resets of one task through the policy loop, counting allocations.
 void check_task(const char* name) {
   test::install_mujoco_alloc_counter();
-  PolicyModel model;
-  REQUIRE(load_policy(step_policy().data(), step_policy().size, &model).ok());
-  Status s;
-  auto task = create_task(name, &s);
-  REQUIRE_MESSAGE(task, s.what());
+  const PolicyModel model = test::loaded_model(step_policy());
   LoopOptions lo;
   lo.max_steps = 100;
   lo.stop_at_success = false;  // every episode runs its 100 steps
   lo.latency_capacity = 10000;
-  RunPlan plan;
-  REQUIRE(plan_policy_run(model, task->model(), lo, &plan).ok());
-  Arena64 arena(plan.arena_bytes);
-  std::memset(arena.base, kCanary, plan.arena_bytes);
-  PolicyLoop loop;
-  REQUIRE(loop.init(model, *task, lo, arena.base, plan.arena_bytes).ok());
+  test::LoopFixture f(model, name, lo, kCanary);
+  PolicyLoop& loop = f.loop;
+  const RunPlan& plan = f.plan;
+  const unsigned char* arena = f.arena.base;
 
   const test::AllocCounts before = test::alloc_counts();
   long steps = 0;
@@ -84,10 +74,10 @@ void check_task(const char* name) {
   // The arena: high-water within the plan, and the bytes really written end within 5% of it.
   CHECK(loop.arena().high_water() <= plan.arena_bytes);
   std::size_t touched = plan.arena_bytes;
-  while (touched > 0 && arena.base[touched - 1] == kCanary) --touched;
+  while (touched > 0 && arena[touched - 1] == kCanary) --touched;
   CHECK(touched <= plan.arena_bytes);
   CHECK(static_cast<double>(plan.arena_bytes) <= 1.05 * static_cast<double>(touched));
-  CHECK(task->data()->maxuse_stack < task->data()->nstack);
+  CHECK(f.task->data()->maxuse_stack < f.task->data()->nstack);
   MESSAGE(std::string(name) << ": plan " << plan.arena_bytes << " B, high-water " << loop.arena().high_water()
                             << " B, written up to " << touched << " B; p50 " << lat.p50_us << " us, p99 "
                             << lat.p99_us << " us");
@@ -115,9 +105,7 @@ TEST_CASE("policy allocations: the counters see allocations (positive control)")
 TEST_CASE("policy allocations: MuJoCo allocates exactly the planned data bytes") {
   test::install_mujoco_alloc_counter();
   for (int t = 0; t < task_count(); ++t) {
-    Status s;
-    auto task = task_entry(t).create(task_entry(t).info, &s);
-    REQUIRE(task);
+    auto task = test::make(task_entry(t).info.name);
     const MujocoMemory mem = mujoco_memory(task->model());
     const test::AllocCounts a = test::alloc_counts();
     mjData* d = mj_makeData(task->model());
@@ -133,8 +121,7 @@ TEST_CASE("policy allocations: MuJoCo allocates exactly the planned data bytes")
 }
 
 TEST_CASE("policy allocations: the plan of the paper's learner does not grow") {
-  PolicyModel model;
-  REQUIRE(load_policy(paper_policy().data(), paper_policy().size, &model).ok());
+  const PolicyModel model = test::loaded_model(paper_policy());
   LoopOptions lo;
   lo.latency_capacity = 20000;
   RunPlan plan;
@@ -166,11 +153,7 @@ TDGR_POLICY_TASK_CASE("peg-unplug-side")
 
 TEST_CASE("policy allocations: the realtime loop (paced, spinning, warming the weights) allocates nothing") {
   test::install_mujoco_alloc_counter();
-  PolicyModel model;
-  REQUIRE(load_policy(step_policy().data(), step_policy().size, &model).ok());
-  Status s;
-  auto task = create_task("push", &s);
-  REQUIRE(task);
+  const PolicyModel model = test::loaded_model(step_policy());
   LoopOptions lo;
   lo.max_steps = 20;
   lo.stop_at_success = false;
@@ -178,13 +161,9 @@ TEST_CASE("policy allocations: the realtime loop (paced, spinning, warming the w
   lo.realtime = true;
   lo.spin_s = 2e-3;
   lo.warm_weights = true;
-  RunPlan plan;
-  REQUIRE(plan_policy_run(model, task->model(), lo, &plan).ok());
-  Arena64 arena(plan.arena_bytes);
-  PolicyLoop loop;
-  REQUIRE(loop.init(model, *task, lo, arena.base, plan.arena_bytes).ok());
+  test::LoopFixture f(model, "push", lo);
   const test::AllocCounts before = test::alloc_counts();
-  CHECK(loop.run_episode(3).steps == 20);
+  CHECK(f.loop.run_episode(3).steps == 20);
   const test::AllocCounts after = test::alloc_counts();
   CHECK(after.cpp_new == before.cpp_new);
   CHECK(after.mujoco_malloc == before.mujoco_malloc);

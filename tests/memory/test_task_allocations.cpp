@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "memory/alloc_counter.hpp"
+#include "runtime/task_test_util.hpp"
 #include "tdgr/control_loop.hpp"
 #include "tdgr/task_registry.hpp"
 
@@ -31,9 +32,7 @@ TEST_CASE("reset and step allocate nothing, for every task") {
     const TaskEntry& e = task_entry(i);
     const std::string name = e.info.name;
     CAPTURE(name);
-    Status s;
-    auto task = e.create(e.info, &s);
-    REQUIRE_MESSAGE(task, s.what());
+    auto task = test::make(e.info.name);
     ExpertController expert(e.expert);
     task->reset(0);  // anything lazy happens here, before counting
 

@@ -48,4 +48,10 @@ inline std::string policy_bytes(const Learner& learner) {
   return policy_file_bytes(learner.view(), test_provenance());
 }
 
+// The file of a fresh learner of these widths.
+inline std::string fresh_policy_bytes(std::vector<int> hidden, std::uint64_t seed = 1) {
+  Learner learner(learner_config(std::move(hidden)), seed);
+  return policy_bytes(learner);
+}
+
 }  // namespace tdgr::test

@@ -8,11 +8,8 @@
 #include <cmath>
 #include <vector>
 
-#include "aligned_arena.hpp"
-#include "runtime/policy_test_util.hpp"
+#include "runtime/policy_loop_fixture.hpp"
 #include "tdgr/control_loop.hpp"
-#include "tdgr/policy_loop.hpp"
-#include "tdgr/task_registry.hpp"
 #include "trainer/evaluate.hpp"
 
 using namespace tdgr;
@@ -20,9 +17,8 @@ using tdgr::test::Arena64;
 
 TEST_CASE("policy loop: the runtime's actions equal the trainer's over random inputs") {
   Learner learner(test::learner_config({512, 512, 512, 512}), 21);  // the paper's learner, fresh weights
-  test::AlignedBytes file(test::policy_bytes(learner));
-  PolicyModel model;
-  REQUIRE(load_policy(file.data(), file.size, &model).ok());
+  const test::LoadedPolicy policy(learner);
+  const PolicyModel& model = policy.model;
   constexpr int n = 256;
   nn::Matrix<float> x(n, kInputDim), batch;
   Rng rng(5);
@@ -52,19 +48,11 @@ TEST_CASE("policy loop: the runtime's actions equal the trainer's over random in
 
 TEST_CASE("policy loop: actions equal the trainer's PolicyController over a whole episode") {
   Learner learner(test::learner_config({64, 64}), 8);
-  test::AlignedBytes file(test::policy_bytes(learner));
-  PolicyModel model;
-  REQUIRE(load_policy(file.data(), file.size, &model).ok());
-  Status s;
-  auto task = create_task("push", &s);
-  REQUIRE_MESSAGE(task, s.what());
+  const test::LoadedPolicy policy(learner);
   LoopOptions lo;
   lo.latency_capacity = 256;
-  RunPlan plan;
-  REQUIRE(plan_policy_run(model, task->model(), lo, &plan).ok());
-  Arena64 arena(plan.arena_bytes);
-  PolicyLoop loop;
-  REQUIRE(loop.init(model, *task, lo, arena.base, plan.arena_bytes).ok());
+  test::LoopFixture f(policy.model, "push", lo);
+  Task* task = f.task.get();
   std::vector<float> scratch(learner.view().scratch_floats());
   PolicyController trainer(learner.view(), scratch.data());
   task->reset(policy_episode_seed(1, "push", 0));
@@ -72,7 +60,7 @@ TEST_CASE("policy loop: actions equal the trainer's PolicyController over a whol
   int steps = 0;
   for (; steps < 200 && !task->frozen(); ++steps) {
     double a[kActionDim], b[kActionDim];
-    loop.act(*task, a);
+    f.loop.act(*task, a);
     trainer.act(*task, b);
     for (int i = 0; i < kActionDim; ++i)
       worst = std::max(worst, std::abs(a[i] - std::clamp(b[i], -1.0, 1.0)));
@@ -80,7 +68,7 @@ TEST_CASE("policy loop: actions equal the trainer's PolicyController over a whol
   }
   CHECK(steps == 200);
   CHECK(worst <= 1e-6);
-  CHECK(loop.faults().total() == 0);
+  CHECK(f.loop.faults().total() == 0);
 }
 
 TEST_CASE("policy loop: the trainer's evaluation seeds") {
@@ -91,9 +79,7 @@ TEST_CASE("policy loop: the trainer's evaluation seeds") {
 
 TEST_CASE("policy loop: MuJoCo's data size computed from the model matches mj_makeData") {
   for (int t = 0; t < task_count(); ++t) {
-    Status s;
-    auto task = task_entry(t).create(task_entry(t).info, &s);
-    REQUIRE_MESSAGE(task, s.what());
+    auto task = test::make(task_entry(t).info.name);
     const MujocoMemory mem = mujoco_memory(task->model());
     CAPTURE(task_entry(t).info.name);
     CHECK(mem.data_buffer_bytes == static_cast<std::size_t>(task->data()->nbuffer));
@@ -103,20 +89,15 @@ TEST_CASE("policy loop: MuJoCo's data size computed from the model matches mj_ma
 }
 
 TEST_CASE("policy loop: init refuses a small or misaligned arena and an unknown task") {
-  Learner learner(test::learner_config({16}), 1);
-  test::AlignedBytes file(test::policy_bytes(learner));
-  PolicyModel model;
-  REQUIRE(load_policy(file.data(), file.size, &model).ok());
-  Status s;
-  auto task = create_task("hammer", &s);
-  REQUIRE(task);
+  const test::LoadedPolicy policy(test::fresh_policy_bytes({16}));
+  const PolicyModel& model = policy.model;
+  auto task = test::make("hammer");
   LoopOptions lo;
   lo.latency_capacity = 100;
-  RunPlan plan;
-  REQUIRE(plan_policy_run(model, task->model(), lo, &plan).ok());
+  RunPlan plan = test::planned(model, *task, lo);
   Arena64 arena(plan.arena_bytes + 64);
   PolicyLoop loop;
-  s = loop.init(model, *task, lo, arena.base, plan.arena_bytes - 1);
+  Status s = loop.init(model, *task, lo, arena.base, plan.arena_bytes - 1);
   CHECK(std::string(s.what()).find("this policy needs") != std::string::npos);
   s = loop.init(model, *task, lo, arena.base + 4, plan.arena_bytes);
   CHECK(std::string(s.what()).find("aligned") != std::string::npos);
@@ -130,49 +111,32 @@ TEST_CASE("policy loop: a non-finite output is replaced by the last safe action 
   // Finite weights that overflow: 1e30 x 1e30 is infinite in float.
   Learner learner(test::learner_config({8}), 1);
   for (auto* p : learner.params()) p->value.setConstant(1e30f);
-  test::AlignedBytes file(test::policy_bytes(learner));
-  PolicyModel model;
-  REQUIRE(load_policy(file.data(), file.size, &model).ok());
-  Status s;
-  auto task = create_task("push", &s);
-  REQUIRE(task);
+  const test::LoadedPolicy policy(learner);
   LoopOptions lo;
   lo.latency_capacity = 64;
   lo.max_steps = 10;
-  RunPlan plan;
-  REQUIRE(plan_policy_run(model, task->model(), lo, &plan).ok());
-  Arena64 arena(plan.arena_bytes);
-  PolicyLoop loop;
-  REQUIRE(loop.init(model, *task, lo, arena.base, plan.arena_bytes).ok());
-  const EpisodeResult r = loop.run_episode(1);
+  test::LoopFixture f(policy.model, "push", lo);
+  const EpisodeResult r = f.loop.run_episode(1);
   CHECK(r.steps == 10);
   CHECK(r.faults == 0);  // nothing non-finite reached the simulator
-  CHECK(loop.faults().non_finite_action == 10);
-  CHECK(!task->frozen());
-  const LatencySummary lat = loop.policy_latency();
+  CHECK(f.loop.faults().non_finite_action == 10);
+  CHECK(!f.task->frozen());
+  const LatencySummary lat = f.loop.policy_latency();
   CHECK(lat.count == 10);
   CHECK(lat.p50_us <= lat.p99_us);
   CHECK(lat.p99_us <= lat.max_us);
 }
 
 TEST_CASE("policy loop: latency percentiles and deadline misses") {
-  Learner learner(test::learner_config({16}), 1);
-  test::AlignedBytes file(test::policy_bytes(learner));
-  PolicyModel model;
-  REQUIRE(load_policy(file.data(), file.size, &model).ok());
-  Status s;
-  auto task = create_task("window-close", &s);
-  REQUIRE(task);
+  const test::LoadedPolicy policy(test::fresh_policy_bytes({16}));
+  const PolicyModel& model = policy.model;
   LoopOptions lo;
   lo.latency_capacity = 50;  // fewer than the steps: the ring keeps the newest
   lo.max_steps = 40;
   lo.stop_at_success = false;
   lo.deadline_s = 1e-9;  // every step misses
-  RunPlan plan;
-  REQUIRE(plan_policy_run(model, task->model(), lo, &plan).ok());
-  Arena64 arena(plan.arena_bytes);
-  PolicyLoop loop;
-  REQUIRE(loop.init(model, *task, lo, arena.base, plan.arena_bytes).ok());
+  test::LoopFixture f(model, "window-close", lo);
+  PolicyLoop& loop = f.loop;
   loop.run_episode(1);
   loop.run_episode(2);
   const LatencySummary p = loop.policy_latency();
@@ -186,30 +150,21 @@ TEST_CASE("policy loop: latency percentiles and deadline misses") {
   CHECK(loop.step_latency().p50_us >= p.p50_us * 0.5);
   CHECK(std::abs(loop.deadline_s() - 1e-9) < 1e-12);
   LoopOptions period;
-  REQUIRE(loop.init(model, *task, period, arena.base, plan.arena_bytes).ok() == false);  // bigger rings
+  REQUIRE(loop.init(model, *f.task, period, f.arena.base, f.plan.arena_bytes).ok() == false);  // bigger rings
   period.latency_capacity = 50;
-  REQUIRE(loop.init(model, *task, period, arena.base, plan.arena_bytes).ok());
+  REQUIRE(loop.init(model, *f.task, period, f.arena.base, f.plan.arena_bytes).ok());
   CHECK(std::abs(loop.deadline_s() - 0.0125) < 1e-9);  // the control period: 5 x 2.5 ms
 }
 
 TEST_CASE("policy loop: realtime pacing runs one step per control period") {
-  Learner learner(test::learner_config({16}), 1);
-  test::AlignedBytes file(test::policy_bytes(learner));
-  PolicyModel model;
-  REQUIRE(load_policy(file.data(), file.size, &model).ok());
-  Status s;
-  auto task = create_task("push", &s);
-  REQUIRE(task);
+  const test::LoadedPolicy policy(test::fresh_policy_bytes({16}));
   LoopOptions lo;
   lo.latency_capacity = 16;
   lo.max_steps = 8;
   lo.stop_at_success = false;
   lo.realtime = true;
-  RunPlan plan;
-  REQUIRE(plan_policy_run(model, task->model(), lo, &plan).ok());
-  Arena64 arena(plan.arena_bytes);
-  PolicyLoop loop;
-  REQUIRE(loop.init(model, *task, lo, arena.base, plan.arena_bytes).ok());
+  test::LoopFixture f(policy.model, "push", lo);
+  PolicyLoop& loop = f.loop;
   const auto t0 = std::chrono::steady_clock::now();
   CHECK(loop.run_episode(1).steps == 8);
   const double s_elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -218,15 +173,9 @@ TEST_CASE("policy loop: realtime pacing runs one step per control period") {
 }
 
 TEST_CASE("policy loop: realtime spinning and warming the weights change the timing, not the actions") {
-  Learner learner(test::learner_config({64, 64}), 8);
-  test::AlignedBytes file(test::policy_bytes(learner));
-  PolicyModel model;
-  REQUIRE(load_policy(file.data(), file.size, &model).ok());
-  CHECK(mlp_touch(model.mlp) > 0);  // it reads the weights (random ones are not all zero bytes)
+  const test::LoadedPolicy policy(test::fresh_policy_bytes({64, 64}, 8));
+  CHECK(mlp_touch(policy.model.mlp) > 0);  // it reads the weights (random ones are not all zero bytes)
   auto actions = [&](bool realtime) {
-    Status s;
-    auto task = create_task("push", &s);
-    REQUIRE(task);
     LoopOptions lo;
     lo.max_steps = 6;
     lo.stop_at_success = false;
@@ -234,15 +183,12 @@ TEST_CASE("policy loop: realtime spinning and warming the weights change the tim
     lo.realtime = realtime;
     lo.spin_s = 1e-3;
     lo.warm_weights = realtime;
-    RunPlan plan;
-    REQUIRE(plan_policy_run(model, task->model(), lo, &plan).ok());
-    Arena64 arena(plan.arena_bytes);
-    PolicyLoop loop;
-    REQUIRE(loop.init(model, *task, lo, arena.base, plan.arena_bytes).ok());
-    const EpisodeResult r = loop.run_episode(11);
-    std::vector<double> out(task->observation(), task->observation() + kObsDim);  // the state it ended in
+    test::LoopFixture f(policy.model, "push", lo);
+    const EpisodeResult r = f.loop.run_episode(11);
+    const double* o = f.task->observation();
+    std::vector<double> out(o, o + kObsDim);  // the state it ended in
     out.push_back(r.steps);
-    for (int i = 0; i < kActionDim; ++i) out.push_back(loop.last_output()[i]);
+    for (int i = 0; i < kActionDim; ++i) out.push_back(f.loop.last_output()[i]);
     return out;
   };
   const auto t0 = std::chrono::steady_clock::now();

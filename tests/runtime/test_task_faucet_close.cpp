@@ -18,36 +18,20 @@ TEST_CASE("faucet-close: reset ranges, observation layout and goal") {
   auto task = test::make("faucet-close-v2");
   const int base = test::body_id(*task, "faucetBase");
   const int tip = test::site_id(*task, "handleStartClose");
-  for (std::uint64_t seed = 0; seed < 200; ++seed) {
-    task->reset(seed);
-    const double* o = task->observation();
+  test::for_each_reset(*task, 200, [&](const double* o) {
     const mjtNum* b = task->model()->body_pos + 3 * base;
-    CHECK(b[0] >= -0.1);
-    CHECK(b[0] <= 0.1);
-    CHECK(b[1] >= 0.8);
-    CHECK(b[1] <= 0.85);
+    test::check_between(b[0], -0.1, 0.1);
+    test::check_between(b[1], 0.8, 0.85);
     CHECK(b[2] == 0.0);
     CHECK(task->data()->qpos[test::joint_qpos(*task, "knob_Joint_1")] == 0.0);
     // obj1 = tip site - 0.01 in z, with fresh kinematics (no stale first observation)
     const mjtNum* s = task->data()->site_xpos + 3 * tip;
-    CHECK(o[4] == doctest::Approx(s[0]));
-    CHECK(o[5] == doctest::Approx(s[1]));
-    CHECK(o[6] == doctest::Approx(s[2] - 0.01));
-    CHECK(o[4] == doctest::Approx(b[0] + 0.015));
-    CHECK(o[5] == doctest::Approx(b[1] - 0.175));
-    CHECK(o[6] == doctest::Approx(0.114));
-    // the static base's MuJoCo quaternion, w first
-    CHECK(o[7] == 1.0);
-    CHECK(o[8] == 0.0);
-    CHECK(o[9] == 0.0);
-    CHECK(o[10] == 0.0);
-    for (int i = 11; i < 18; ++i) CHECK(o[i] == 0.0);
-    const Vec3 goal = test::obs3(*task, 36);
-    CHECK(goal[0] == doctest::Approx(b[0] - 0.175));
-    CHECK(goal[1] == doctest::Approx(b[1]));
-    CHECK(goal[2] == doctest::Approx(0.125));
-    for (int i = 0; i < 18; ++i) CHECK(o[18 + i] == o[i]);  // previous frame = current at reset
-  }
+    test::check_values(o + 4, {s[0], s[1], s[2] - 0.01});
+    test::check_values(o + 4, {b[0] + 0.015, b[1] - 0.175, 0.114});
+    test::check_values(o + 7, {1, 0, 0, 0}, true);  // the static base's MuJoCo quaternion, w first
+    test::check_zero_slots(o, 11, 18);
+    test::check_values(o + 36, {b[0] - 0.175, b[1], 0.125});  // the goal
+  });
 }
 
 TEST_CASE("faucet-close: success fires within 0.07 of the goal and not before") {
@@ -61,26 +45,8 @@ TEST_CASE("faucet-close: success fires within 0.07 of the goal and not before") 
   }
   const double q_star = 0.5 * (lo + hi);
   CHECK(q_star == doctest::Approx(-1.2).epsilon(0.05));  // ~70 deg clockwise, as the spec says
-  const int q = test::joint_qpos(*task, "knob_Joint_1");
-  mjData* d = task->data();
-  d->qpos[q] = q_star + 0.003;
-  test::forward(*task);
-  CHECK_FALSE(task->success());
-  d->qpos[q] = q_star - 0.003;
+  test::check_joint_success_edge(*task, "knob_Joint_1", q_star + 0.003, q_star - 0.003);
+  task->data()->qpos[test::joint_qpos(*task, "knob_Joint_1")] = -1.57;  // fully closed
   test::forward(*task);
   CHECK(task->success());
-  d->qpos[q] = -1.57;  // fully closed
-  test::forward(*task);
-  CHECK(task->success());
-}
-
-TEST_CASE("faucet-close: the expert turns the handle closed") {
-  auto task = test::make("faucet-close");
-  ExpertController expert(find_task("faucet-close")->expert);
-  for (std::uint64_t seed = 0; seed < 5; ++seed) {
-    const EpisodeResult r = run_episode(*task, expert, seed);
-    CHECK(r.success);
-    CHECK(r.faults == 0);
-    CHECK(r.steps < 120);
-  }
 }

@@ -7,14 +7,10 @@ using namespace tdgr;
 TEST_CASE("hammer: observation layout, reset ranges and goal") {
   auto task = test::make("hammer-v2");
   const int hammer = test::body_id(*task, "hammer");
-  for (std::uint64_t seed = 0; seed < 100; ++seed) {  // a hammer reset costs ~6 ms
-    task->reset(seed);
-    const double* o = task->observation();
+  test::for_each_reset(*task, 100, [&](const double* o) {  // a hammer reset costs ~6 ms
     const Vec3 h = test::obs3(*task, 4);
-    CHECK(h[0] >= -0.1);
-    CHECK(h[0] <= 0.1);
-    CHECK(h[1] >= 0.4);
-    CHECK(h[1] <= 0.5);
+    test::check_between(h[0], -0.1, 0.1);
+    test::check_between(h[1], 0.4, 0.5);
     CHECK(h[2] == 0.0);  // written at table height; it pops up on the first steps
     // MuJoCo body quaternion, w first: the settled hammer is nearly level (tilted a little about y)
     for (int i = 0; i < 4; ++i) CHECK(o[7 + i] == task->data()->xquat[4 * hammer + i]);
@@ -22,19 +18,10 @@ TEST_CASE("hammer: observation layout, reset ranges and goal") {
     CHECK(std::fabs(o[8]) < 0.01);
     CHECK(std::fabs(o[10]) < 0.01);
     // the nail at q = 0 and its identity quaternion
-    CHECK(o[11] == doctest::Approx(0.24));
-    CHECK(o[12] == doctest::Approx(0.64));
-    CHECK(o[13] == doctest::Approx(0.11));
-    CHECK(o[14] == 1.0);
-    CHECK(o[15] == 0.0);
-    CHECK(o[16] == 0.0);
-    CHECK(o[17] == 0.0);
-    // constant goal
-    CHECK(o[36] == 0.24);
-    CHECK(o[37] == 0.74);
-    CHECK(o[38] == 0.11);
-    for (int i = 0; i < 18; ++i) CHECK(o[18 + i] == o[i]);
-  }
+    test::check_values(o + 11, {0.24, 0.64, 0.11});
+    test::check_values(o + 14, {1, 0, 0, 0}, true);
+    test::check_values(o + 36, {0.24, 0.74, 0.11}, true);  // constant goal
+  });
 }
 
 TEST_CASE("hammer: the hammer's mass and the nail's travel follow the spec") {
@@ -54,29 +41,12 @@ TEST_CASE("hammer: the hammer's mass and the nail's travel follow the spec") {
 TEST_CASE("hammer: the nail moves obj2 and success fires just past 0.09") {
   auto task = test::make("hammer");
   task->reset(3);
+  test::check_joint_success_edge(*task, "NailSlideJoint", 0.0899, 0.0901);
+  // obj2 follows the nail body
   const int q = test::joint_qpos(*task, "NailSlideJoint");
   mjData* d = task->data();
-  d->qpos[q] = 0.0899;
-  test::forward(*task);
-  CHECK_FALSE(task->success());
-  d->qpos[q] = 0.0901;
-  test::forward(*task);
-  CHECK(task->success());
-  // obj2 follows the nail body
   d->qpos[q] = 0.05;
   const double a[4] = {0, 0, 0, 0};
   task->step(a);
   CHECK(task->observation()[12] == doctest::Approx(0.64 + d->qpos[q]).epsilon(1e-9));
-}
-
-TEST_CASE("hammer: the scripted expert succeeds") {
-  auto task = test::make("hammer");
-  ExpertController expert(find_task("hammer")->expert);
-  for (std::uint64_t seed = 0; seed < 5; ++seed) {
-    const EpisodeResult r = run_episode(*task, expert, 1000 + seed);
-    CHECK(r.success);
-    CHECK(r.faults == 0);
-    CHECK(r.steps >= 45);
-    CHECK(r.steps <= 100);
-  }
 }

@@ -4,6 +4,7 @@
 
 #include <string>
 
+#include "runtime/task_test_util.hpp"
 #include "tdgr/control_loop.hpp"
 #include "tdgr/rng.hpp"
 #include "tdgr/task_registry.hpp"
@@ -17,9 +18,7 @@ TEST_CASE("experts: success and episode length against the reference, 100 episod
     const TaskEntry& e = task_entry(i);
     const std::string name = e.info.name;
     CAPTURE(name);
-    Status s;
-    auto task = e.create(e.info, &s);
-    REQUIRE_MESSAGE(task, s.what());
+    auto task = test::make(e.info.name);
     ExpertController expert(e.expert);
     int successes = 0;
     long length_sum = 0;
