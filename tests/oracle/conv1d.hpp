@@ -10,8 +10,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "trainer/nn/init.hpp"
-#include "trainer/nn/param.hpp"
+#include "trainer/nn/conv_geometry.hpp"
 
 namespace tdgr::nn {
 
@@ -80,24 +79,14 @@ void col2im_add(const Matrix<T>& col, Eigen::Index C, Eigen::Index L_dst, int k,
 }  // namespace detail
 
 template <class T>
-class Conv1d {
+class Conv1d : public ConvGeometry {
  public:
   Conv1d() = default;
   Conv1d(int in_ch, int out_ch, int kernel, const std::string& name, int stride = 1, int padding = 0)
-      : in_(in_ch), out_(out_ch), k_(kernel), s_(stride), p_(padding) {
-    if (in_ch <= 0 || out_ch <= 0 || kernel <= 0 || stride <= 0 || padding < 0)
-      throw std::invalid_argument("Conv1d " + name + ": invalid geometry");
-    weight.name = name + ".weight";
-    bias.name = name + ".bias";
-    weight.resize(out_ch, in_ch * kernel);
-    bias.resize(1, out_ch);
+      : ConvGeometry(ConvKind::Forward, in_ch, out_ch, kernel, name, stride, padding) {
+    shape_params(weight, bias, name);
   }
-
-  // PyTorch's default: weight and bias ~ U(-1/sqrt(fan_in), 1/sqrt(fan_in)), fan_in = in_ch * kernel.
-  void init(Rng& rng) {
-    init_fan_in(weight, in_ * k_, rng);
-    init_fan_in(bias, in_ * k_, rng);
-  }
+  void init(Rng& rng) { init_params(weight, bias, rng); }
 
   // L_out = (L + 2p - k) / s + 1, as PyTorch (floor division; requires L + 2p >= k).
   int out_length(int L) const { return (L + 2 * p_ - k_) / s_ + 1; }
@@ -141,16 +130,10 @@ class Conv1d {
   }
 
   ParamList<T> params() { return {&weight, &bias}; }
-  int in_channels() const { return in_; }
-  int out_channels() const { return out_; }
-  int kernel() const { return k_; }
-  int stride() const { return s_; }
-  int padding() const { return p_; }
 
   Param<T> weight, bias;
 
  private:
-  int in_ = 0, out_ = 0, k_ = 1, s_ = 1, p_ = 0;
   mutable Matrix<T> col_, ybuf_;  // (in*k) x (B*L_out), out x (B*L_out)
   Matrix<T> dybuf_, dcol_;
 };

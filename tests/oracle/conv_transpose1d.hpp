@@ -15,25 +15,14 @@
 namespace tdgr::nn {
 
 template <class T>
-class ConvTranspose1d {
+class ConvTranspose1d : public ConvGeometry {
  public:
   ConvTranspose1d() = default;
   ConvTranspose1d(int in_ch, int out_ch, int kernel, const std::string& name, int stride = 1, int padding = 0)
-      : in_(in_ch), out_(out_ch), k_(kernel), s_(stride), p_(padding) {
-    if (in_ch <= 0 || out_ch <= 0 || kernel <= 0 || stride <= 0 || padding < 0)
-      throw std::invalid_argument("ConvTranspose1d " + name + ": invalid geometry");
-    weight.name = name + ".weight";
-    bias.name = name + ".bias";
-    weight.resize(in_ch, out_ch * kernel);
-    bias.resize(1, out_ch);
+      : ConvGeometry(ConvKind::Transposed, in_ch, out_ch, kernel, name, stride, padding) {
+    shape_params(weight, bias, name);
   }
-
-  // PyTorch computes fan_in from weight dim 1 of (in, out, k): fan_in = out_ch * kernel, for both the
-  // weight and the bias bound U(-1/sqrt(fan_in), 1/sqrt(fan_in)).
-  void init(Rng& rng) {
-    init_fan_in(weight, out_ * k_, rng);
-    init_fan_in(bias, out_ * k_, rng);
-  }
+  void init(Rng& rng) { init_params(weight, bias, rng); }
 
   // L_out = (L - 1) s - 2p + k, as PyTorch with output_padding 0 (must be >= 1).
   int out_length(int L) const { return (L - 1) * s_ - 2 * p_ + k_; }
@@ -76,16 +65,10 @@ class ConvTranspose1d {
   }
 
   ParamList<T> params() { return {&weight, &bias}; }
-  int in_channels() const { return in_; }
-  int out_channels() const { return out_; }
-  int kernel() const { return k_; }
-  int stride() const { return s_; }
-  int padding() const { return p_; }
 
   Param<T> weight, bias;
 
  private:
-  int in_ = 0, out_ = 0, k_ = 1, s_ = 1, p_ = 0;
   mutable Matrix<T> xbuf_, col_;  // in x (B*L), (out*k) x (B*L)
   Matrix<T> dcol_, dxbuf_;
 };

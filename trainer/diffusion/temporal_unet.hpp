@@ -27,6 +27,7 @@
 
 #include "tdgr/rng.hpp"
 #include "trainer/diffusion/denoiser.hpp"
+#include "trainer/nn/conv_geometry.hpp"
 #include "trainer/nn/init.hpp"
 #include "trainer/nn/team_product.hpp"
 #include "trainer/nn/tensor.hpp"
@@ -134,22 +135,14 @@ inline void valid_range(Eigen::Index L, int j, int s, int p, Eigen::Index n, Eig
 // (out, in, k) flattened; fan-in initialisation. Stride 1 (the k5 convs): one product per tap; strided
 // (the downsampling): im2col, one contiguous copy per (channel, tap) run; k1: a single product.
 template <class T>
-class Conv1d {
+class Conv1d : public nn::ConvGeometry {
  public:
   Conv1d() = default;
   Conv1d(int in_ch, int out_ch, int kernel, const std::string& name, int stride = 1, int padding = 0)
-      : in_(in_ch), out_(out_ch), k_(kernel), s_(stride), p_(padding) {
-    if (in_ch <= 0 || out_ch <= 0 || kernel <= 0 || stride <= 0 || padding < 0)
-      throw std::invalid_argument("Conv1d " + name + ": invalid geometry");
-    weight.name = name + ".weight";
-    bias.name = name + ".bias";
-    weight.resize(out_ch, in_ch * kernel);
-    bias.resize(1, out_ch);
+      : ConvGeometry(nn::ConvKind::Forward, in_ch, out_ch, kernel, name, stride, padding) {
+    shape_params(weight, bias, name);
   }
-  void init(Rng& rng) {
-    nn::init_fan_in(weight, in_ * k_, rng);
-    nn::init_fan_in(bias, in_ * k_, rng);
-  }
+  void init(Rng& rng) { init_params(weight, bias, rng); }
   Eigen::Index out_length(Eigen::Index L) const { return (L + 2 * p_ - k_) / s_ + 1; }
 
   void forward(const nn::Matrix<T>& X, Eigen::Index batch, nn::Matrix<T>& Y) {
@@ -284,7 +277,6 @@ class Conv1d {
   Eigen::Index rows_per_part() const {
     return std::max<Eigen::Index>(1, nn::min_split_elements() / (static_cast<Eigen::Index>(in_) * k_));
   }
-  int in_ = 1, out_ = 1, k_ = 1, s_ = 1, p_ = 0;
   Eigen::Index batch_ = 1;
   nn::Matrix<T> col_, dcol_;  // strided: (in * k) x (Lo * B)
   nn::Matrix<T> wt_, dwt_;    // stride 1: the weight and its gradient, tap-major
@@ -293,22 +285,14 @@ class Conv1d {
 // nn::ConvTranspose1d on CLB activations: X in x (L * B)  ->  Y out x (Lo * B), Lo = (L - 1) s - 2p + k.
 // Weight (in x out * k) as PyTorch's (in, out, k) flattened; fan-in from out * k as PyTorch.
 template <class T>
-class ConvTranspose1d {
+class ConvTranspose1d : public nn::ConvGeometry {
  public:
   ConvTranspose1d() = default;
   ConvTranspose1d(int in_ch, int out_ch, int kernel, const std::string& name, int stride = 1, int padding = 0)
-      : in_(in_ch), out_(out_ch), k_(kernel), s_(stride), p_(padding) {
-    if (in_ch <= 0 || out_ch <= 0 || kernel <= 0 || stride <= 0 || padding < 0)
-      throw std::invalid_argument("ConvTranspose1d " + name + ": invalid geometry");
-    weight.name = name + ".weight";
-    bias.name = name + ".bias";
-    weight.resize(in_ch, out_ch * kernel);
-    bias.resize(1, out_ch);
+      : ConvGeometry(nn::ConvKind::Transposed, in_ch, out_ch, kernel, name, stride, padding) {
+    shape_params(weight, bias, name);
   }
-  void init(Rng& rng) {
-    nn::init_fan_in(weight, out_ * k_, rng);
-    nn::init_fan_in(bias, out_ * k_, rng);
-  }
+  void init(Rng& rng) { init_params(weight, bias, rng); }
   Eigen::Index out_length(Eigen::Index L) const { return (L - 1) * s_ - 2 * p_ + k_; }
 
   void forward(const nn::Matrix<T>& X, Eigen::Index batch, nn::Matrix<T>& Y) {
@@ -357,7 +341,6 @@ class ConvTranspose1d {
   nn::Param<T> weight, bias;
 
  private:
-  int in_ = 1, out_ = 1, k_ = 1, s_ = 1, p_ = 0;
   Eigen::Index batch_ = 1;
   nn::Matrix<T> z_, dz_;  // (out * k) x (L * B)
 };
