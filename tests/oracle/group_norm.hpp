@@ -12,7 +12,7 @@
 #include <string>
 
 #include "tdgr/rng.hpp"
-#include "trainer/nn/param.hpp"
+#include "trainer/nn/affine.hpp"
 
 namespace tdgr::nn {
 
@@ -24,19 +24,10 @@ class GroupNorm {
       : groups_(groups), channels_(channels), eps_(eps) {
     if (groups <= 0 || channels <= 0 || channels % groups != 0)
       throw std::invalid_argument("GroupNorm " + name + ": channels must be a multiple of groups");
-    weight.name = name + ".weight";
-    bias.name = name + ".bias";
-    weight.resize(1, channels);
-    bias.resize(1, channels);
-    reset_parameters();
+    make_affine(weight, bias, channels, name);
   }
 
-  void reset_parameters() {
-    weight.value.setOnes();
-    bias.value.setZero();
-    weight.grad.setZero();
-    bias.grad.setZero();
-  }
+  void reset_parameters() { reset_affine(weight, bias); }
   void init(Rng& /*rng*/) { reset_parameters(); }  // deterministic, as PyTorch
 
   // x: batch x (channels * L)  ->  y: same shape

@@ -11,7 +11,7 @@
 #include <string>
 
 #include "tdgr/rng.hpp"
-#include "trainer/nn/param.hpp"
+#include "trainer/nn/affine.hpp"
 
 namespace tdgr::nn {
 
@@ -20,19 +20,10 @@ class LayerNorm {
  public:
   LayerNorm() = default;
   LayerNorm(int features, const std::string& name, double eps = 1e-5) : features_(features), eps_(eps) {
-    weight.name = name + ".weight";
-    bias.name = name + ".bias";
-    weight.resize(1, features);
-    bias.resize(1, features);
-    reset_parameters();
+    make_affine(weight, bias, features, name);
   }
 
-  void reset_parameters() {
-    weight.value.setOnes();
-    bias.value.setZero();
-    weight.grad.setZero();
-    bias.grad.setZero();
-  }
+  void reset_parameters() { reset_affine(weight, bias); }
   void init(Rng& /*rng*/) { reset_parameters(); }
 
   // x: batch x features  ->  y: same shape

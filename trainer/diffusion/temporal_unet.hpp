@@ -27,6 +27,7 @@
 
 #include "tdgr/rng.hpp"
 #include "trainer/diffusion/denoiser.hpp"
+#include "trainer/nn/affine.hpp"
 #include "trainer/nn/conv_geometry.hpp"
 #include "trainer/nn/init.hpp"
 #include "trainer/nn/team_product.hpp"
@@ -355,18 +356,9 @@ class GroupNorm {
       : groups_(groups), channels_(channels), eps_(eps) {
     if (groups <= 0 || channels <= 0 || channels % groups != 0)
       throw std::invalid_argument("GroupNorm " + name + ": channels must be a multiple of groups");
-    weight.name = name + ".weight";
-    bias.name = name + ".bias";
-    weight.resize(1, channels);
-    bias.resize(1, channels);
-    weight.value.setOnes();
+    nn::make_affine(weight, bias, channels, name);
   }
-  void init(Rng& /*rng*/) {
-    weight.value.setOnes();
-    bias.value.setZero();
-    weight.grad.setZero();
-    bias.grad.setZero();
-  }
+  void init(Rng& /*rng*/) { nn::reset_affine(weight, bias); }
 
   void forward(const nn::Matrix<T>& X, Eigen::Index batch, nn::Matrix<T>& Y) {
     const Eigen::Index B = batch, L = X.cols() / B, cpg = channels_ / groups_;

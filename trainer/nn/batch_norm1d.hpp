@@ -13,7 +13,7 @@
 #include <string>
 
 #include "tdgr/rng.hpp"
-#include "trainer/nn/param.hpp"
+#include "trainer/nn/affine.hpp"
 
 namespace tdgr::nn {
 
@@ -23,11 +23,8 @@ class BatchNorm1d {
   BatchNorm1d() = default;
   BatchNorm1d(int features, const std::string& name, double eps = 1e-5, double momentum = 0.1)
       : features_(features), eps_(eps), momentum_(momentum), name_(name) {
-    weight.name = name + ".weight";
-    bias.name = name + ".bias";
-    weight.resize(1, features);
-    bias.resize(1, features);
-    reset_parameters();
+    make_affine(weight, bias, features, name);
+    reset_running_stats();
   }
 
   void reset_running_stats() {
@@ -37,10 +34,7 @@ class BatchNorm1d {
   }
   void reset_parameters() {
     reset_running_stats();
-    weight.value.setOnes();
-    bias.value.setZero();
-    weight.grad.setZero();
-    bias.grad.setZero();
+    reset_affine(weight, bias);
   }
   void init(Rng& /*rng*/) { reset_parameters(); }
 
