@@ -15,9 +15,11 @@ namespace tdgr::test {
 
 using MatD = nn::Matrix<double>;
 
-inline MatD random_matrix(Eigen::Index rows, Eigen::Index cols, Rng& rng, double lo = -1, double hi = 1) {
-  MatD m(rows, cols);
-  for (Eigen::Index i = 0; i < m.size(); ++i) m.data()[i] = rng.uniform(lo, hi);
+// Uniform entries in [lo, hi), drawn in storage order (double for the checks, float for learner batches).
+template <class T = double>
+nn::Matrix<T> random_matrix(Eigen::Index rows, Eigen::Index cols, Rng& rng, double lo = -1, double hi = 1) {
+  nn::Matrix<T> m(rows, cols);
+  for (Eigen::Index i = 0; i < m.size(); ++i) m.data()[i] = static_cast<T>(rng.uniform(lo, hi));
   return m;
 }
 

@@ -4,18 +4,11 @@
 
 #include "tdgr/mlp.hpp"
 #include "tdgr/rng.hpp"
+#include "trainer/gradcheck.hpp"
 #include "trainer/learner.hpp"
 #include "trainer/train_loop.hpp"
 
 using namespace tdgr;
-
-namespace {
-nn::Matrix<float> random_batch(int rows, int cols, Rng& rng) {
-  nn::Matrix<float> m(rows, cols);
-  for (Eigen::Index i = 0; i < m.size(); ++i) m.data()[i] = static_cast<float>(rng.uniform(-1, 1));
-  return m;
-}
-}  // namespace
 
 TEST_CASE("learner: 49 -> 512 x 4 -> 4 has exactly 815,620 parameters") {
   Learner learner(LearnerConfig{}, 1);
@@ -29,7 +22,7 @@ TEST_CASE("learner: 49 -> 512 x 4 -> 4 has exactly 815,620 parameters") {
 TEST_CASE("learner: the runtime's single-input forward matches the batched forward") {
   Learner learner(LearnerConfig{}, 2);
   Rng rng(3);
-  const nn::Matrix<float> x = random_batch(64, 49, rng);
+  const nn::Matrix<float> x = test::random_matrix<float>(64, 49, rng);
   nn::Matrix<float> y;
   learner.predict(x, y);
   const MlpView v = learner.view();
@@ -47,8 +40,8 @@ TEST_CASE("learner: training lowers the loss and is deterministic") {
   auto train = [](std::uint64_t seed) {
     Learner learner(LearnerConfig{}, seed);
     Rng rng(9);
-    const nn::Matrix<float> x = random_batch(32, 49, rng);
-    const nn::Matrix<float> t = random_batch(32, 4, rng);
+    const nn::Matrix<float> x = test::random_matrix<float>(32, 49, rng);
+    const nn::Matrix<float> t = test::random_matrix<float>(32, 4, rng);
     const float first = learner.train_step(x, t);
     float last = first;
     for (int i = 0; i < 200; ++i) last = learner.train_step(x, t);
@@ -72,7 +65,7 @@ TEST_CASE("learner schedule: the cosine falls from the lr to 0, and train_epochs
   // One sample, so that every epoch is one batch in the same order: 4 epochs are 4 steps, at lr times
   // 1, (1 + cos(pi/4))/2, 1/2 and (1 + cos(3pi/4))/2, and the same steps by hand give the same bits.
   Rng rng(4);
-  SampleSet one{random_batch(1, 49, rng), random_batch(1, 4, rng)};
+  SampleSet one{test::random_matrix<float>(1, 49, rng), test::random_matrix<float>(1, 4, rng)};
   Learner scheduled(LearnerConfig{}, 8), by_hand(LearnerConfig{}, 8);
   train_epochs(scheduled, one, 4, 32, 1, {}, LrSchedule::Cosine);
   for (int k = 0; k < 4; ++k) {

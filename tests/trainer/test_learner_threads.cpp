@@ -13,6 +13,7 @@
 
 #include "tdgr/mlp.hpp"
 #include "tdgr/rng.hpp"
+#include "trainer/gradcheck.hpp"
 #include "trainer/learner.hpp"
 #include "trainer/nn/activations.hpp"
 #include "trainer/nn/adam.hpp"
@@ -22,12 +23,6 @@
 using namespace tdgr;
 
 namespace {
-
-nn::Matrix<float> random_batch(int rows, int cols, Rng& rng) {
-  nn::Matrix<float> m(rows, cols);
-  for (Eigen::Index i = 0; i < m.size(); ++i) m.data()[i] = static_cast<float>(rng.uniform(-1, 1));
-  return m;
-}
 
 LearnerConfig config(int threads) {
   LearnerConfig c;
@@ -54,7 +49,9 @@ struct Batch {
 std::vector<Batch> batches(const LearnerConfig& c, const std::vector<int>& sizes, std::uint64_t seed) {
   Rng rng(seed);
   std::vector<Batch> out;
-  for (int n : sizes) out.push_back({random_batch(n, c.input_dim, rng), random_batch(n, c.output_dim, rng)});
+  for (int n : sizes)
+    out.push_back(
+        {test::random_matrix<float>(n, c.input_dim, rng), test::random_matrix<float>(n, c.output_dim, rng)});
   return out;
 }
 
@@ -222,7 +219,7 @@ TEST_CASE("learner threads: predict equals the runtime forward for batches of 1,
     std::vector<float> scratch(v.scratch_floats()), out(static_cast<size_t>(c.output_dim));
     for (int rows : {1, 7, 300}) {
       Rng rng(static_cast<std::uint64_t>(rows));
-      const nn::Matrix<float> x = random_batch(rows, c.input_dim, rng);
+      const nn::Matrix<float> x = test::random_matrix<float>(rows, c.input_dim, rng);
       nn::Matrix<float> y;
       learner.predict(x, y);
       REQUIRE(y.rows() == rows);
@@ -242,7 +239,7 @@ TEST_CASE("learner threads: predict_rows labels a row range as predict labels th
   // would get as a set of their own, across predict's 256-row chunks, bit for bit.
   Learner learner(odd_config(2), 43);
   Rng rng(44);
-  const nn::Matrix<float> all = random_batch(700, odd_config(2).input_dim, rng);
+  const nn::Matrix<float> all = test::random_matrix<float>(700, odd_config(2).input_dim, rng);
   for (const auto& range : {std::pair<Eigen::Index, Eigen::Index>{0, 700}, {37, 600}, {450, 250}, {699, 1}}) {
     const Eigen::Index first = range.first, count = range.second;
     CAPTURE(first);

@@ -13,20 +13,15 @@
 #include "tdgr/rng.hpp"
 #include "trainer/diffusion/gaussian_diffusion.hpp"
 #include "trainer/diffusion/temporal_unet.hpp"
+#include "trainer/gradcheck.hpp"
 #include "trainer/nn/adam.hpp"
 #include "trainer/nn/team_product.hpp"
 #include "trainer/thread_team.hpp"
 
 using namespace tdgr;
+using tdgr::test::random_matrix;
 
 namespace {
-
-template <class T>
-nn::Matrix<T> random_matrix(Eigen::Index r, Eigen::Index c, Rng& rng) {
-  nn::Matrix<T> m(r, c);
-  for (Eigen::Index i = 0; i < m.size(); ++i) m.data()[i] = static_cast<T>(rng.uniform(-1, 1));
-  return m;
-}
 
 template <class M>
 bool same_bits(const M& a, const M& b) {

@@ -8,8 +8,10 @@
 
 #include "tdgr/rng.hpp"
 #include "trainer/gan/wgan_gp.hpp"
+#include "trainer/gradcheck.hpp"
 
 using namespace tdgr;
+using tdgr::test::random_matrix;
 using namespace tdgr::gan;
 
 namespace {
@@ -25,12 +27,6 @@ GanConfig tiny(bool time_conditioned) {
   c.generator_hidden = {5, 6, 4};
   c.critic_hidden = {7, 5};
   return c;
-}
-
-nn::Matrix<double> random_matrix(int rows, int cols, Rng& rng) {
-  nn::Matrix<double> m(rows, cols);
-  for (Eigen::Index i = 0; i < m.size(); ++i) m.data()[i] = rng.uniform(-1, 1);
-  return m;
 }
 
 const std::vector<int> kTask{0, 1, 1, 0};
