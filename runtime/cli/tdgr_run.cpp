@@ -404,16 +404,33 @@ void print_masks(const tdgr::PolicyModel& m) {
   }
 }
 
-int inspect(const std::string& path) {
+// A model file read and verified for `inspect`, a generator or a policy, whichever it is.
+struct InspectedFile {
   Block file;
   std::size_t size = 0;
-  tdgr::Status s = read_model(path, &file, &size, false);
-  if (!s) return fail(s.what());
-  const auto* bytes = static_cast<const std::uint8_t*>(file.get());
-  if (size >= 12 && tdgr::fb::SizePrefixedGeneratorBufferHasIdentifier(bytes)) {
-    tdgr::GeneratorInfo g;
-    s = tdgr::load_generator(file.get(), size, &g);
-    if (!s) return fail(path + ": " + s.what());
+  bool is_generator = false;
+  tdgr::GeneratorInfo generator;  // when is_generator
+  tdgr::PolicyModel policy;       // otherwise
+};
+
+// The error line, or "" when the file loaded.
+std::string load_inspected(const std::string& path, InspectedFile* f) {
+  tdgr::Status s = read_model(path, &f->file, &f->size, false);
+  if (!s) return s.what();
+  const auto* bytes = static_cast<const std::uint8_t*>(f->file.get());
+  f->is_generator = f->size >= 12 && tdgr::fb::SizePrefixedGeneratorBufferHasIdentifier(bytes);
+  s = f->is_generator ? tdgr::load_generator(f->file.get(), f->size, &f->generator)
+                      : tdgr::load_policy(f->file.get(), f->size, &f->policy);
+  return s ? std::string() : path + ": " + s.what();
+}
+
+int inspect(const std::string& path) {
+  InspectedFile f;
+  const std::string error = load_inspected(path, &f);
+  if (!error.empty()) return fail(error);
+  const std::size_t size = f.size;
+  if (f.is_generator) {
+    const tdgr::GeneratorInfo& g = f.generator;
     const tdgr::fb::Generator* r = g.root;
     std::printf("generator %s: %s, %s, %lld parameters in %d tensors, %zu weight bytes, file %zu bytes\n",
                 path.c_str(), r->producer() ? r->producer()->c_str() : "", r->architecture()->c_str(),
@@ -446,9 +463,7 @@ int inspect(const std::string& path) {
     print_lengths(r);
     return 0;
   }
-  tdgr::PolicyModel m;
-  s = tdgr::load_policy(file.get(), size, &m);
-  if (!s) return fail(path + ": " + s.what());
+  const tdgr::PolicyModel& m = f.policy;
   print_policy_header(path, m);
   std::printf("  input %d (observation %d, one-hot of %d tasks at %d) -> action %d%s%s\n", m.input_dim(),
               m.obs_dim, m.num_tasks, m.onehot_offset, m.action_dim, m.action_low ? ", clipped" : "",
@@ -463,7 +478,7 @@ int inspect(const std::string& path) {
   // Inference alone (tdgr/policy_inference.hpp): what a target without MuJoCo reserves. Its bytes do
   // not depend on the target (float32 activations at 64-byte offsets), so this host's numbers hold there.
   tdgr::InferencePlan ip;
-  s = tdgr::plan_policy_inference(m, &ip);
+  tdgr::Status s = tdgr::plan_policy_inference(m, &ip);
   if (!s) return fail(s.what());
   std::printf("\nplan for inference alone (the runtime core; the same bytes on every target)\n");
   std::printf("  model buffer %zu bytes, aligned to %zu (64 puts the weight rows on cache lines)\n",
@@ -537,15 +552,12 @@ const char* checksum_state(const tdgr::ChecksumCheck& c) {
 
 // `inspect --json`: what a tool needs to size and place a model, one JSON object on stdout.
 int inspect_json(const std::string& path) {
-  Block file;
-  std::size_t size = 0;
-  tdgr::Status s = read_model(path, &file, &size, false);
-  if (!s) return fail(s.what());
-  const auto* bytes = static_cast<const std::uint8_t*>(file.get());
-  if (size >= 12 && tdgr::fb::SizePrefixedGeneratorBufferHasIdentifier(bytes)) {
-    tdgr::GeneratorInfo g;
-    s = tdgr::load_generator(file.get(), size, &g);
-    if (!s) return fail(path + ": " + s.what());
+  InspectedFile f;
+  const std::string error = load_inspected(path, &f);
+  if (!error.empty()) return fail(error);
+  const std::size_t size = f.size;
+  if (f.is_generator) {
+    const tdgr::GeneratorInfo& g = f.generator;
     std::printf(
         "{\"kind\": \"generator\", \"file\": %s, \"file_bytes\": %zu, \"checksum\": \"%s\", "
         "\"producer\": %s, \"architecture\": %s, \"parameters\": %lld, \"tensors\": %d, "
@@ -556,11 +568,9 @@ int inspect_json(const std::string& path) {
         g.num_tensors, g.weight_bytes);
     return 0;
   }
-  tdgr::PolicyModel m;
-  s = tdgr::load_policy(file.get(), size, &m);
-  if (!s) return fail(path + ": " + s.what());
+  const tdgr::PolicyModel& m = f.policy;
   tdgr::InferencePlan ip;
-  s = tdgr::plan_policy_inference(m, &ip);
+  tdgr::Status s = tdgr::plan_policy_inference(m, &ip);
   if (!s) return fail(s.what());
   std::string out = "{\"kind\": \"policy\", \"file\": " + json_string(path.c_str());
   char buf[512];
