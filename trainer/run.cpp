@@ -56,12 +56,7 @@ Dataset obtain_data(RunConfig& cfg, const RunFolder& folder, ProgressLog& log) {
     path = folder.demos_path();
     if (!fs::exists(path)) {
       log.status("collecting " + std::to_string(cfg.data.demos_per_task) + " expert demonstrations per task");
-      CollectOptions co;
-      co.per_task = cfg.data.demos_per_task;
-      co.seed = cfg.data.collect_seed;
-      co.threads = cfg.threads;
-      co.reset_obs = cfg.eval.reset_obs;
-      save_dataset(path, collect_demonstrations(co, nullptr));
+      save_dataset(path, collect_demonstrations(demonstration_options(cfg), nullptr));
       json::Value f;
       f.set("file", path);
       log.record(0, "collect", f);

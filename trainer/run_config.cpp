@@ -69,6 +69,15 @@ std::optional<GeneratorFamily> generator_family(const RunConfig& c) {
   return c.replay.generator;
 }
 
+CollectOptions demonstration_options(const RunConfig& cfg) {
+  CollectOptions co;
+  co.per_task = cfg.data.demos_per_task;
+  co.seed = cfg.data.collect_seed;
+  co.threads = cfg.threads;
+  co.reset_obs = cfg.eval.reset_obs;
+  return co;
+}
+
 RunConfig preset_config(const std::string& preset) {
   for (const auto& p : kPresets) {
     if (preset != p.name) continue;

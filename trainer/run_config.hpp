@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "trainer/choices.hpp"
+#include "trainer/collect.hpp"
 #include "trainer/json.hpp"
 
 namespace tdgr {
@@ -121,6 +122,10 @@ bool uses_generator(const std::string& method);
 std::optional<GeneratorFamily> generator_family(const RunConfig& c);
 // PackNet's retraining epochs of a stage: packnet_retrain_epochs, or half of --epochs (rounded up) for -1.
 int packnet_retrain_epochs(const RunConfig& c);
+
+// The collection of the demonstrations a run asks for when it names no --data file: its data section's
+// count and seed, its threads and its evaluation's reset observation.
+CollectOptions demonstration_options(const RunConfig& cfg);
 
 // Throws std::runtime_error naming the field for any value out of range.
 void validate(const RunConfig& cfg);

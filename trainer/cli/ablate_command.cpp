@@ -98,12 +98,7 @@ int run_ablate(const AblateArgs& args) {
     if (!fs::exists(demos)) {
       std::fprintf(stderr, "tdgr ablate: collecting %d demonstrations per task into %s\n",
                    base.data.demos_per_task, demos.c_str());
-      CollectOptions co;
-      co.per_task = base.data.demos_per_task;
-      co.seed = base.data.collect_seed;
-      co.threads = base.threads;
-      co.reset_obs = base.eval.reset_obs;
-      save_dataset(demos, collect_demonstrations(co, nullptr));
+      save_dataset(demos, collect_demonstrations(demonstration_options(base), nullptr));
     }
     spec.settings.push_back(make_setting("--data", json::Value(demos), "--data"));
   }
