@@ -1,5 +1,6 @@
 #pragma once
-// Helpers for the per-task tests: build a task by name, step an expert, poke the simulator state.
+// Helpers for the per-task tests: build a task by name, poke the simulator state, and the checks they
+// share (reset ranges, observation slots, the success test's edge).
 #include <doctest/doctest.h>
 
 #include <cmath>
