@@ -2,7 +2,7 @@
 // What a task's file (one under runtime/tasks/) defines: its Task subclass, its scripted expert and its
 // registry row (TDGR_DEFINE_TASK, whose factory is make_task<ThatSubclass>), and the hand settings the
 // rows share. runtime/task_registry.cpp lists the rows by id, in CW10 order; adding a task is its file,
-// its scene under models/ and that one id.
+// its scene under models/, that one id and its expert's row in tests/runtime/test_task_experts.cpp.
 #include <memory>
 
 #include "tdgr/expert.hpp"
