@@ -428,13 +428,12 @@ int inspect(const std::string& path) {
   InspectedFile f;
   const std::string error = load_inspected(path, &f);
   if (!error.empty()) return fail(error);
-  const std::size_t size = f.size;
   if (f.is_generator) {
     const tdgr::GeneratorInfo& g = f.generator;
     const tdgr::fb::Generator* r = g.root;
     std::printf("generator %s: %s, %s, %lld parameters in %d tensors, %zu weight bytes, file %zu bytes\n",
                 path.c_str(), r->producer() ? r->producer()->c_str() : "", r->architecture()->c_str(),
-                g.num_params, g.num_tensors, g.weight_bytes, size);
+                g.num_params, g.num_tensors, g.weight_bytes, f.size);
     print_checksum(g.checksum);
     if (const tdgr::fb::GanConfig* c = r->gan()) {  // WGAN-GP (schema_version 2): no U-net, no schedule
       std::printf("  WGAN-GP generator: z %u, one-hot %u, hidden", c->noise_dim(), c->cond_channels());
@@ -555,14 +554,13 @@ int inspect_json(const std::string& path) {
   InspectedFile f;
   const std::string error = load_inspected(path, &f);
   if (!error.empty()) return fail(error);
-  const std::size_t size = f.size;
   if (f.is_generator) {
     const tdgr::GeneratorInfo& g = f.generator;
     std::printf(
         "{\"kind\": \"generator\", \"file\": %s, \"file_bytes\": %zu, \"checksum\": \"%s\", "
         "\"producer\": %s, \"architecture\": %s, \"parameters\": %lld, \"tensors\": %d, "
         "\"weight_bytes\": %zu}\n",
-        json_string(path.c_str()).c_str(), size, checksum_state(g.checksum),
+        json_string(path.c_str()).c_str(), f.size, checksum_state(g.checksum),
         json_string(g.root->producer() ? g.root->producer()->c_str() : "").c_str(),
         json_string(g.root->architecture() ? g.root->architecture()->c_str() : "").c_str(), g.num_params,
         g.num_tensors, g.weight_bytes);
@@ -578,7 +576,7 @@ int inspect_json(const std::string& path) {
                 ", \"file_bytes\": %zu, \"checksum\": \"%s\", \"producer\": %s, \"parameters\": %lld, "
                 "\"weight_bytes\": %zu, \"obs_dim\": %d, \"action_dim\": %d, \"input_dim\": %d, "
                 "\"clipped\": %s, \"masked\": %s, \"reset_obs\": \"%s\"",
-                size, checksum_state(m.checksum), json_string(m.producer()).c_str(), m.num_params,
+                f.size, checksum_state(m.checksum), json_string(m.producer()).c_str(), m.num_params,
                 m.weight_bytes, m.obs_dim, m.action_dim, m.input_dim(), m.action_low ? "true" : "false",
                 m.masked() ? "true" : "false", tdgr::reset_obs_name(m.reset_obs));
   out += buf;

@@ -1,7 +1,6 @@
 #include <cmath>
 
 #include "runtime/task_test_util.hpp"
-#include "tdgr/task_registry.hpp"
 
 using namespace tdgr;
 

@@ -1,5 +1,4 @@
 #include "runtime/task_test_util.hpp"
-#include "tdgr/task_registry.hpp"
 
 using namespace tdgr;
 
