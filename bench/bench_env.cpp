@@ -36,8 +36,9 @@ int main(int argc, char** argv) {
   bool contact_pairs = false;
   CLI::App app{"environment steps per second of every task, scripted expert acting", "tdgr_bench_env"};
   app.add_option("EPISODES", episodes, "episodes per task")->check(kPositive);
-  app.add_flag("--contacts", contact_pairs,
-               "after each task, its contacts per sub-step by pair of geoms (where contact pruning would pay)");
+  app.add_flag(
+      "--contacts", contact_pairs,
+      "after each task, its contacts per sub-step by pair of geoms (where contact pruning would pay)");
   if (const int code = parse_bench_flags(app, argc, argv); code >= 0) return code;
   mjcb_time = now_us;
   std::printf("env steps/s on one core, scripted expert acting, %d episodes per task\n", episodes);
@@ -59,7 +60,8 @@ int main(int argc, char** argv) {
     double contacts = 0, iterations = 0;
     long steps = 0;
     double a[tdgr::kActionDim];
-    std::map<std::pair<int, int>, long> pair_count;  // geom pair -> contacts seen (last sub-step of each step)
+    std::map<std::pair<int, int>, long>
+        pair_count;  // geom pair -> contacts seen (last sub-step of each step)
     for (int ep = 0; ep < episodes; ++ep) {
       const auto r0 = Clock::now();
       task->reset(tdgr::derive_seed(99, ep));
@@ -92,9 +94,10 @@ int main(int argc, char** argv) {
     all_steps += steps, all_env_us += env_us, all_mj_us += mj_us, all_cpu_us += cpu_us;
     sum_rate += steps / env_us * 1e6, sum_cpu_rate += steps / cpu_us * 1e6;
     std::printf("%-18s %10.0f %10.0f %11.2f %11.2f %9.1f%% %9.2f %8.1f%% %8.1f%% %7.1f%% %6.1f %6.2f\n",
-                e.info.name, steps / env_us * 1e6, steps / cpu_us * 1e6, env_us / steps, mj_us / steps, 100.0 * (env_us - mj_us) / env_us,
-                reset_us / episodes / 1e3, 100.0 * stage_us[0] / mj_us, 100.0 * stage_us[1] / mj_us,
-                100.0 * stage_us[2] / mj_us, contacts / steps, iterations / steps);
+                e.info.name, steps / env_us * 1e6, steps / cpu_us * 1e6, env_us / steps, mj_us / steps,
+                100.0 * (env_us - mj_us) / env_us, reset_us / episodes / 1e3, 100.0 * stage_us[0] / mj_us,
+                100.0 * stage_us[1] / mj_us, 100.0 * stage_us[2] / mj_us, contacts / steps,
+                iterations / steps);
     for (const auto& [pair, count] : pair_count) {
       const mjModel* m = task->model();
       const char* g1 = mj_id2name(m, mjOBJ_GEOM, pair.first);
@@ -109,8 +112,10 @@ int main(int argc, char** argv) {
   const int n = tdgr::task_count();
   std::printf("%-18s %10.0f %10.0f\n", "mean of tasks", sum_rate / n, sum_cpu_rate / n);
   std::printf(
-      "(all = every task's steps over their total time; mean of tasks = the mean of the ten rates; cpu st/s =\n"
-      " steps per second of this thread's CPU time, which a loaded machine inflates less than the wall clock;\n"
+      "(all = every task's steps over their total time; mean of tasks = the mean of the ten rates; cpu st/s "
+      "=\n"
+      " steps per second of this thread's CPU time, which a loaded machine inflates less than the wall "
+      "clock;\n"
       " mj_step us = time inside the 5 mj_step calls of one env step; overhead = the rest; collide, make\n"
       " and solver: shares of mj_step's time; ncon and iters: contacts and solver iterations of a "
       "sub-step)\n");

@@ -17,14 +17,15 @@
     </default>
   </default>
   <worldbody>
-    <!-- frame at the centre of the handle, handle along x, head at +0.16 x. The handle carries a 3 mm
-         contact margin: the floating hand's fingers meet a 4 cm object about one env step later (in hand
-         height) than the arm's do, so without it the fingers often caught the handle above its equator
-         with the hand more than 4 cm above the hammer; the expert then keeps pressing down (its phase 2)
-         and deadlocks (30 of 500 episodes failed; 0 of 500 with the margin). -->
+    <!-- frame at the centre of the handle, handle along x, head at +0.16 x. The handle carries a 0.5 mm
+         contact margin: without any, the fingers often caught the handle above its equator with the hand
+         more than 4 cm above the hammer; the expert then keeps pressing down (its phase 2) and deadlocks
+         (94 % expert success; 99 % at 0.5 mm). The 3 mm margin of the scenes before issue 20 held the
+         grip 0.06 wide of the original's (0.571 against 0.509); 0.5 mm gives 0.520. -->
     <body name="hammer" pos="0 0.45 0.03">
       <joint name="hammer_joint" type="free"/>
-      <geom name="hammer_handle" class="hammer" type="capsule" margin="0.003" size="0.02 0.14" zaxis="1 0 0" mass="0.1"/>
+      <geom name="hammer_handle" class="hammer" type="capsule" margin="0.0005" size="0.02 0.14" zaxis="1 0 0"
+            mass="0.1"/>
       <geom name="hammer_head" class="hammer" pos="0.16 0 0" size="0.026 0.025" zaxis="1 0 0" mass="0.2"
             rgba="0.3 0.3 0.3 1"/>
       <geom name="hammer_neck_r" class="hammer" pos="0.16 -0.026 0" size="0.02 0.015" zaxis="0 1 0" mass="0.1"

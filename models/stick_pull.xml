@@ -6,7 +6,7 @@
   <include file="robot.xml"/>
   <default>
     <!-- The thermos: contype 0 / conaffinity 1 like the scenery, so it meets the stick and the gripper
-         but not the table (which could not push back on a body with no vertical freedom anyway).
+         but not the table; only its base meets the table, for the cost of the drag (below).
          Its contacts win by priority and are stiff. A contact's softness scales with 1/mass, and the
          stick weighs 20 g: when the hand presses it down onto the 1 cm lower arm of the handle (the
          drag target is at table height), the fixture defaults let it sink through in ~1 episode in 5,
@@ -35,7 +35,13 @@
       <joint name="thermos_slidey" type="slide" axis="0 1 0" limited="false" range="-0.2 0.2" damping="1"
              armature="0.001"/>
       <inertial pos="0 -0.01 0.15" mass="3.33" diaginertia="0.03 0.03 0.006"/>
-      <geom name="thermos_base" class="thermos" type="cylinder" pos="0 0 0.02" size="0.062 0.02"/>
+      <!-- The base alone touches the table (contype 1), resting 0.5 mm into it with friction 0.019: the
+           drag's cost. Sliding freely, dragging the thermos cost the hand nothing and the phase after the
+           grasp was 27 % short of the original's; the slides' damping (1-60) or frictionloss (up to 150 N)
+           do not move it. 0.019 is a calibration of that cost (phase 97 of the original's 102 steps); at
+           0.025 the expert falls to 82 %, at 0.05 it never succeeds. -->
+      <geom name="thermos_base" class="thermos" contype="1" friction="0.019 0.005 0.0001" type="cylinder"
+            pos="0 0 0.0195" size="0.062 0.02"/>
       <geom name="thermos_body" class="thermos" type="cylinder" pos="0 0 0.14" size="0.06 0.1"
             rgba="0.6 0.65 0.7 1"/>
       <geom name="thermos_cap" class="thermos" type="cylinder" pos="0 0 0.285" size="0.0475 0.045"/>

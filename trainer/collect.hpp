@@ -20,8 +20,8 @@ struct CollectOptions {
   bool clip_actions = true;       // store what the env executes; false stores the expert's raw output
   std::uint64_t seed = 1;
   // the first observation's previous frame (tdgr/task.hpp); metaworld carries it over between a task's
-  // attempts, in their order
-  ResetObs reset_obs = ResetObs::fresh;
+  // attempts, in their order (the default since issue 20's scenes; RunConfig says why)
+  ResetObs reset_obs = ResetObs::metaworld;
   int threads = 2;  // tasks are spread over threads; the result does not depend on it
 };
 

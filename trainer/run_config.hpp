@@ -62,8 +62,10 @@ struct PacknetSettings {
 struct EvalSettings {
   int episodes = 100;
   int max_steps = 200;
-  // the tasks' first observation, in collection and evaluation; a given dataset must have been collected so
-  ResetObs reset_obs = ResetObs::fresh;
+  // the tasks' first observation, in collection and evaluation; a given dataset must have been collected so.
+  // Meta-World's (the previous episode's last frame) since issue 20's scenes: a policy learnt so keeps its
+  // success from either kind of start, one learnt from fresh starts does not (README, Demonstrations)
+  ResetObs reset_obs = ResetObs::metaworld;
 };
 
 // Generative replay (tdgr, dgr, cril): the generated share of the learner's data, the generator and its

@@ -17,8 +17,8 @@ using namespace tdgr;
 
 namespace {
 
-// A copy of the scenes whose robot.xml carries `numeric` (the 14 values as text), made the models
-// directory for as long as it lives.
+// A copy of the scenes whose robot.xml carries `numeric` (the 14 values as text) in place of the shipped
+// scenes' own (empty: none, the weld alone), made the models directory for as long as it lives.
 class TrackedScenes {
  public:
   explicit TrackedScenes(const std::string& numeric) {
@@ -33,11 +33,18 @@ class TrackedScenes {
     std::stringstream text;
     text << std::ifstream(robot).rdbuf();
     std::string xml = text.str();
+    const std::string shipped = "<custom><numeric name=\"hand_tracking\"";
+    if (const std::size_t from = xml.find(shipped); from != std::string::npos) {
+      const std::size_t to = xml.find("</custom>", from);
+      REQUIRE(to != std::string::npos);
+      xml.erase(from, to + std::string("</custom>").size() - from);
+    }
     const std::string tag = "<mujocoinclude>";
     const std::size_t at = xml.find(tag);
     REQUIRE(at != std::string::npos);
-    xml.insert(at + tag.size(),
-               "\n  <custom><numeric name=\"hand_tracking\" data=\"" + numeric + "\"/></custom>");
+    if (!numeric.empty())
+      xml.insert(at + tag.size(),
+                 "\n  <custom><numeric name=\"hand_tracking\" data=\"" + numeric + "\"/></custom>");
     std::ofstream(robot) << xml;
     ::setenv("TDGR_MODELS_DIR", dir_.c_str(), 1);
   }
@@ -86,10 +93,26 @@ double lag_at(Task& task, const Vec3& target, int axis, double dir) {
 }  // namespace
 
 TEST_CASE("hand tracking: the bias moves the hand's rest to Meta-World's (+6.2 mm in x, 5.7 mm low)") {
-  TrackedScenes scenes("0 0 0  0 0 0  0 0 0  0.7  33 0 -8.7  0.32");
+  {
+    // The shipped scenes carry the fitted model with half the z bias (-4.4 N): it rests 4.8 mm low, between
+    // the weld's 4.0 and the arm's 5.7, as the full -8.7 N drops shelf-place's expert to 96 % (README).
+    auto task = test::make("push");
+    const Rest r = rest_after_reset(*task);
+    MESSAGE("shipped scenes' rest: x " << r.dx * 1e3 << " mm, z " << r.dz * 1e3 << " mm");
+    CHECK(r.dx == doctest::Approx(0.0062).epsilon(0.15));
+    CHECK(r.dz < -0.0045);
+    CHECK(r.dz > -0.0057);
+  }
+  {
+    TrackedScenes weld_alone("");
+    auto plain = test::make("push");
+    CHECK(std::fabs(rest_after_reset(*plain).dx) <
+          0.001);  // without the model the weld rests on the mocap in x
+  }
+  TrackedScenes bias_only("0 0 0  0 0 0  0 0 0  0.7  33 0 -8.7  0.32");
   auto task = test::make("push");
   const Rest r = rest_after_reset(*task);
-  MESSAGE("rest: x " << r.dx * 1e3 << " mm, z " << r.dz * 1e3 << " mm");
+  MESSAGE("bias alone: rest x " << r.dx * 1e3 << " mm, z " << r.dz * 1e3 << " mm");
   CHECK(r.dx == doctest::Approx(0.0062).epsilon(0.15));
   CHECK(r.dz == doctest::Approx(-0.0057).epsilon(0.15));
 }
@@ -99,6 +122,7 @@ TEST_CASE("hand tracking: the lag grows as the arm stretches out and down, along
   const Vec3 near{0.0, 0.55, 0.25}, far{-0.1, 0.85, 0.08};
   double weld_near = 0, weld_far_z = 0;
   {
+    TrackedScenes weld_alone("");
     auto task = test::make("push");  // the weld alone: the same lag everywhere
     weld_near = lag_at(*task, near, 0, +1);
     weld_far_z = lag_at(*task, far, 2, +1);

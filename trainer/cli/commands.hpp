@@ -14,7 +14,7 @@ struct CollectArgs {
   std::string out;
   CollectOptions options;
   bool raw_actions = false;
-  std::string reset_obs = "fresh";
+  std::string reset_obs = "metaworld";
 };
 
 // tdgr train: preset first, then the flags the user gave (recorded by name in `overrides`).
