@@ -115,11 +115,14 @@ std::string layout_of(const TemporalUnetConfig& c) {
   return s.str();
 }
 
-Result run(const std::string& name, const TemporalUnetConfig& cfg, double min_s, int team_threads) {
+Result run(const std::string& name, const TemporalUnetConfig& cfg, double min_s, int team_threads,
+           int shards) {
   // With --train-threads N the step runs on a team of N, as the trainer's generator does
-  // (trainer/thread_team.hpp); the arithmetic is the same as on one thread.
+  // (trainer/thread_team.hpp); the arithmetic is the same as on one thread. With --train-shards S > 1 the
+  // team runs S shards of the batch instead, each a whole pass (GaussianDiffusion::train_step_sharded, as
+  // --gen-shards), and no product is split.
   tdgr::ThreadTeam team(team_threads);
-  const tdgr::TeamScope scope(team_threads > 1 ? &team : nullptr);
+  const tdgr::TeamScope scope(team_threads > 1 && shards <= 1 ? &team : nullptr);
   Result r;
   r.name = name;
   r.layout = layout_of(cfg);
@@ -141,7 +144,15 @@ Result run(const std::string& name, const TemporalUnetConfig& cfg, double min_s,
   tdgr::diffusion::DenoiserInput<float> in{&x, &t, &j, &cond};
   tdgr::nn::Adam<float> adam(net.params(), tdgr::nn::AdamConfig{});
   const tdgr::nn::ParamList<float> params = net.params();
+  tdgr::diffusion::GaussianDiffusion diffusion{tdgr::diffusion::DiffusionConfig{}};
+  std::vector<std::unique_ptr<tdgr::diffusion::Denoiser<float>>> replicas;
+  for (int s = 0; s < shards && shards > 1; ++s) replicas.push_back(net.clone());
+  tdgr::Rng draws(3);
   const auto train_step = [&] {
+    if (shards > 1) {
+      diffusion.train_step_sharded(net, replicas, adam, x, &cond, &j, draws, &team);
+      return;
+    }
     tdgr::nn::zero_grads(params);
     net.forward(in, eps);
     tdgr::nn::l1_loss(eps, target, &d_eps);
@@ -356,7 +367,7 @@ int main(int argc, char** argv) {
   SamplingOptions so;
   TemporalUnetConfig custom_cfg = TemporalUnetConfig::small();  // attention off unless --attention
   bool sampling_only = false, no_sampling = false;
-  int train_threads = 1;
+  int train_threads = 1, train_shards = 1;
   CLI::App app{"U-net denoiser training and sampling speed beside the PyTorch peer's figures",
                "tdgr_bench_unet"};
   app.add_flag("--json", json, "one JSON object instead of the tables");
@@ -370,6 +381,10 @@ int main(int argc, char** argv) {
   app.add_option("--threads", so.threads, "thread counts")->delimiter(',');
   app.add_option("--train-threads", train_threads, "threads of the training step and denoiser table (a team)")
       ->check(CLI::Range(1, 256));
+  app.add_option(
+         "--train-shards", train_shards,
+         "cut the training batch into this many shards, each a whole pass on one of the team's threads")
+      ->check(CLI::Range(1, 32));
   app.add_flag("--full-paper-ddpm", so.full_paper_ddpm, "time the paper U-net's full DDPM");
   app.add_option("--paper-ddpm-evals", so.paper_ddpm_evals, "denoiser evaluations timed for paper DDPM");
   CLI::Option* dim = app.add_option("--dim", custom_cfg.dim, "a custom layout's base width");
@@ -405,7 +420,7 @@ int main(int argc, char** argv) {
   std::vector<Result> results;
   std::vector<SamplingRow> sampling_rows;
   if (custom) {
-    if (denoiser) results.push_back(run("custom", custom_cfg, min_s, train_threads));
+    if (denoiser) results.push_back(run("custom", custom_cfg, min_s, train_threads, train_shards));
     if (sampling) run_sampling("custom", custom_cfg, so, sampling_rows);
   } else {
     struct Preset {
@@ -419,7 +434,7 @@ int main(int argc, char** argv) {
     if (denoiser)
       for (const Preset& p : presets) {
         if (!wanted(p.name)) continue;
-        Result r = run(p.name, p.cfg, min_s, train_threads);
+        Result r = run(p.name, p.cfg, min_s, train_threads, train_shards);
         r.peer_steps_per_s = p.peer_steps;
         r.peer_windows_per_s = p.peer_windows;
         results.push_back(r);

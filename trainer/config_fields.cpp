@@ -133,6 +133,11 @@ const std::vector<ConfigField> kFields = {
       "--gen-warmup-steps", "extra generator steps at the first stage"},
     F{"replay", "gen_batch_size", slot<&R::replay, &ReplaySettings::gen_batch_size>(), "--gen-batch-size",
       "generator batch size"},
+    // runs before the option made each step one pass over the batch
+    F{"replay", "gen_shards", slot<&R::replay, &ReplaySettings::gen_shards>(), "--gen-shards",
+      "generator steps cut into this many shards of the batch, each a whole pass on one thread (1: one "
+      "pass, its larger products split); the results depend on it, not on --threads",
+      "1"},
     F{"replay", "gen_lr", slot<&R::replay, &ReplaySettings::gen_lr>(), "--gen-lr", "generator learning rate"},
     F{"replay", "diffusion_steps", slot<&R::replay, &ReplaySettings::diffusion_steps>(), "--diffusion-steps",
       "diffusion steps T"},

@@ -159,6 +159,10 @@ void validate(const RunConfig& c) {
   positive("--gen-steps", c.replay.gen_steps);
   if (c.replay.gen_warmup_steps < 0) throw std::runtime_error("--gen-warmup-steps: expected 0 or more");
   positive("--gen-batch-size", c.replay.gen_batch_size);
+  if (c.replay.gen_shards < 1 || c.replay.gen_shards > c.replay.gen_batch_size)
+    throw std::runtime_error("--gen-shards: expected 1 to --gen-batch-size (" +
+                             std::to_string(c.replay.gen_batch_size) + "), found " +
+                             std::to_string(c.replay.gen_shards));
   positive("--diffusion-steps", c.replay.diffusion_steps);
   positive("--ddim-steps", c.replay.ddim_steps);
   if (c.replay.ddim_steps > c.replay.diffusion_steps)

@@ -77,6 +77,8 @@ struct ReplaySettings {
   long gen_steps = 5000;          // generator training steps per stage
   long gen_warmup_steps = 10000;  // added to the first stage's
   int gen_batch_size = 32;
+  // 1: a step is one pass over the batch; S: S shards, each a whole pass on one core (GeneratorTraining)
+  int gen_shards = 1;
   double gen_lr = 1e-4;
   int diffusion_steps = 1000;  // T
   Sampler sampler = Sampler::DDIM;

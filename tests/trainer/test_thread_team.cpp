@@ -187,3 +187,82 @@ TEST_CASE("team: a U-net trained on 1, 2 or 3 threads ends with the same weights
     CHECK(identical);
   }
 }
+
+namespace {
+struct ShardedRun {
+  std::vector<nn::Matrix<float>> weights, grads;  // after the last step; grads: its summed gradient
+  float first_loss = 0;
+};
+
+// A small U-net trained 3 steps on a fixed batch of 12, by train_step_sharded with `shards` shards on a
+// team of `threads` (0: no team), or by train_step (shards 0).
+ShardedRun train_small_unet(int shards, int threads, long long* shared_sections = nullptr) {
+  diffusion::TemporalUnetConfig cfg;
+  cfg.horizon = 8;
+  cfg.state_channels = 5;
+  cfg.cond_channels = 3;
+  cfg.dim = 16;
+  cfg.dim_mults = {1, 2};
+  const int B = 12;
+  Rng data_rng(7);
+  const diffusion::MatF x = random_matrix<float>(B, cfg.state_channels * cfg.horizon, data_rng);
+  diffusion::MatF cond = diffusion::MatF::Zero(B, cfg.cond_channels);
+  std::vector<double> traj(B);
+  for (int b = 0; b < B; ++b) {
+    cond(b, b % cfg.cond_channels) = 1;
+    traj[static_cast<size_t>(b)] = b * 3;
+  }
+  diffusion::DiffusionConfig dc;
+  dc.timesteps = 50;
+  diffusion::TemporalUnet<float> net(cfg, 11);
+  nn::Adam<float> adam(net.params(), nn::AdamConfig{1e-3});
+  diffusion::GaussianDiffusion diffusion(dc);
+  Rng rng(12);
+  std::unique_ptr<ThreadTeam> team = threads > 0 ? std::make_unique<ThreadTeam>(threads) : nullptr;
+  std::vector<std::unique_ptr<diffusion::Denoiser<float>>> replicas;
+  for (int s = 0; s < shards; ++s) replicas.push_back(net.clone());
+  ShardedRun run;
+  for (int step = 0; step < 3; ++step) {
+    const float loss =
+        shards > 0 ? diffusion.train_step_sharded(net, replicas, adam, x, &cond, &traj, rng, team.get())
+                   : diffusion.train_step(net, adam, x, &cond, &traj, rng);
+    if (step == 0) run.first_loss = loss;
+  }
+  if (shared_sections && team) *shared_sections = team->shared_sections();
+  for (const nn::Param<float>* p : net.params())
+    run.weights.push_back(p->value), run.grads.push_back(p->grad);
+  return run;
+}
+
+bool same_bits(const std::vector<nn::Matrix<float>>& a, const std::vector<nn::Matrix<float>>& b) {
+  bool same = a.size() == b.size();
+  for (size_t i = 0; same && i < a.size(); ++i) same = same_bits(a[i], b[i]);
+  return same;
+}
+}  // namespace
+
+TEST_CASE(
+    "team: sharded generator steps give the same weights on any thread count, and one shard is train_step") {
+  const ShardedRun plain = train_small_unet(0, 0);
+  const ShardedRun one = train_small_unet(1, 0);
+  CHECK(same_bits(one.weights, plain.weights));  // the same draws, one pass, the gradient copied
+  CHECK(one.first_loss == plain.first_loss);
+  // four shards: the same bits alone, on 2 threads and on 3 (4 parts over 3 workers: uneven)
+  const ShardedRun four = train_small_unet(4, 0);
+  long long shared = 0;
+  const ShardedRun four_on_two = train_small_unet(4, 2, &shared);
+  CHECK(shared > 0);  // the shards did run on more than one worker
+  CHECK(same_bits(four_on_two.weights, four.weights));
+  CHECK(same_bits(train_small_unet(4, 3).weights, four.weights));
+  // and the shards add up to the batch's loss and gradient (each scaled by its share): within float
+  // rounding of the one-pass figures, where an unscaled shard would be 4x off
+  CHECK(four.first_loss == doctest::Approx(one.first_loss).epsilon(1e-5));
+  double diff = 0, scale = 0;
+  for (size_t i = 0; i < one.grads.size(); ++i) {
+    diff = std::max(diff, static_cast<double>((four.grads[i] - one.grads[i]).cwiseAbs().maxCoeff()));
+    scale = std::max(scale, static_cast<double>(one.grads[i].cwiseAbs().maxCoeff()));
+  }
+  MESSAGE("4 shards against 1, the third step's gradient: max difference " << diff << " of " << scale);
+  CHECK(scale > 0);
+  CHECK(diff < 1e-3 * scale);
+}

@@ -242,6 +242,74 @@ float GaussianDiffusion::train_step(Denoiser<float>& net, nn::Adam<float>& opt, 
   return loss;
 }
 
+float GaussianDiffusion::train_step_sharded(Denoiser<float>& net,
+                                            std::vector<std::unique_ptr<Denoiser<float>>>& replicas,
+                                            nn::Adam<float>& opt, const MatF& x0, const MatF* cond,
+                                            const std::vector<double>* traj_t, Rng& rng, ThreadTeam* team) {
+  check_inputs(net, x0, cond, traj_t, "train_step_sharded");
+  const Eigen::Index B = x0.rows();
+  const int S = static_cast<int>(replicas.size());
+  if (S < 1 || S > B)
+    throw std::invalid_argument("train_step_sharded: " + std::to_string(S) + " shards of a batch of " +
+                                std::to_string(B) + " (expected 1 to the batch size)");
+  // The whole batch's draws, in train_step's order.
+  x0n_ = x0;
+  normalizer_.encode(x0n_);
+  t_.resize(static_cast<size_t>(B));
+  const int T = cfg_.timesteps;
+  for (double& t : t_) t = static_cast<double>(std::min(T - 1, static_cast<int>(rng.uniform() * T)));
+  NormalStream normal(rng.next_u64());
+  nn::ensure_shape(noise_, B, x0.cols());
+  normal.fill(noise_);
+  q_sample(x0n_, t_, noise_, xt_);
+  target_for(x0n_, noise_, t_, target_);
+  // (the parameter lists are a few small vectors a step; the products allocate nothing: nn/gemm.hpp)
+  const nn::ParamList<float> master = net.params();
+  shards_.resize(static_cast<size_t>(S));
+  for (int s = 0; s < S; ++s)
+    shards_[static_cast<size_t>(s)].params = replicas[static_cast<size_t>(s)]->params();
+  const auto run_shard = [&](int s) {
+    Shard& w = shards_[static_cast<size_t>(s)];
+    Denoiser<float>& rep = *replicas[static_cast<size_t>(s)];
+    const nn::ParamList<float>& own = w.params;
+    for (size_t i = 0; i < own.size(); ++i) own[i]->value = master[i]->value;
+    nn::zero_grads(own);
+    const Eigen::Index r0 = s * B / S, rows = (s + 1) * B / S - r0;
+    w.xt = xt_.middleRows(r0, rows);
+    w.target = target_.middleRows(r0, rows);
+    w.t.assign(t_.begin() + r0, t_.begin() + r0 + rows);
+    DenoiserInput<float> in;
+    in.x = &w.xt;
+    in.t = &w.t;
+    if (net.uses_traj_time()) {
+      w.traj_t.assign(traj_t->begin() + r0, traj_t->begin() + r0 + rows);
+      in.traj_t = &w.traj_t;
+    }
+    if (net.cond_dim() > 0) {
+      w.cond = cond->middleRows(r0, rows);
+      in.cond = &w.cond;
+    }
+    rep.forward(in, w.eps);
+    // the shard's mean loss and its gradient, as shares of the batch's mean
+    const float share = static_cast<float>(rows) / static_cast<float>(B);
+    w.loss = loss_and_grad(w.eps, w.target, &w.d_eps) * share;
+    w.d_eps *= share;
+    rep.backward(w.d_eps);
+  };
+  if (team && team->active() > 1)
+    team->run(S, run_shard);
+  else
+    for (int s = 0; s < S; ++s) run_shard(s);
+  for (size_t i = 0; i < master.size(); ++i) {  // in shard order: the same sum on any thread count
+    master[i]->grad = shards_[0].params[i]->grad;
+    for (int s = 1; s < S; ++s) master[i]->grad += shards_[static_cast<size_t>(s)].params[i]->grad;
+  }
+  float loss = 0;
+  for (const Shard& w : shards_) loss += w.loss;
+  opt.step(team);
+  return loss;
+}
+
 double GaussianDiffusion::average_loss(const Denoiser<float>& model, const MatF& data, const MatF* cond,
                                        const std::vector<double>* traj_t, std::uint64_t seed,
                                        int repeats) const {

@@ -134,6 +134,16 @@ class GaussianDiffusion {
   // the same results. Returns the loss (before the step).
   float train_step(Denoiser<float>& net, nn::Adam<float>& opt, const MatF& x0, const MatF* cond,
                    const std::vector<double>* traj_t, Rng& rng);
+  // The same step with the batch cut into replicas.size() shards of consecutive rows (at most the batch
+  // size), shard s on replicas[s] (clones of net, brought to its weights first), the shards run as parts
+  // of `team` (nullptr: one after another). t and the noise are drawn for the whole batch as train_step
+  // draws them, each shard's gradient is scaled to the batch mean, and the shards' gradients are summed
+  // into net's in shard order before Adam (on `team`): the result depends on the number of shards, never
+  // on the number of threads. Each shard is a whole forward and backward pass, so two cores gain on a
+  // net whose products are too small to split (the default's small U-net). Returns the batch loss.
+  float train_step_sharded(Denoiser<float>& net, std::vector<std::unique_ptr<Denoiser<float>>>& replicas,
+                           nn::Adam<float>& opt, const MatF& x0, const MatF* cond,
+                           const std::vector<double>* traj_t, Rng& rng, ThreadTeam* team);
   // The same without zeroing or stepping: accumulates grad_scale * d(loss) into the parameter
   // gradients (for gradient accumulation). Returns the loss.
   float accumulate_gradients(Denoiser<float>& net, const MatF& x0, const MatF* cond,
@@ -172,6 +182,14 @@ class GaussianDiffusion {
   // Training buffers, reused between steps.
   MatF x0n_, noise_, xt_, eps_, d_eps_, target_;
   std::vector<double> t_;
+  // Each shard's rows and results (train_step_sharded).
+  struct Shard {
+    nn::ParamList<float> params;  // its replica's
+    MatF xt, cond, eps, target, d_eps;
+    std::vector<double> t, traj_t;
+    float loss = 0;
+  };
+  std::vector<Shard> shards_;
 };
 
 const char* loss_name(LossType l);

@@ -25,6 +25,7 @@ GeneratorTraining replay_generator_training(const RunConfig& cfg) {
   if (g.standardize) g.diffusion.clip_range = kStandardizedClipRange;
   g.lr = cfg.replay.gen_lr;
   g.batch_size = cfg.replay.gen_batch_size;
+  g.shards = cfg.replay.gen_shards;
   return g;
 }
 

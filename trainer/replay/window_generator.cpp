@@ -83,6 +83,8 @@ WindowGenerator::WindowGenerator(std::unique_ptr<diffusion::Denoiser<float>> net
     throw std::invalid_argument(
         "WindowGenerator: the denoiser must take 39 x H states and a 10-wide one-hot");
   if (cfg_.batch_size < 1) throw std::invalid_argument("WindowGenerator: batch_size must be positive");
+  if (cfg_.shards < 1 || cfg_.shards > cfg_.batch_size)
+    throw std::invalid_argument("WindowGenerator: shards must be 1 to the batch size");
   horizon_ = net_->data_dim() / kObsDim;
 }
 
@@ -134,21 +136,30 @@ double WindowGenerator::train(const WindowSource& data, long steps, std::uint64_
       tb[r] = data.start(i);
     }
     const long long step_index = opt_.steps();  // before Adam increments it
-    // On the team or alone, whichever is faster now (the same numbers either way): the small U-net's
-    // products are too small to gain from a second core, the paper's gain 1.5x (nn/team_product.hpp).
-    const int active = team_ ? team_->active() : 1;
-    if (active != team_active) {
-      team_active = active;
-      on_team.reset_second();
+    const std::vector<double>* traj_t = time_conditioned() ? &tb : nullptr;
+    if (cfg_.shards > 1) {  // whole passes on replicas, one a shard (the team runs them as parts)
+      const size_t S = static_cast<size_t>(std::min<Eigen::Index>(cfg_.shards, B));
+      while (replicas_.size() < S) replicas_.push_back(net_->clone());
+      replicas_.resize(S);
+      loss_sum += diffusion_.train_step_sharded(*net_, replicas_, opt_, xb, &cb, traj_t, noise, team_);
+    } else {
+      // On the team or alone, whichever is faster now (the same numbers either way): the small U-net's
+      // products are too small to gain from a second core, the paper's gain 1.5x (nn/team_product.hpp).
+      const int active = team_ ? team_->active() : 1;
+      if (active != team_active) {
+        team_active = active;
+        on_team.reset_second();
+      }
+      const bool use_team = active > 1 && on_team.choose_second();
+      const auto t0 = std::chrono::steady_clock::now();
+      {
+        const TeamScope scope(use_team ? team_ : nullptr);  // the net's layers and Adam find the team here
+        loss_sum += diffusion_.train_step(*net_, opt_, xb, &cb, traj_t, noise);
+      }
+      if (active > 1)
+        on_team.record(use_team,
+                       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     }
-    const bool use_team = active > 1 && on_team.choose_second();
-    const auto t0 = std::chrono::steady_clock::now();
-    {
-      const TeamScope scope(use_team ? team_ : nullptr);  // the net's layers and Adam find the team here
-      loss_sum += diffusion_.train_step(*net_, opt_, xb, &cb, time_conditioned() ? &tb : nullptr, noise);
-    }
-    if (active > 1)
-      on_team.record(use_team, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     ema_.update(step_index);
     ++in_interval;
     if ((s + 1) % report_every == 0 || s + 1 == steps) {

@@ -36,6 +36,11 @@ struct GeneratorTraining {
   int batch_size = 32;
   // Standardise each task's windows per channel before diffusion (replay/task_standardizer.hpp).
   bool standardize = false;
+  // 1: each step is one pass over the batch, its larger products split over the team; S > 1: the batch
+  // is cut into S shards, each a whole pass on its own replica of the net, run as the team's parts and
+  // summed in order (GaussianDiffusion::train_step_sharded). Either way the results do not depend on
+  // the thread count; S changes them (float sums in another order).
+  int shards = 1;
 };
 
 class WindowGenerator {
@@ -98,6 +103,7 @@ class WindowGenerator {
   std::array<int, kNumTasks> max_length_{};
   TaskStandardizer standardizer_;
   ThreadTeam* team_ = nullptr;
+  std::vector<std::unique_ptr<diffusion::Denoiser<float>>> replicas_;  // the shards' nets (shards > 1)
 };
 
 // A temporal U-net window generator of the layout a run names (unet_layouts()), with or without
