@@ -118,9 +118,10 @@ std::string layout_of(const TemporalUnetConfig& c) {
 Result run(const std::string& name, const TemporalUnetConfig& cfg, double min_s, int team_threads,
            int shards) {
   // With --train-threads N the step runs on a team of N, as the trainer's generator does
-  // (trainer/thread_team.hpp); the arithmetic is the same as on one thread. With --train-shards S > 1 the
-  // team runs S shards of the batch instead, each a whole pass (GaussianDiffusion::train_step_sharded, as
-  // --gen-shards), and no product is split.
+  // (trainer/thread_team.hpp); the arithmetic is the same as on one thread. With --train-shards S the
+  // step is the trainer's own (GaussianDiffusion: t and noise drawn, the target, the loss): S = 1 its
+  // train_step on the team, S > 1 its train_step_sharded (as --gen-shards), the team running the shards
+  // and splitting no product. Without it (0), the bare forward, backward and Adam of earlier tables.
   tdgr::ThreadTeam team(team_threads);
   const tdgr::TeamScope scope(team_threads > 1 && shards <= 1 ? &team : nullptr);
   Result r;
@@ -145,12 +146,16 @@ Result run(const std::string& name, const TemporalUnetConfig& cfg, double min_s,
   tdgr::nn::Adam<float> adam(net.params(), tdgr::nn::AdamConfig{});
   const tdgr::nn::ParamList<float> params = net.params();
   tdgr::diffusion::GaussianDiffusion diffusion{tdgr::diffusion::DiffusionConfig{}};
-  std::vector<std::unique_ptr<tdgr::diffusion::Denoiser<float>>> replicas;
-  for (int s = 0; s < shards && shards > 1; ++s) replicas.push_back(net.clone());
+  std::vector<tdgr::diffusion::ShardReplica> replicas;
+  for (int s = 1; s < shards; ++s) replicas.emplace_back(net);
   tdgr::Rng draws(3);
   const auto train_step = [&] {
     if (shards > 1) {
       diffusion.train_step_sharded(net, replicas, adam, x, &cond, &j, draws, &team);
+      return;
+    }
+    if (shards == 1) {
+      diffusion.train_step(net, adam, x, &cond, &j, draws);
       return;
     }
     tdgr::nn::zero_grads(params);
@@ -367,7 +372,7 @@ int main(int argc, char** argv) {
   SamplingOptions so;
   TemporalUnetConfig custom_cfg = TemporalUnetConfig::small();  // attention off unless --attention
   bool sampling_only = false, no_sampling = false;
-  int train_threads = 1, train_shards = 1;
+  int train_threads = 1, train_shards = 0;
   CLI::App app{"U-net denoiser training and sampling speed beside the PyTorch peer's figures",
                "tdgr_bench_unet"};
   app.add_flag("--json", json, "one JSON object instead of the tables");
@@ -383,8 +388,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 256));
   app.add_option(
          "--train-shards", train_shards,
-         "cut the training batch into this many shards, each a whole pass on one of the team's threads")
-      ->check(CLI::Range(1, 32));
+         "time the trainer's step (1) or its batch cut into this many shards, each a whole pass on one of "
+         "the team's threads (0: the bare forward, backward and Adam)")
+      ->check(CLI::Range(0, 32));
   app.add_flag("--full-paper-ddpm", so.full_paper_ddpm, "time the paper U-net's full DDPM");
   app.add_option("--paper-ddpm-evals", so.paper_ddpm_evals, "denoiser evaluations timed for paper DDPM");
   CLI::Option* dim = app.add_option("--dim", custom_cfg.dim, "a custom layout's base width");

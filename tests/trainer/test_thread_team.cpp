@@ -219,8 +219,8 @@ ShardedRun train_small_unet(int shards, int threads, long long* shared_sections 
   diffusion::GaussianDiffusion diffusion(dc);
   Rng rng(12);
   std::unique_ptr<ThreadTeam> team = threads > 0 ? std::make_unique<ThreadTeam>(threads) : nullptr;
-  std::vector<std::unique_ptr<diffusion::Denoiser<float>>> replicas;
-  for (int s = 0; s < shards; ++s) replicas.push_back(net.clone());
+  std::vector<diffusion::ShardReplica> replicas;
+  for (int s = 1; s < shards; ++s) replicas.emplace_back(net);
   ShardedRun run;
   for (int step = 0; step < 3; ++step) {
     const float loss =

@@ -236,22 +236,21 @@ float GaussianDiffusion::accumulate_gradients(Denoiser<float>& net, const MatF& 
 
 float GaussianDiffusion::train_step(Denoiser<float>& net, nn::Adam<float>& opt, const MatF& x0,
                                     const MatF* cond, const std::vector<double>* traj_t, Rng& rng) {
-  nn::zero_grads(net.params());
+  nn::zero_grads(opt.params());  // the net's list, kept by Adam (building it allocates)
   const float loss = accumulate_gradients(net, x0, cond, traj_t, rng, 1.f);
   opt.step(active_team());
   return loss;
 }
 
-float GaussianDiffusion::train_step_sharded(Denoiser<float>& net,
-                                            std::vector<std::unique_ptr<Denoiser<float>>>& replicas,
+float GaussianDiffusion::train_step_sharded(Denoiser<float>& net, std::vector<ShardReplica>& replicas,
                                             nn::Adam<float>& opt, const MatF& x0, const MatF* cond,
                                             const std::vector<double>* traj_t, Rng& rng, ThreadTeam* team) {
   check_inputs(net, x0, cond, traj_t, "train_step_sharded");
   const Eigen::Index B = x0.rows();
-  const int S = static_cast<int>(replicas.size());
-  if (S < 1 || S > B)
+  const int S = static_cast<int>(replicas.size()) + 1;
+  if (S > B)
     throw std::invalid_argument("train_step_sharded: " + std::to_string(S) + " shards of a batch of " +
-                                std::to_string(B) + " (expected 1 to the batch size)");
+                                std::to_string(B) + " (expected at most the batch size)");
   // The whole batch's draws, in train_step's order.
   x0n_ = x0;
   normalizer_.encode(x0n_);
@@ -263,16 +262,15 @@ float GaussianDiffusion::train_step_sharded(Denoiser<float>& net,
   normal.fill(noise_);
   q_sample(x0n_, t_, noise_, xt_);
   target_for(x0n_, noise_, t_, target_);
-  // (the parameter lists are a few small vectors a step; the products allocate nothing: nn/gemm.hpp)
-  const nn::ParamList<float> master = net.params();
+  const nn::ParamList<float>& master = opt.params();  // kept lists: building one allocates
   shards_.resize(static_cast<size_t>(S));
-  for (int s = 0; s < S; ++s)
-    shards_[static_cast<size_t>(s)].params = replicas[static_cast<size_t>(s)]->params();
   const auto run_shard = [&](int s) {
     Shard& w = shards_[static_cast<size_t>(s)];
-    Denoiser<float>& rep = *replicas[static_cast<size_t>(s)];
-    const nn::ParamList<float>& own = w.params;
-    for (size_t i = 0; i < own.size(); ++i) own[i]->value = master[i]->value;
+    // shard 0 on the net itself, the others on replicas brought to its weights (each by its own worker)
+    Denoiser<float>& rep = s == 0 ? net : *replicas[static_cast<size_t>(s - 1)].net;
+    const nn::ParamList<float>& own = s == 0 ? master : replicas[static_cast<size_t>(s - 1)].params;
+    if (s > 0)
+      for (size_t i = 0; i < own.size(); ++i) own[i]->value = master[i]->value;
     nn::zero_grads(own);
     const Eigen::Index r0 = s * B / S, rows = (s + 1) * B / S - r0;
     w.xt = xt_.middleRows(r0, rows);
@@ -300,9 +298,17 @@ float GaussianDiffusion::train_step_sharded(Denoiser<float>& net,
     team->run(S, run_shard);
   else
     for (int s = 0; s < S; ++s) run_shard(s);
-  for (size_t i = 0; i < master.size(); ++i) {  // in shard order: the same sum on any thread count
-    master[i]->grad = shards_[0].params[i]->grad;
-    for (int s = 1; s < S; ++s) master[i]->grad += shards_[static_cast<size_t>(s)].params[i]->grad;
+  // The net's gradient (shard 0's) plus the others', in shard order: each tensor summed by one worker,
+  // the same sum on any thread count.
+  const auto sum_part = [&](int part, int parts) {
+    for (size_t i = static_cast<size_t>(part); i < master.size(); i += static_cast<size_t>(parts))
+      for (const ShardReplica& r : replicas) master[i]->grad += r.params[i]->grad;
+  };
+  if (team && team->active() > 1) {
+    const int parts = team->active();
+    team->run(parts, [&](int part) { sum_part(part, parts); });
+  } else {
+    sum_part(0, 1);
   }
   float loss = 0;
   for (const Shard& w : shards_) loss += w.loss;

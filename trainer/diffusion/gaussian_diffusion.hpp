@@ -103,6 +103,14 @@ struct SampleResult {
   int evals_per_sample = 0;  // network evaluations per sample: T for DDPM, K for DDIM
 };
 
+// A clone of a net that trains one shard of a batch (GaussianDiffusion::train_step_sharded), with its
+// parameter list kept (building it allocates).
+struct ShardReplica {
+  std::unique_ptr<Denoiser<float>> net;
+  nn::ParamList<float> params;
+  explicit ShardReplica(const Denoiser<float>& of) : net(of.clone()), params(net->params()) {}
+};
+
 class GaussianDiffusion {
  public:
   explicit GaussianDiffusion(DiffusionConfig cfg = {});
@@ -129,21 +137,23 @@ class GaussianDiffusion {
   void q_sample(const MatF& x0, const std::vector<double>& t, const MatF& noise, MatF& xt) const;
 
   // One training step: t ~ U{0..T-1} and noise ~ N(0, I) per sample from rng, the loss of the
-  // predicted noise, backward, and Adam. cond (B x cond_dim) and traj_t (B) may be null when the
+  // predicted noise, backward, and Adam (opt: the net's, whose parameter list is the one zeroed). cond
+  // (B x cond_dim) and traj_t (B) may be null when the
   // denoiser does not use them. Runs on the calling thread's active team (thread_team.hpp), if any, with
   // the same results. Returns the loss (before the step).
   float train_step(Denoiser<float>& net, nn::Adam<float>& opt, const MatF& x0, const MatF* cond,
                    const std::vector<double>* traj_t, Rng& rng);
-  // The same step with the batch cut into replicas.size() shards of consecutive rows (at most the batch
-  // size), shard s on replicas[s] (clones of net, brought to its weights first), the shards run as parts
-  // of `team` (nullptr: one after another). t and the noise are drawn for the whole batch as train_step
-  // draws them, each shard's gradient is scaled to the batch mean, and the shards' gradients are summed
-  // into net's in shard order before Adam (on `team`): the result depends on the number of shards, never
-  // on the number of threads. Each shard is a whole forward and backward pass, so two cores gain on a
-  // net whose products are too small to split (the default's small U-net). Returns the batch loss.
-  float train_step_sharded(Denoiser<float>& net, std::vector<std::unique_ptr<Denoiser<float>>>& replicas,
-                           nn::Adam<float>& opt, const MatF& x0, const MatF* cond,
-                           const std::vector<double>* traj_t, Rng& rng, ThreadTeam* team);
+  // The same step with the batch cut into replicas.size() + 1 shards of consecutive rows (at most the
+  // batch size): shard 0 on net itself, shard s on replicas[s - 1] (of net, brought to its weights
+  // first); the shards run as parts of `team` (nullptr: one after another). t and the noise are drawn
+  // for the whole batch as train_step draws them, each shard's gradient is scaled to the batch mean, and
+  // the others' gradients are added to net's in shard order before Adam (on `team`): the result depends
+  // on the number of shards, never on the number of threads, and one shard is train_step. Each shard is
+  // a whole forward and backward pass, so two cores gain on a net whose products are too small to split
+  // (the default's small U-net). Returns the batch loss.
+  float train_step_sharded(Denoiser<float>& net, std::vector<ShardReplica>& replicas, nn::Adam<float>& opt,
+                           const MatF& x0, const MatF* cond, const std::vector<double>* traj_t, Rng& rng,
+                           ThreadTeam* team);
   // The same without zeroing or stepping: accumulates grad_scale * d(loss) into the parameter
   // gradients (for gradient accumulation). Returns the loss.
   float accumulate_gradients(Denoiser<float>& net, const MatF& x0, const MatF* cond,
@@ -184,7 +194,6 @@ class GaussianDiffusion {
   std::vector<double> t_;
   // Each shard's rows and results (train_step_sharded).
   struct Shard {
-    nn::ParamList<float> params;  // its replica's
     MatF xt, cond, eps, target, d_eps;
     std::vector<double> t, traj_t;
     float loss = 0;

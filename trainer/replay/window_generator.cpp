@@ -138,9 +138,9 @@ double WindowGenerator::train(const WindowSource& data, long steps, std::uint64_
     const long long step_index = opt_.steps();  // before Adam increments it
     const std::vector<double>* traj_t = time_conditioned() ? &tb : nullptr;
     if (cfg_.shards > 1) {  // whole passes on replicas, one a shard (the team runs them as parts)
-      const size_t S = static_cast<size_t>(std::min<Eigen::Index>(cfg_.shards, B));
-      while (replicas_.size() < S) replicas_.push_back(net_->clone());
-      replicas_.resize(S);
+      const size_t extra = static_cast<size_t>(std::min<Eigen::Index>(cfg_.shards, B)) - 1;  // shard 0: net_
+      while (replicas_.size() < extra) replicas_.emplace_back(*net_);
+      replicas_.erase(replicas_.begin() + static_cast<std::ptrdiff_t>(extra), replicas_.end());
       loss_sum += diffusion_.train_step_sharded(*net_, replicas_, opt_, xb, &cb, traj_t, noise, team_);
     } else {
       // On the team or alone, whichever is faster now (the same numbers either way): the small U-net's

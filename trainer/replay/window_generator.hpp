@@ -103,7 +103,7 @@ class WindowGenerator {
   std::array<int, kNumTasks> max_length_{};
   TaskStandardizer standardizer_;
   ThreadTeam* team_ = nullptr;
-  std::vector<std::unique_ptr<diffusion::Denoiser<float>>> replicas_;  // the shards' nets (shards > 1)
+  std::vector<diffusion::ShardReplica> replicas_;  // the nets of shards 1 .. S-1 (shard 0: net_)
 };
 
 // A temporal U-net window generator of the layout a run names (unet_layouts()), with or without
