@@ -168,9 +168,9 @@ LearnerConfig learner_config(const RunConfig& cfg) {
   LearnerConfig lc;
   lc.hidden = cfg.learner.hidden;
   lc.lr = cfg.learner.lr;
-  // Bit-identical on any thread count.
-  // Replay methods train their generator on another thread at the same time: the learner keeps one core.
-  lc.threads = uses_generator(cfg.method) ? 1 : cfg.threads;
+  // Bit-identical on any thread count. Replay methods train their generator at the same time, on the
+  // threads the learner leaves (learner_threads).
+  lc.threads = learner_threads(cfg);
   lc.adaptive_threads = lc.threads > 1;
   return lc;
 }

@@ -64,6 +64,10 @@ bool uses_generator(const std::string& method) {
   return m && m->generator;
 }
 
+int learner_threads(const RunConfig& c) {
+  return uses_generator(c.method) ? std::max(1, c.threads / 2) : c.threads;
+}
+
 std::optional<GeneratorFamily> generator_family(const RunConfig& c) {
   if (!uses_generator(c.method)) return std::nullopt;
   return c.replay.generator;

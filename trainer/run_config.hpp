@@ -122,6 +122,10 @@ RunConfig preset_config(const std::string& preset);
 // Whether the method trains a generator (tdgr, dgr, cril): its registry row says
 // (methods/method_registry.hpp); false for a name that is no method.
 bool uses_generator(const std::string& method);
+// The learner's threads: all of --threads for a method without a generator; for one with a generator,
+// which trains beside the learner, half of them (at least 1), the generator's team the rest. Neither
+// split changes a result (both are bit-identical on every thread count); on 2 threads it is 1 and 1.
+int learner_threads(const RunConfig& c);
 // The run's generator family for a method with a generator (tdgr, dgr, cril); none otherwise.
 std::optional<GeneratorFamily> generator_family(const RunConfig& c);
 // PackNet's retraining epochs of a stage: packnet_retrain_epochs, or half of --epochs (rounded up) for -1.

@@ -310,3 +310,33 @@ TEST_CASE(
     CHECK(has_critic);
   }
 }
+
+// The learner's and the generator's splits of --threads (learner_threads): on 4 threads a t-DGR run's
+// learner runs on 2 beside the generator's team of 2 (CRIL's learner on 2 beside its dynamics model and
+// start generator); neither may change a number.
+TEST_CASE(
+    "tdgr and cril: 4 threads (the learner on 2, the rest beside it) give the 1-thread run to the bit") {
+  begin_case("threads");
+  for (const char* method : {"tdgr", "cril"}) {
+    CAPTURE(std::string(method));
+    RunConfig one = smoke(method);
+    one.threads = 1;
+    RunConfig four = one;
+    four.threads = 4;
+    CHECK(learner_threads(four) == 2);
+    const std::string a_dir = out_dir(std::string(method) + "-1"),
+                      b_dir = out_dir(std::string(method) + "-4");
+    const json::Value a = to_json(run_training(one, RunOptions{a_dir, false, true, 0}));
+    const json::Value b = to_json(run_training(four, RunOptions{b_dir, false, true, 0}));
+    CHECK(json::dump(a.at("success_matrix")) == json::dump(b.at("success_matrix")));
+    const CheckpointData ca = load_checkpoint(a_dir + "/checkpoints/stage-010.tdgrc");
+    const CheckpointData cb = load_checkpoint(b_dir + "/checkpoints/stage-010.tdgrc");
+    REQUIRE(ca.models.size() == cb.models.size());
+    for (size_t m = 0; m < ca.models.size(); ++m) {
+      CAPTURE(ca.models[m].name);
+      REQUIRE(ca.models[m].params.size() == cb.models[m].params.size());
+      for (size_t t = 0; t < ca.models[m].params.size(); ++t)
+        CHECK(ca.models[m].params[t].data == cb.models[m].params[t].data);
+    }
+  }
+}

@@ -1,9 +1,9 @@
 // t-DGR and DGR (tdgr-reference.md §4, §5; the paper's algorithm 1). Before every stage after the
 // first, the previous generator (EMA weights) generates windows of every task it has seen, the previous
 // learner labels each generated state with its action, and then the learner and the generator train on
-// the real data plus the generated data at the same time: the learner on one thread, the generator on the
-// run's other threads (--threads), and on all of them once the learner is done (thread_team.hpp; the
-// results are the same for every thread count).
+// the real data plus the generated data at the same time: the learner on half of the run's --threads (at
+// least one; learner_threads), the generator on the others, and on all of them once the learner is done
+// (thread_team.hpp; the results are the same for every thread count).
 //
 //   budget   n = ceil(r |D| / (1 - r)) generated states for the stage's |D| real pairs, ceil(n / K) for
 //            each of the K replayed tasks (the tasks the generator has seen: in CW20's second pass all
@@ -23,6 +23,7 @@
 // Generated windows (with their starts) join the generator's training set for the stage, beside the
 // real windows of the stage's own data (read from the dataset as batches are drawn, not copied); the
 // labelled states are written straight after the stage's real pairs in the learner's training set.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -82,7 +83,8 @@ class WindowReplay final : public ReplayMethod {
     }
     gen_.record_real(ctx.data, stage.trajectories);
     const long steps = oracle_ ? 0 : stage_generator_steps(cfg, ctx.stage);
-    team_->set_active(cfg.threads - 1);  // the learner's thread is busy until it is done
+    // the learner's threads are busy until it is done
+    team_->set_active(std::max(1, cfg.threads - learner_threads(cfg)));
     const std::function<void()> learn = learner_job(ctx, samples, report);
     run_concurrently({
         [&] {
