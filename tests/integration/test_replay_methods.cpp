@@ -116,6 +116,20 @@ void check_generator_losses(const json::Value& m, const std::vector<std::vector<
   }
 }
 
+// Every model of two checkpoints equal to the bit: parameters and buffers (the GAN's BatchNorm statistics).
+void check_same_models(const CheckpointData& ca, const CheckpointData& cb) {
+  REQUIRE(ca.models.size() == cb.models.size());
+  for (size_t m = 0; m < ca.models.size(); ++m) {
+    CAPTURE(ca.models[m].name);
+    REQUIRE(ca.models[m].params.size() == cb.models[m].params.size());
+    for (size_t t = 0; t < ca.models[m].params.size(); ++t)
+      CHECK(ca.models[m].params[t].data == cb.models[m].params[t].data);
+    REQUIRE(ca.models[m].buffers.size() == cb.models[m].buffers.size());
+    for (size_t t = 0; t < ca.models[m].buffers.size(); ++t)
+      CHECK(ca.models[m].buffers[t].data == cb.models[m].buffers[t].data);
+  }
+}
+
 std::vector<std::vector<int>> cw10_seen() {
   std::vector<std::vector<int>> seen;
   for (int s = 0; s < 10; ++s) {
@@ -293,17 +307,7 @@ TEST_CASE(
     CHECK(json::dump(a.at("success_matrix")) == json::dump(b.at("success_matrix")));
     // every model of the last checkpoint, the GAN's critic and BatchNorm statistics included
     const CheckpointData ca = load_checkpoint(whole + "/checkpoints/stage-010.tdgrc");
-    const CheckpointData cb = load_checkpoint(part + "/checkpoints/stage-010.tdgrc");
-    REQUIRE(ca.models.size() == cb.models.size());
-    for (size_t m = 0; m < ca.models.size(); ++m) {
-      CAPTURE(ca.models[m].name);
-      REQUIRE(ca.models[m].params.size() == cb.models[m].params.size());
-      for (size_t t = 0; t < ca.models[m].params.size(); ++t)
-        CHECK(ca.models[m].params[t].data == cb.models[m].params[t].data);
-      REQUIRE(ca.models[m].buffers.size() == cb.models[m].buffers.size());
-      for (size_t t = 0; t < ca.models[m].buffers.size(); ++t)
-        CHECK(ca.models[m].buffers[t].data == cb.models[m].buffers[t].data);
-    }
+    check_same_models(ca, load_checkpoint(part + "/checkpoints/stage-010.tdgrc"));
     bool has_critic = false;
     for (const ModelState& m : ca.models)
       has_critic = has_critic || m.name.find("critic") != std::string::npos;
@@ -329,14 +333,7 @@ TEST_CASE(
     const json::Value a = to_json(run_training(one, RunOptions{a_dir, false, true, 0}));
     const json::Value b = to_json(run_training(four, RunOptions{b_dir, false, true, 0}));
     CHECK(json::dump(a.at("success_matrix")) == json::dump(b.at("success_matrix")));
-    const CheckpointData ca = load_checkpoint(a_dir + "/checkpoints/stage-010.tdgrc");
-    const CheckpointData cb = load_checkpoint(b_dir + "/checkpoints/stage-010.tdgrc");
-    REQUIRE(ca.models.size() == cb.models.size());
-    for (size_t m = 0; m < ca.models.size(); ++m) {
-      CAPTURE(ca.models[m].name);
-      REQUIRE(ca.models[m].params.size() == cb.models[m].params.size());
-      for (size_t t = 0; t < ca.models[m].params.size(); ++t)
-        CHECK(ca.models[m].params[t].data == cb.models[m].params[t].data);
-    }
+    check_same_models(load_checkpoint(a_dir + "/checkpoints/stage-010.tdgrc"),
+                      load_checkpoint(b_dir + "/checkpoints/stage-010.tdgrc"));
   }
 }

@@ -145,24 +145,39 @@ TEST_CASE("team product: the default tuning keeps small products whole") {
   CHECK(team.shared_sections() == 1);
 }
 
+namespace {
+// A small U-net's layout (horizon 8, 5 state channels, 3 condition channels, width 16 x 1,2) and a fixed
+// training batch of B windows for it: one-hot conditions by row, trajectory times 3 apart.
+struct SmallUnetBatch {
+  diffusion::TemporalUnetConfig cfg;
+  diffusion::MatF x, cond;
+  std::vector<double> traj;
+  SmallUnetBatch(int B, bool attention) {
+    cfg.horizon = 8;
+    cfg.state_channels = 5;
+    cfg.cond_channels = 3;
+    cfg.dim = 16;
+    cfg.dim_mults = {1, 2};
+    cfg.attention = attention;
+    Rng data_rng(7);
+    x = random_matrix<float>(B, cfg.state_channels * cfg.horizon, data_rng);
+    cond = diffusion::MatF::Zero(B, cfg.cond_channels);
+    traj.resize(static_cast<size_t>(B));
+    for (int b = 0; b < B; ++b) {
+      cond(b, b % cfg.cond_channels) = 1;
+      traj[static_cast<size_t>(b)] = b * 3;
+    }
+  }
+};
+}  // namespace
+
 TEST_CASE("team: a U-net trained on 1, 2 or 3 threads ends with the same weights, bit for bit") {
   const nn::ScopedTeamTuning tuning(kSplitEverything);
-  diffusion::TemporalUnetConfig cfg;
-  cfg.horizon = 8;
-  cfg.state_channels = 5;
-  cfg.cond_channels = 3;
-  cfg.dim = 16;
-  cfg.dim_mults = {1, 2};
-  cfg.attention = true;
-  const int B = 16;  // 8 x 16 = 128 columns at the top level: split by columns there, by rows below
-  Rng data_rng(7);
-  const diffusion::MatF x = random_matrix<float>(B, cfg.state_channels * cfg.horizon, data_rng);
-  diffusion::MatF cond = diffusion::MatF::Zero(B, cfg.cond_channels);
-  std::vector<double> traj(B);
-  for (int b = 0; b < B; ++b) {
-    cond(b, b % cfg.cond_channels) = 1;
-    traj[static_cast<size_t>(b)] = b * 3;
-  }
+  // 8 x 16 = 128 columns at the top level: split by columns there, by rows below
+  SmallUnetBatch batch(16, true);
+  const diffusion::TemporalUnetConfig& cfg = batch.cfg;
+  const diffusion::MatF &x = batch.x, &cond = batch.cond;
+  const std::vector<double>& traj = batch.traj;
   diffusion::DiffusionConfig dc;
   dc.timesteps = 50;
   std::vector<nn::Matrix<float>> reference;
@@ -197,21 +212,10 @@ struct ShardedRun {
 // A small U-net trained 3 steps on a fixed batch of 12, by train_step_sharded with `shards` shards on a
 // team of `threads` (0: no team), or by train_step (shards 0).
 ShardedRun train_small_unet(int shards, int threads, long long* shared_sections = nullptr) {
-  diffusion::TemporalUnetConfig cfg;
-  cfg.horizon = 8;
-  cfg.state_channels = 5;
-  cfg.cond_channels = 3;
-  cfg.dim = 16;
-  cfg.dim_mults = {1, 2};
-  const int B = 12;
-  Rng data_rng(7);
-  const diffusion::MatF x = random_matrix<float>(B, cfg.state_channels * cfg.horizon, data_rng);
-  diffusion::MatF cond = diffusion::MatF::Zero(B, cfg.cond_channels);
-  std::vector<double> traj(B);
-  for (int b = 0; b < B; ++b) {
-    cond(b, b % cfg.cond_channels) = 1;
-    traj[static_cast<size_t>(b)] = b * 3;
-  }
+  SmallUnetBatch batch(12, false);
+  const diffusion::TemporalUnetConfig& cfg = batch.cfg;
+  const diffusion::MatF &x = batch.x, &cond = batch.cond;
+  const std::vector<double>& traj = batch.traj;
   diffusion::DiffusionConfig dc;
   dc.timesteps = 50;
   diffusion::TemporalUnet<float> net(cfg, 11);

@@ -208,19 +208,22 @@ void check_inputs(const Denoiser<float>& net, const MatF& x0, const MatF* cond,
 }
 }  // namespace
 
-float GaussianDiffusion::accumulate_gradients(Denoiser<float>& net, const MatF& x0, const MatF* cond,
-                                              const std::vector<double>* traj_t, Rng& rng, float grad_scale) {
-  check_inputs(net, x0, cond, traj_t, "train_step");
-  const Eigen::Index B = x0.rows();
+void GaussianDiffusion::draw_noised_batch(const MatF& x0, Rng& rng) {
   x0n_ = x0;
   normalizer_.encode(x0n_);
-  t_.resize(static_cast<size_t>(B));
+  t_.resize(static_cast<size_t>(x0.rows()));
   const int T = cfg_.timesteps;
   for (double& t : t_) t = static_cast<double>(std::min(T - 1, static_cast<int>(rng.uniform() * T)));
   NormalStream normal(rng.next_u64());
-  nn::ensure_shape(noise_, B, x0.cols());
+  nn::ensure_shape(noise_, x0.rows(), x0.cols());
   normal.fill(noise_);
   q_sample(x0n_, t_, noise_, xt_);
+}
+
+float GaussianDiffusion::accumulate_gradients(Denoiser<float>& net, const MatF& x0, const MatF* cond,
+                                              const std::vector<double>* traj_t, Rng& rng, float grad_scale) {
+  check_inputs(net, x0, cond, traj_t, "train_step");
+  draw_noised_batch(x0, rng);
   DenoiserInput<float> in;
   in.x = &xt_;
   in.t = &t_;
@@ -251,16 +254,7 @@ float GaussianDiffusion::train_step_sharded(Denoiser<float>& net, std::vector<Sh
   if (S > B)
     throw std::invalid_argument("train_step_sharded: " + std::to_string(S) + " shards of a batch of " +
                                 std::to_string(B) + " (expected at most the batch size)");
-  // The whole batch's draws, in train_step's order.
-  x0n_ = x0;
-  normalizer_.encode(x0n_);
-  t_.resize(static_cast<size_t>(B));
-  const int T = cfg_.timesteps;
-  for (double& t : t_) t = static_cast<double>(std::min(T - 1, static_cast<int>(rng.uniform() * T)));
-  NormalStream normal(rng.next_u64());
-  nn::ensure_shape(noise_, B, x0.cols());
-  normal.fill(noise_);
-  q_sample(x0n_, t_, noise_, xt_);
+  draw_noised_batch(x0, rng);  // the whole batch's, in train_step's order
   target_for(x0n_, noise_, t_, target_);
   const nn::ParamList<float>& master = opt.params();  // kept lists: building one allocates
   shards_.resize(static_cast<size_t>(S));

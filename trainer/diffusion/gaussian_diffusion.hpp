@@ -181,6 +181,9 @@ class GaussianDiffusion {
   float loss_and_grad(const MatF& pred, const MatF& target, MatF* grad) const;
   // What the net is trained to output for clean x0, noise and steps t (per row).
   void target_for(const MatF& x0, const MatF& noise, const std::vector<double>& t, MatF& target) const;
+  // A training batch's draws from rng, in train_step's order: x0n_ (x0 normalised), t_, noise_ and the
+  // noised xt_.
+  void draw_noised_batch(const MatF& x0, Rng& rng);
   void sample_chunk(Denoiser<float>& net, int begin, int end, const MatF* cond,
                     const std::vector<double>* traj_t, const SampleOptions& opt, MatF& out) const;
 

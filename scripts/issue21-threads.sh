@@ -1,0 +1,46 @@
+#!/usr/bin/env bash
+# Issue 21's speed-up of whole runs by thread count: CW10 t-DGR, seed 1, on the calibrated scenes'
+# demonstrations (scripts/issue20-experiments.sh makes them and the 2-thread default run
+# runs/tdgr20-s1), at the quick preset on 1, 2 and 4 threads and at the default preset on 1. Every run
+# of a preset must give the same numbers (the splits are bit-identical); the table prints each run's
+# wall time and whether its success matrix and exported policy and generator equal the first one's. Run it on an
+# otherwise idle machine: wall time is the measure. PARTS="quick default" picks.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+data=runs/cw10-r3.tdgrd
+[ -f "$data" ] || { echo "issue21-threads.sh: $data missing (run scripts/issue20-experiments.sh first)" >&2; exit 1; }
+D="--data $data --benchmark cw10 --method tdgr --seed 1"
+parts="${PARTS:-quick default}"
+runs=()
+for part in $parts; do
+  case "$part" in
+    quick)
+      for t in ${QUICK_THREADS:-1 2 4}; do
+        scripts/experiment.sh runs/q21-t$t --preset quick --threads "$t" $D
+        runs+=("runs/q21-t$t")
+      done ;;
+    default)
+      scripts/experiment.sh runs/tdgr20-t1-s1 --preset default --threads 1 $D
+      runs+=(runs/tdgr20-s1 runs/tdgr20-t1-s1) ;;
+    *) echo "issue21-threads.sh: unknown part '$part' (expected quick or default)" >&2; exit 1 ;;
+  esac
+done
+for r in "${runs[@]}"; do
+  [ -f "$r/export/policy.tdgrp" ] || build/release/trainer/tdgr export --run "$r" > /dev/null
+done
+python3 - "${runs[@]}" <<'PY'
+import hashlib, json, os, sys
+first = {}
+print(f"{'run':<22} {'preset':<8} {'threads':>7} {'wall s':>8} {'learner s':>9} {'generator s':>11} {'success':>8}  same as first")
+for run in sys.argv[1:]:
+    m = json.load(open(os.path.join(run, "metrics.json")))
+    c = json.load(open(os.path.join(run, "config.json")))
+    preset = c.get("preset", "?")
+    digest = [hashlib.sha256(open(os.path.join(run, "export", f), "rb").read()).hexdigest()
+              for f in ("policy.tdgrp", "generator.tdgrg")]
+    key = (json.dumps(m["success_matrix"]), digest)
+    same = first.setdefault(preset, key) == key
+    t = m["timing_s"]
+    print(f"{run:<22} {preset:<8} {c['threads']:>7} {t['total']:>8.0f} {t['learner']:>9.0f} {t['generator']:>11.0f} "
+          f"{100 * m['average_success']:>7.1f}%  {'yes' if same else 'NO'}")
+PY
