@@ -4,7 +4,9 @@
 # default preset, 3 seeds each, and each final policy exported and run by tdgr-run with both
 # first-observation modes. Resumable: a finished run is skipped, a stopped one resumed
 # (scripts/experiment.sh pins the binary each used). About 25-45 minutes a t-DGR run on 2 cores,
-# 5 minutes a multitask run. STEP=tdgr|multitask picks one part, SEEDS="1 2" some seeds.
+# 5 minutes a multitask run. STEP=tdgr|multitask|fresh picks one part, SEEDS="1 2" some seeds; fresh
+# (not in the default set) is t-DGR on demonstrations collected and evaluated with fresh first
+# observations, the diagnostic beside Meta-World's (the default).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 tdgr=build/release/trainer/tdgr
@@ -38,5 +40,14 @@ if want tdgr; then
   for s in ${SEEDS:-1 2 3}; do
     scripts/experiment.sh runs/tdgr20-s$s --method tdgr --seed "$s" $D
     runtime_check runs/tdgr20-s$s
+  done
+fi
+if [ "$step" = fresh ]; then
+  fresh=runs/cw10-r3-fresh.tdgrd
+  [ -f "$fresh" ] || "$tdgr" collect --out "$fresh" --per-task 100 --seed 1 --reset-obs fresh
+  for s in ${SEEDS:-1}; do
+    scripts/experiment.sh runs/tdgr20fresh-s$s --method tdgr --seed "$s" --reset-obs fresh \
+      --data "$fresh" --preset default --benchmark cw10
+    runtime_check runs/tdgr20fresh-s$s
   done
 fi
