@@ -3,8 +3,10 @@
 # demonstrations (scripts/issue20-experiments.sh makes them and the 2-thread default run
 # runs/tdgr20-s1), at the quick preset on 1, 2 and 4 threads and at the default preset on 1. Every run
 # of a preset must give the same numbers (the splits are bit-identical); the table prints each run's
-# wall time and whether its success matrix and exported policy and generator equal the first one's. Run it on an
-# otherwise idle machine: wall time is the measure. PARTS="quick default" picks.
+# wall time and whether its success matrix and exported policy and generator (exported under one name,
+# so only the weights can differ) equal the first one's. Run it on an
+# otherwise idle machine: wall time is the measure. PARTS="quick quick-one-core default" picks (the
+# default: quick and default); quick-one-core is --threads 1 under taskset on one CPU.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 data=runs/cw10-r3.tdgrd
@@ -19,14 +21,22 @@ for part in $parts; do
         scripts/experiment.sh runs/q21-t$t --preset quick --threads "$t" $D
         runs+=("runs/q21-t$t")
       done ;;
+    quick-one-core)  # --threads 1 still trains the learner and the generator side by side: one core
+      taskset -c 0 scripts/experiment.sh runs/q21-t1-core1 --preset quick --threads 1 $D
+      runs+=(runs/q21-t1-core1) ;;
     default)
       scripts/experiment.sh runs/tdgr20-t1-s1 --preset default --threads 1 $D
       runs+=(runs/tdgr20-s1 runs/tdgr20-t1-s1) ;;
-    *) echo "issue21-threads.sh: unknown part '$part' (expected quick or default)" >&2; exit 1 ;;
+    *) echo "issue21-threads.sh: unknown part '$part' (expected quick, quick-one-core or default)" >&2; exit 1 ;;
   esac
 done
+# Each run exported through one link name, so the files' provenance (the run's path) is the same and
+# the bytes compare the weights: RUN/export-same-name/.
+cmp_dir="$(mktemp -d)"
+trap 'rm -rf "$cmp_dir"' EXIT
 for r in "${runs[@]}"; do
-  [ -f "$r/export/policy.tdgrp" ] || build/release/trainer/tdgr export --run "$r" > /dev/null
+  ln -sfn "$PWD/$r" "$cmp_dir/run"
+  build/release/trainer/tdgr export --run "$cmp_dir/run" --out "$PWD/$r/export-same-name" > /dev/null
 done
 python3 - "${runs[@]}" <<'PY'
 import hashlib, json, os, sys
@@ -36,7 +46,7 @@ for run in sys.argv[1:]:
     m = json.load(open(os.path.join(run, "metrics.json")))
     c = json.load(open(os.path.join(run, "config.json")))
     preset = c.get("preset", "?")
-    digest = [hashlib.sha256(open(os.path.join(run, "export", f), "rb").read()).hexdigest()
+    digest = [hashlib.sha256(open(os.path.join(run, "export-same-name", f), "rb").read()).hexdigest()
               for f in ("policy.tdgrp", "generator.tdgrg")]
     key = (json.dumps(m["success_matrix"]), digest)
     same = first.setdefault(preset, key) == key
