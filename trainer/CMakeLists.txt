@@ -41,6 +41,7 @@ add_library(tdgr_trainer STATIC
   replay/replay_budget.cpp
   replay/replay_plan.cpp
   replay/window_generator.cpp
+  replay/spread_anchor.cpp
   replay/task_standardizer.cpp
   replay/oracle_replay.cpp
   replay/replay_fidelity.cpp

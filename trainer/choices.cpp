@@ -43,6 +43,16 @@ const ChoiceSet<WindowNorm>& choice_set() {
 }
 
 template <>
+const ChoiceSet<ReplaySpread>& choice_set() {
+  static const ChoiceSet<ReplaySpread> s{
+      "--replay-spread",
+      "replay spread",
+      {{ReplaySpread::Anchor, "anchor", "each replayed task's variety set back to its data's"},
+       {ReplaySpread::Free, "free", "the generator's samples as they come"}}};
+  return s;
+}
+
+template <>
 const ChoiceSet<LrSchedule>& choice_set() {
   static const ChoiceSet<LrSchedule> s{
       "--lr-schedule",

@@ -19,6 +19,8 @@ enum class Sampler { DDPM, DDIM };
 // What the diffusion net predicts (diffusion/gaussian_diffusion.hpp says why there are three).
 enum class Prediction { Epsilon, X0, V };
 enum class WindowNorm { Task, None };
+// What replay does to the variety of generated windows (replay/spread_anchor.hpp).
+enum class ReplaySpread { Anchor, Free };
 // The learner's lr over a stage (train_loop.hpp).
 enum class LrSchedule { Constant, Cosine };
 enum class ReplaySource { Generator, Oracle, Buffer };
@@ -50,6 +52,8 @@ template <>
 const ChoiceSet<Prediction>& choice_set();
 template <>
 const ChoiceSet<WindowNorm>& choice_set();
+template <>
+const ChoiceSet<ReplaySpread>& choice_set();
 template <>
 const ChoiceSet<LrSchedule>& choice_set();
 template <>

@@ -151,6 +151,11 @@ const std::vector<ConfigField> kFields = {
     // runs before the option replayed raw generated windows
     F{"replay", "window_norm", choice_member<&R::replay, &ReplaySettings::window_norm>(), "--window-norm",
       "generator windows (task: standardised per task and channel; none: raw)", "\"none\""},
+    // runs before the option replayed the generator's samples as they came
+    F{"replay", "spread", choice_member<&R::replay, &ReplaySettings::spread>(), "--replay-spread",
+      "tdgr, dgr: generated windows (anchor: each task's variety rescaled to its data's; free: as "
+      "sampled)",
+      "\"free\""},
     F{"replay", "source", choice_member<&R::replay, &ReplaySettings::source>(), "--replay",
       "tdgr, dgr: the replay (oracle: stored real trajectories, a diagnostic; buffer: the oracle's replay "
       "from "

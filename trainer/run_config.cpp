@@ -23,6 +23,7 @@ struct PresetRow {
   int ddim_steps;
   Prediction prediction;
   WindowNorm window_norm;
+  ReplaySpread spread;
   int gan_width_divisor;  // --generator gan: the reference's widths 256 .. 2048 divided by this
 };
 // The one preset table. smoke: seconds, for CI. quick: minutes. default: the laptop CW10 run (multitask
@@ -38,14 +39,15 @@ struct PresetRow {
 using LR = LrSchedule;
 using P = Prediction;
 using WN = WindowNorm;
+using RS = ReplaySpread;
 constexpr PresetRow kPresets[] = {
-    {"smoke", 4, 1, 1, 2, LR::Cosine, "tiny", 20, 20, 8, 1e-3, Sampler::DDIM, 4, P::X0, WN::Task, 16},
+    {"smoke", 4, 1, 1, 2, LR::Cosine, "tiny", 20, 20, 8, 1e-3, Sampler::DDIM, 4, P::X0, WN::Task, RS::Anchor, 16},
     {"quick", 100, 5, 5, 20, LR::Cosine, "small", 1000, 2000, 32, 3e-4, Sampler::DDIM, 20, P::X0, WN::Task,
-     1},
+     RS::Anchor, 1},
     {"default", 100, 30, 30, 100, LR::Cosine, "small", 8000, 12000, 32, 6e-4, Sampler::DDIM, 50, P::X0,
-     WN::Task, 1},
+     WN::Task, RS::Anchor, 1},
     {"paper", 100, 250, 500, 100, LR::Constant, "paper", 10000, 50000, 64, 1e-4, Sampler::DDPM, 50,
-     P::Epsilon, WN::None, 1},
+     P::Epsilon, WN::None, RS::Free, 1},
 };
 }  // namespace
 
@@ -101,6 +103,7 @@ RunConfig preset_config(const std::string& preset) {
     c.replay.ddim_steps = p.ddim_steps;
     c.replay.prediction = p.prediction;
     c.replay.window_norm = p.window_norm;
+    c.replay.spread = p.spread;
     for (int& w : c.replay.gan_hidden) w /= p.gan_width_divisor;
     return c;
   }

@@ -87,6 +87,9 @@ struct ReplaySettings {
   // task: standardise each task's windows per channel before diffusion (replay/task_standardizer.hpp);
   // none: raw states (the reference, and every run made before the option existed)
   WindowNorm window_norm = WindowNorm::Task;
+  // anchor: rescale each replayed task's generated windows to the variety its real data had
+  // (replay/spread_anchor.hpp); free: as sampled (the reference, and every run before the option)
+  ReplaySpread spread = ReplaySpread::Anchor;
   // generator: replay what the generator generates (the methods); oracle: replay stored real
   // trajectories of the earlier tasks through the same budget and labelling, a diagnostic ceiling
   ReplaySource source = ReplaySource::Generator;

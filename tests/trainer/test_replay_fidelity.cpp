@@ -10,6 +10,7 @@
 #include "trainer/collect.hpp"
 #include "trainer/replay/oracle_replay.hpp"
 #include "trainer/replay/replay_fidelity.hpp"
+#include "trainer/replay/spread_anchor.hpp"
 #include "trainer/replay/task_standardizer.hpp"
 #include "trainer/replay/window_generator.hpp"
 #include "trainer/stream.hpp"
@@ -172,4 +173,112 @@ TEST_CASE("oracle replay: whole real trajectories of earlier stages, at least th
   // the current stage's data is not replayed: push is not before stage 1
   CHECK_THROWS_WITH(oracle_replay_inputs(ds, stages, 1, {6}, 10, 7),
                     doctest::Contains("no stored trajectory"));
+}
+
+namespace {
+// Each window's deviation from the mean of the windows at its start (its task's), times `factor`.
+WindowSet shrunk(const WindowSet& real, float factor) {
+  const WindowSet m = mean_windows(real);
+  WindowSet s = real;
+  s.x = m.x + factor * (real.x - m.x);
+  return s;
+}
+}  // namespace
+
+TEST_CASE("spread anchor: a shrunk replay gets the data's variety back, a mean window stays the mean") {
+  const Dataset& ds = demos(1);
+  std::vector<int> push_wall;
+  const std::vector<int> ti = trajectory_task_indices(ds);
+  for (size_t i = 0; i < ti.size(); ++i)
+    if (ti[i] == kPushWall) push_wall.push_back(static_cast<int>(i));
+  SpreadAnchor anchor;
+  anchor.fit_new_tasks(ds, {push_wall[0]});  // one trajectory has no within-timestep spread: not fitted
+  CHECK_FALSE(anchor.fitted(kPushWall));
+  anchor.fit_new_tasks(ds, push_wall);
+  CHECK(anchor.fitted(kPushWall));
+  CHECK_FALSE(anchor.fitted(6));
+  CHECK(anchor.within()(kPushWall, 4) > 0.005f);  // the puck's x varies between episodes
+  CHECK(anchor.within()(kPushWall, 4) < anchor.pooled()(kPushWall, 4));  // and more over a trajectory
+
+  const FidelityProbe p = make_fidelity_probe(demos(101), ds, kPushWall, 16, 12, 8);
+  const double real = measure_fidelity(p, p.training, true).spread_ratio;
+  WindowSet w = shrunk(p.training, 0.3f);
+  CHECK(measure_fidelity(p, w, true).spread_ratio == doctest::Approx(0.3 * real).epsilon(0.01));
+  const WindowSet means = mean_windows(w);
+  anchor.apply(w, true);
+  CHECK(measure_fidelity(p, w, true).spread_ratio == doctest::Approx(real).epsilon(0.1));
+  CHECK((mean_windows(w).x - means.x).cwiseAbs().maxCoeff() < 1e-5f);  // the behaviour is the generator's
+  // the gain is bounded: a nearly collapsed replay is not blown up from its rounding noise
+  WindowSet nearly = shrunk(p.training, 0.01f);
+  anchor.apply(nearly, true);
+  CHECK(measure_fidelity(p, nearly, true).spread_ratio == doctest::Approx(0.04 * real).epsilon(0.05));
+  // a replay of the mean window has no variety to rescale: the anchor cannot make the collapse pass
+  WindowSet collapsed = mean_windows(p.held_out);
+  anchor.apply(collapsed, true);
+  CHECK(measure_fidelity(p, collapsed, true).spread_ratio < 0.01);
+  // untimed (DGR): the pooled spread is the target, every window one group
+  WindowSet pooled = p.training;
+  pooled.x = pooled.x.rowwise() - pooled.x.colwise().mean();
+  pooled.x = 0.3f * pooled.x;
+  pooled.x = pooled.x.rowwise() + p.training.x.colwise().mean();
+  const double before = measure_fidelity(p, pooled, false).spread_ratio;
+  anchor.apply(pooled, false);
+  CHECK(measure_fidelity(p, pooled, false).spread_ratio > 2.5 * before);
+  // rows of a task without a fit, and groups of one window, are left as they are
+  WindowSet other = shrunk(p.training, 0.3f);
+  for (int& k : other.task) k = 6;
+  const WindowSet other_before = other;
+  anchor.apply(other, true);
+  CHECK((other.x.array() == other_before.x.array()).all());
+  WindowSet one = select_task_windows(shrunk(p.training, 0.3f), kPushWall, 1);
+  const WindowSet one_before = one;
+  anchor.apply(one, true);
+  CHECK((one.x.array() == one_before.x.array()).all());
+  // a checkpoint's values are checked
+  nn::Matrix<float> bad = anchor.within();
+  bad(kPushWall, 3) = -1;
+  CHECK_THROWS_WITH(anchor.set(bad, anchor.pooled(), anchor.frames(), "ckpt"),
+                    doctest::Contains("task 1, channel 3"));
+  nn::Matrix<float> unseen = anchor.within();
+  unseen(6, 0) = 0.1f;
+  CHECK_THROWS(anchor.set(unseen, anchor.pooled(), anchor.frames(), "ckpt"));
+}
+
+TEST_CASE("window generator: an anchoring generator rescales its samples and round-trips its anchor") {
+  const Dataset& ds = demos(1);
+  GeneratorTraining gt;
+  gt.diffusion.timesteps = 50;
+  gt.diffusion.clip_range = 5;
+  gt.batch_size = 8;
+  gt.standardize = true;
+  gt.anchor_spread = true;
+  WindowGenerator g = make_unet_generator("tiny", 16, true, gt, 3);
+  std::vector<int> all(ds.trajectories.size());
+  for (size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
+  g.record_real(ds, all);
+  CHECK(g.spread_anchor().fitted(kPushWall));
+  CHECK(g.spread_anchor().fitted(6));
+  g.train(make_windows(ds, all, 16), 4, 11, nullptr);
+  diffusion::SampleOptions so;
+  so.sampler = diffusion::Sampler::DDIM;
+  so.ddim_steps = 4;
+  so.seed = 9;
+  const std::vector<int> tasks(8, kPushWall);
+  const std::vector<double> starts(8, 0.0);
+  const WindowSet a = g.sample(tasks, starts, so);
+  // the same noise without the anchor: the anchor's own arithmetic on that set
+  GeneratorTraining free = gt;
+  free.anchor_spread = false;
+  WindowGenerator f = make_unet_generator("tiny", 16, true, free, 3);
+  f.record_real(ds, all);
+  f.train(make_windows(ds, all, 16), 4, 11, nullptr);
+  WindowSet b = f.sample(tasks, starts, so);
+  CHECK_FALSE((a.x.array() == b.x.array()).all());
+  g.spread_anchor().apply(b, true);
+  CHECK((a.x.array() == b.x.array()).all());
+  const ModelState st = g.save_state("generator");
+  WindowGenerator h = make_unet_generator("tiny", 16, true, gt, 99);
+  h.load_state(st, "test");
+  CHECK((h.sample(tasks, starts, so).x.array() == a.x.array()).all());
+  CHECK_THROWS_WITH(f.load_state(st, "ckpt"), doctest::Contains("buffers"));
 }

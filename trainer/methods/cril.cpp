@@ -38,7 +38,10 @@ WindowGenerator make_start_generator(const RunConfig& cfg) {
   auto net = std::make_unique<diffusion::MlpDenoiser<float>>(m);
   Rng rng(derive_seed(cfg.seed, "cril/start/init"));
   net->init(rng);
-  return WindowGenerator(std::move(net), replay_generator_training(cfg));
+  GeneratorTraining g = replay_generator_training(cfg);
+  // The anchor's spreads are of whole trajectories; this generator makes first states only.
+  g.anchor_spread = false;
+  return WindowGenerator(std::move(net), g);
 }
 
 LearnerConfig dynamics_config(const RunConfig& cfg) {

@@ -23,6 +23,7 @@ GeneratorTraining replay_generator_training(const RunConfig& cfg) {
   // them; +-5 sd keeps what the data holds and still stops a runaway sample.
   g.standardize = cfg.replay.window_norm == WindowNorm::Task;
   if (g.standardize) g.diffusion.clip_range = kStandardizedClipRange;
+  g.anchor_spread = cfg.replay.spread == ReplaySpread::Anchor;
   g.lr = cfg.replay.gen_lr;
   g.batch_size = cfg.replay.gen_batch_size;
   g.shards = cfg.replay.gen_shards;

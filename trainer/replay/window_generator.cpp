@@ -95,6 +95,7 @@ void WindowGenerator::record_real(const Dataset& ds, const std::vector<int>& tra
     m = std::max(m, ds.trajectories[t].length);
   }
   if (cfg_.standardize) standardizer_.fit_new_tasks(ds, trajectories);
+  if (cfg_.anchor_spread) anchor_.fit_new_tasks(ds, trajectories);
 }
 
 std::vector<int> WindowGenerator::seen_tasks() const {
@@ -201,6 +202,7 @@ WindowSet WindowGenerator::sample(const std::vector<int>& tasks, const std::vect
             .sample(ema_model(), static_cast<int>(n), &w.cond, time_conditioned() ? &w.start : nullptr, opt)
             .x;
   if (cfg_.standardize) standardizer_.decode(w);
+  if (cfg_.anchor_spread) anchor_.apply(w, time_conditioned());
   return w;
 }
 
@@ -227,6 +229,11 @@ ModelState WindowGenerator::save_state(const std::string& name) {
     s.buffers.push_back(tensor_of("standardize/mean", standardizer_.mean()));
     s.buffers.push_back(tensor_of("standardize/scale", standardizer_.scale()));
   }
+  if (cfg_.anchor_spread) {
+    s.buffers.push_back(tensor_of("spread/within", anchor_.within()));
+    s.buffers.push_back(tensor_of("spread/pooled", anchor_.pooled()));
+    s.buffers.push_back(tensor_of("spread/frames", anchor_.frames()));
+  }
   return s;
 }
 
@@ -234,12 +241,13 @@ void WindowGenerator::load_state(const ModelState& s, const std::string& source)
   restore_model(s, net_->params(), &opt_, source);
   const std::string where = source + ": model '" + s.name + "'";
   const nn::ParamList<float> params = net_->params();
-  const size_t expected = params.size() + 1 + (cfg_.standardize ? 2 : 0);
+  const size_t expected = params.size() + 1 + (cfg_.standardize ? 2 : 0) + (cfg_.anchor_spread ? 3 : 0);
   if (s.buffers.size() != expected)
     throw std::runtime_error(where + ": buffers: expected " + std::to_string(expected) +
-                             (cfg_.standardize ? " tensors (EMA weights, lengths and standardisation)"
-                                               : " tensors (EMA weights and lengths)") +
-                             ", found " + std::to_string(s.buffers.size()));
+                             " tensors (EMA weights, lengths" +
+                             (cfg_.standardize ? ", standardisation" : "") +
+                             (cfg_.anchor_spread ? ", spread anchor" : "") + "), found " +
+                             std::to_string(s.buffers.size()));
   for (size_t i = 0; i < params.size(); ++i) {
     if (s.buffers[i].name != "ema/" + params[i]->name)
       throw std::runtime_error(where + ": buffer " + std::to_string(i) + ": expected 'ema/" +
@@ -259,6 +267,18 @@ void WindowGenerator::load_state(const ModelState& s, const std::string& source)
         throw std::runtime_error(
             where + ": standardisation: task " + std::to_string(k) +
             (max_length_[k] > 0 ? " was seen but has no fit" : " has a fit but was never seen"));
+  }
+  if (cfg_.anchor_spread) {
+    const size_t at = params.size() + 1 + (cfg_.standardize ? 2 : 0);
+    nn::Matrix<float> within(kNumTasks, kObsDim), pooled(kNumTasks, kObsDim), frames(1, kNumTasks);
+    copy_into(s.buffers[at], within, where);
+    copy_into(s.buffers[at + 1], pooled, where);
+    copy_into(s.buffers[at + 2], frames, where);
+    anchor_.set(within, pooled, frames, where);
+    for (int k = 0; k < kNumTasks; ++k)
+      if (anchor_.fitted(k) && max_length_[k] == 0)
+        throw std::runtime_error(where + ": spread anchor: task " + std::to_string(k) +
+                                 " has a fit but was never seen");
   }
   ema_net_stale_ = true;
 }

@@ -23,6 +23,7 @@
 #include "trainer/diffusion/ema.hpp"
 #include "trainer/diffusion/gaussian_diffusion.hpp"
 #include "trainer/diffusion/temporal_unet.hpp"
+#include "trainer/replay/spread_anchor.hpp"
 #include "trainer/replay/task_standardizer.hpp"
 #include "trainer/replay/windows.hpp"
 #include "trainer/thread_team.hpp"
@@ -36,6 +37,8 @@ struct GeneratorTraining {
   int batch_size = 32;
   // Standardise each task's windows per channel before diffusion (replay/task_standardizer.hpp).
   bool standardize = false;
+  // Rescale each replayed task's variety to the data's after sampling (replay/spread_anchor.hpp).
+  bool anchor_spread = false;
   // 1: each step is one pass over the batch, its larger products split over the team; S > 1: the batch
   // is cut into S shards, each a whole pass on its own replica of the net, run as the team's parts and
   // summed in order (GaussianDiffusion::train_step_sharded). Either way the results do not depend on
@@ -53,11 +56,13 @@ class WindowGenerator {
   long long steps() const { return opt_.steps(); }
   long long num_params() const { return nn::count_params(net_->params()); }
 
-  // Records the longest of these real trajectories per task and, when standardising, fits the
-  // standardisation of every task met here for the first time.
+  // Records the longest of these real trajectories per task and, when standardising (anchoring), fits
+  // the standardisation (the spread anchor) of every task met here for the first time.
   void record_real(const Dataset& ds, const std::vector<int>& trajectories);
   bool standardizes() const { return cfg_.standardize; }
   const TaskStandardizer& standardizer() const { return standardizer_; }
+  bool anchors_spread() const { return cfg_.anchor_spread; }
+  const SpreadAnchor& spread_anchor() const { return anchor_; }
   // 0 for a task the generator has not seen.
   int max_length(int task) const { return max_length_[static_cast<size_t>(task)]; }
   std::vector<int> seen_tasks() const;
@@ -78,14 +83,16 @@ class WindowGenerator {
 
   // Windows of the given tasks, from the EMA weights; starts are the trajectory timesteps to condition
   // on (ignored, and may be empty, without time conditioning). The result's start and task are filled.
+  // When anchoring, each task's variety is set back to the data's over the windows sampled together
+  // at the same (task, start) (replay/spread_anchor.hpp).
   WindowSet sample(const std::vector<int>& tasks, const std::vector<double>& starts,
                    const diffusion::SampleOptions& opt);
 
   // The EMA model's average diffusion loss on `data` (the paper's figure 4), reproducible from seed.
   double average_loss(const WindowSet& data, std::uint64_t seed, int repeats = 1);
 
-  // Weights, Adam state, EMA shadow, lengths and (when standardising) the standardisation, as one
-  // checkpoint model.
+  // Weights, Adam state, EMA shadow, lengths, (when standardising) the standardisation and (when
+  // anchoring) the spread anchor, as one checkpoint model.
   ModelState save_state(const std::string& name);
   void load_state(const ModelState& state, const std::string& source);
 
@@ -102,6 +109,7 @@ class WindowGenerator {
   bool ema_net_stale_ = true;
   std::array<int, kNumTasks> max_length_{};
   TaskStandardizer standardizer_;
+  SpreadAnchor anchor_;
   ThreadTeam* team_ = nullptr;
   std::vector<diffusion::ShardReplica> replicas_;  // the nets of shards 1 .. S-1 (shard 0: net_)
 };
