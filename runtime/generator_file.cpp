@@ -219,8 +219,10 @@ Status load_generator(const void* data, std::size_t size, GeneratorInfo* out) {
       return Status::error(bad, "architecture: expected 'wgan_gp' in schema_version %u, found '%s'", version,
                            g->architecture()->c_str());
     if (!g->gan()) return Status::error(bad, "gan: missing (architecture wgan_gp)");
-    if (g->unet() || g->schedule() || g->standardization() || g->normalization())
-      return Status::error(bad, "wgan_gp: unet, schedule, normalization and standardization must be absent");
+    if (g->unet() || g->schedule() || g->standardization() || g->normalization() || g->spread_anchor())
+      return Status::error(bad,
+                           "wgan_gp: unet, schedule, normalization, standardization and spread_anchor must be "
+                           "absent");
     Status st = check_gan(g);
     if (!st) return st;
     return finish(g, checksum, out);
@@ -284,6 +286,25 @@ Status load_generator(const void* data, std::size_t size, GeneratorInfo* out) {
           return Status::error(bad,
                                "standardization: task %u, channel %u: expected a finite mean and a %s scale",
                                k, c, seen ? "positive" : "zero (the task was not seen)");
+      }
+    }
+  }
+  if (const fb::SpreadAnchor* a = g->spread_anchor()) {
+    const std::uint32_t K = g->tasks()->size(), C = u->state_channels();
+    const std::uint64_t n = static_cast<std::uint64_t>(K) * C;
+    if (a->within()->size() != n || a->pooled()->size() != n || a->frames()->size() != K)
+      return Status::error(bad, "spread_anchor: expected %llu spreads of each kind and %u frame counts",
+                           static_cast<unsigned long long>(n), K);
+    for (flatbuffers::uoffset_t k = 0; k < K; ++k) {
+      const std::uint32_t frames = a->frames()->Get(k), longest = g->max_trajectory_length()->Get(k);
+      if (frames > longest)
+        return Status::error(bad, "spread_anchor: task %u: fitted over %u timesteps, more than its longest "
+                                  "trajectory (%u)", k, frames, longest);
+      for (std::uint32_t c = 0; c < C; ++c) {
+        const float w = a->within()->Get(k * C + c), p = a->pooled()->Get(k * C + c);
+        if (!std::isfinite(w) || !std::isfinite(p) || w < 0 || p < 0 || (frames == 0 && (w != 0 || p != 0)))
+          return Status::error(bad, "spread_anchor: task %u, channel %u: expected finite, non-negative "
+                                    "spreads (0 for a task without a fit)", k, c);
       }
     }
   }

@@ -118,11 +118,25 @@ std::string generator_file_bytes(const RunConfig& cfg, const ModelState& state, 
       }
     standardization = fb::CreateTaskStandardization(b, b.CreateVector(mean), b.CreateVector(scale));
   }
+  flatbuffers::Offset<fb::SpreadAnchor> anchor = 0;
+  if (gen.anchors_spread()) {
+    const SpreadAnchor& a = gen.spread_anchor();
+    std::vector<float> within, pooled;  // task-major
+    std::vector<std::uint32_t> frames;
+    for (int k = 0; k < kNumTasks; ++k) {
+      for (int c = 0; c < kObsDim; ++c) {
+        within.push_back(a.within()(k, c));
+        pooled.push_back(a.pooled()(k, c));
+      }
+      frames.push_back(static_cast<std::uint32_t>(a.frames()(0, k)));
+    }
+    anchor = fb::CreateSpreadAnchor(b, b.CreateVector(within), b.CreateVector(pooled), b.CreateVector(frames));
+  }
   auto root = fb::CreateGenerator(
       b, kGeneratorSchemaVersion, b.CreateString(producer()), b.CreateString("temporal_unet"), unet, schedule,
       norm, b.CreateVector(tasks), b.CreateVector(lengths), state.optimizer_steps, training.ema.decay,
       b.CreateVector(weights), b.CreateString(run_dir), b.CreateString(cfg.method),
-      static_cast<std::uint32_t>(stage), standardization);
+      static_cast<std::uint32_t>(stage), standardization, 0, anchor);
   fb::FinishSizePrefixedGeneratorBuffer(b, root);
   return checksummed_bytes(b.GetBufferPointer(), b.GetSize());
 }

@@ -270,6 +270,15 @@ TEST_CASE("export: a t-DGR run exports its generator's EMA weights with its layo
   for (unsigned k = 0; k < 10; ++k)
     for (unsigned c = 0; c < 39; ++c) CHECK((scale->Get(k * 39 + c) > 0) == (k < 2));
   CHECK(g.root->schedule()->clip_range() == doctest::Approx(5.0));
+  // So does the spread anchor: a fit for the seen tasks, none elsewhere; a negative spread is refused.
+  REQUIRE(g.root->spread_anchor());
+  const auto* frames = g.root->spread_anchor()->frames();
+  REQUIRE(frames->size() == 10u);
+  for (unsigned k = 0; k < 10; ++k) CHECK((frames->Get(k) > 0) == (k < 2));
+  const float negative = -0.5f;
+  CHECK(generator_refusal(file, offset_in(file, g.root->spread_anchor()->within()->data() + 4), &negative,
+                          sizeof negative)
+            .find("spread_anchor: task 0, channel 4") != std::string::npos);
   // Well-formed but wrong: a seen task's scale zeroed, or an unseen task given one, is refused.
   for (unsigned at : {0u * 39 + 3, 5u * 39 + 1}) {
     const float v = at < 39 ? 0.0f : 0.5f;
