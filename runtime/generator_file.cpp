@@ -220,9 +220,10 @@ Status load_generator(const void* data, std::size_t size, GeneratorInfo* out) {
                            g->architecture()->c_str());
     if (!g->gan()) return Status::error(bad, "gan: missing (architecture wgan_gp)");
     if (g->unet() || g->schedule() || g->standardization() || g->normalization() || g->spread_anchor())
-      return Status::error(bad,
-                           "wgan_gp: unet, schedule, normalization, standardization and spread_anchor must be "
-                           "absent");
+      return Status::error(
+          bad,
+          "wgan_gp: unet, schedule, normalization, standardization and spread_anchor must be "
+          "absent");
     Status st = check_gan(g);
     if (!st) return st;
     return finish(g, checksum, out);
@@ -298,13 +299,17 @@ Status load_generator(const void* data, std::size_t size, GeneratorInfo* out) {
     for (flatbuffers::uoffset_t k = 0; k < K; ++k) {
       const std::uint32_t frames = a->frames()->Get(k), longest = g->max_trajectory_length()->Get(k);
       if (frames > longest)
-        return Status::error(bad, "spread_anchor: task %u: fitted over %u timesteps, more than its longest "
-                                  "trajectory (%u)", k, frames, longest);
+        return Status::error(bad,
+                             "spread_anchor: task %u: fitted over %u timesteps, more than its longest "
+                             "trajectory (%u)",
+                             k, frames, longest);
       for (std::uint32_t c = 0; c < C; ++c) {
         const float w = a->within()->Get(k * C + c), p = a->pooled()->Get(k * C + c);
         if (!std::isfinite(w) || !std::isfinite(p) || w < 0 || p < 0 || (frames == 0 && (w != 0 || p != 0)))
-          return Status::error(bad, "spread_anchor: task %u, channel %u: expected finite, non-negative "
-                                    "spreads (0 for a task without a fit)", k, c);
+          return Status::error(bad,
+                               "spread_anchor: task %u, channel %u: expected finite, non-negative "
+                               "spreads (0 for a task without a fit)",
+                               k, c);
       }
     }
   }

@@ -130,7 +130,8 @@ std::string generator_file_bytes(const RunConfig& cfg, const ModelState& state, 
       }
       frames.push_back(static_cast<std::uint32_t>(a.frames()(0, k)));
     }
-    anchor = fb::CreateSpreadAnchor(b, b.CreateVector(within), b.CreateVector(pooled), b.CreateVector(frames));
+    anchor =
+        fb::CreateSpreadAnchor(b, b.CreateVector(within), b.CreateVector(pooled), b.CreateVector(frames));
   }
   auto root = fb::CreateGenerator(
       b, kGeneratorSchemaVersion, b.CreateString(producer()), b.CreateString("temporal_unet"), unet, schedule,

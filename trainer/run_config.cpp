@@ -41,7 +41,8 @@ using P = Prediction;
 using WN = WindowNorm;
 using RS = ReplaySpread;
 constexpr PresetRow kPresets[] = {
-    {"smoke", 4, 1, 1, 2, LR::Cosine, "tiny", 20, 20, 8, 1e-3, Sampler::DDIM, 4, P::X0, WN::Task, RS::Anchor, 16},
+    {"smoke", 4, 1, 1, 2, LR::Cosine, "tiny", 20, 20, 8, 1e-3, Sampler::DDIM, 4, P::X0, WN::Task, RS::Anchor,
+     16},
     {"quick", 100, 5, 5, 20, LR::Cosine, "small", 1000, 2000, 32, 3e-4, Sampler::DDIM, 20, P::X0, WN::Task,
      RS::Anchor, 1},
     {"default", 100, 30, 30, 100, LR::Cosine, "small", 8000, 12000, 32, 6e-4, Sampler::DDIM, 50, P::X0,

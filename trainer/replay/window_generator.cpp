@@ -243,11 +243,10 @@ void WindowGenerator::load_state(const ModelState& s, const std::string& source)
   const nn::ParamList<float> params = net_->params();
   const size_t expected = params.size() + 1 + (cfg_.standardize ? 2 : 0) + (cfg_.anchor_spread ? 3 : 0);
   if (s.buffers.size() != expected)
-    throw std::runtime_error(where + ": buffers: expected " + std::to_string(expected) +
-                             " tensors (EMA weights, lengths" +
-                             (cfg_.standardize ? ", standardisation" : "") +
-                             (cfg_.anchor_spread ? ", spread anchor" : "") + "), found " +
-                             std::to_string(s.buffers.size()));
+    throw std::runtime_error(
+        where + ": buffers: expected " + std::to_string(expected) + " tensors (EMA weights, lengths" +
+        (cfg_.standardize ? ", standardisation" : "") + (cfg_.anchor_spread ? ", spread anchor" : "") +
+        "), found " + std::to_string(s.buffers.size()));
   for (size_t i = 0; i < params.size(); ++i) {
     if (s.buffers[i].name != "ema/" + params[i]->name)
       throw std::runtime_error(where + ": buffer " + std::to_string(i) + ": expected 'ema/" +
