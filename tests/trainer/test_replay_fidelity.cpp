@@ -116,23 +116,41 @@ TEST_CASE("task standardiser: fitted once per task from real states, decode inve
   CHECK_THROWS_WITH(st.set(st.mean(), bad_scale, "ckpt"), doctest::Contains("task 1, channel 3"));
 }
 
-TEST_CASE("window generator: standardised windows train, sample in raw units and round-trip") {
-  const Dataset& ds = demos(1);
+namespace {
+// A tiny standardising generator's training settings, and the generator fitted to every trajectory of
+// demos(1) and trained for 4 steps; a 4-step DDIM sampler.
+GeneratorTraining tiny_training(bool anchor_spread) {
   GeneratorTraining gt;
   gt.diffusion.timesteps = 50;
   gt.diffusion.clip_range = 5;
   gt.batch_size = 8;
   gt.standardize = true;
+  gt.anchor_spread = anchor_spread;
+  return gt;
+}
+WindowGenerator trained_tiny(const GeneratorTraining& gt) {
+  const Dataset& ds = demos(1);
   WindowGenerator g = make_unet_generator("tiny", 16, true, gt, 3);
   std::vector<int> all(ds.trajectories.size());
   for (size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
   g.record_real(ds, all);
-  CHECK(g.standardizer().fitted(kPushWall));
   g.train(make_windows(ds, all, 16), 4, 11, nullptr);
+  return g;
+}
+diffusion::SampleOptions ddim4() {
   diffusion::SampleOptions so;
   so.sampler = diffusion::Sampler::DDIM;
   so.ddim_steps = 4;
   so.seed = 9;
+  return so;
+}
+}  // namespace
+
+TEST_CASE("window generator: standardised windows train, sample in raw units and round-trip") {
+  const GeneratorTraining gt = tiny_training(false);
+  WindowGenerator g = trained_tiny(gt);
+  CHECK(g.standardizer().fitted(kPushWall));
+  const diffusion::SampleOptions so = ddim4();
   const WindowSet a = g.sample({kPushWall, 6}, {0, 8}, so);
   // decoded: within 5 scales of the task's mean
   for (int c = 0; c < kObsDim; ++c)
@@ -245,33 +263,16 @@ TEST_CASE("spread anchor: a shrunk replay gets the data's variety back, a mean w
 }
 
 TEST_CASE("window generator: an anchoring generator rescales its samples and round-trips its anchor") {
-  const Dataset& ds = demos(1);
-  GeneratorTraining gt;
-  gt.diffusion.timesteps = 50;
-  gt.diffusion.clip_range = 5;
-  gt.batch_size = 8;
-  gt.standardize = true;
-  gt.anchor_spread = true;
-  WindowGenerator g = make_unet_generator("tiny", 16, true, gt, 3);
-  std::vector<int> all(ds.trajectories.size());
-  for (size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
-  g.record_real(ds, all);
+  const GeneratorTraining gt = tiny_training(true);
+  WindowGenerator g = trained_tiny(gt);
   CHECK(g.spread_anchor().fitted(kPushWall));
   CHECK(g.spread_anchor().fitted(6));
-  g.train(make_windows(ds, all, 16), 4, 11, nullptr);
-  diffusion::SampleOptions so;
-  so.sampler = diffusion::Sampler::DDIM;
-  so.ddim_steps = 4;
-  so.seed = 9;
+  const diffusion::SampleOptions so = ddim4();
   const std::vector<int> tasks(8, kPushWall);
   const std::vector<double> starts(8, 0.0);
   const WindowSet a = g.sample(tasks, starts, so);
-  // the same noise without the anchor: the anchor's own arithmetic on that set
-  GeneratorTraining free = gt;
-  free.anchor_spread = false;
-  WindowGenerator f = make_unet_generator("tiny", 16, true, free, 3);
-  f.record_real(ds, all);
-  f.train(make_windows(ds, all, 16), 4, 11, nullptr);
+  // the same net and noise without the anchor: the anchor's own arithmetic on that set
+  WindowGenerator f = trained_tiny(tiny_training(false));
   WindowSet b = f.sample(tasks, starts, so);
   CHECK_FALSE((a.x.array() == b.x.array()).all());
   g.spread_anchor().apply(b, true);
