@@ -16,7 +16,9 @@ commit="$("$src" --version | awk '$1 == "commit" {print $2}')"
 bin="runs/bin/$commit/tdgr"
 if [ ! -x "$bin" ]; then
   mkdir -p "runs/bin/$commit"
-  cp "$src" "$bin.tmp.$$" && mv -f "$bin.tmp.$$" "$bin"  # several runs may pin at once
+  # Several runs may pin at once: the first link wins and nobody replaces a file another run is
+  # executing (a replaced one shows as "(deleted)", unhashed, in that run's metrics.json "binary").
+  cp "$src" "$bin.tmp.$$" && { ln "$bin.tmp.$$" "$bin" 2>/dev/null || true; } && rm -f "$bin.tmp.$$"
 fi
 if [ -f "$out/metrics.json" ] && grep -q '"complete": *true' "$out/metrics.json"; then
   echo "$out: complete"
