@@ -59,7 +59,7 @@ double evaluate_rate(Learner& l, int task, int episodes) {
 
 int main(int argc, char** argv) {
   std::string data_path, task_name = "push-wall", steps_arg = "4000,8000,16000", unet = "small",
-                         samplers_arg = "ddim:50", prediction = "x0", window_norm = "task";
+                         samplers_arg = "ddim:50", prediction = "x0", window_norm = "task", spread = "free";
   double lr = 6e-4, ratio = 1.0;
   int epochs = 30, episodes = 50;
   bool dgr = false;
@@ -79,11 +79,14 @@ int main(int argc, char** argv) {
   app.add_option("--ratio", ratio, "generated states per real one")->check(kPositive);
   app.add_option("--prediction", prediction, "epsilon | x0 | v");
   app.add_option("--window-norm", window_norm, "task | none");
+  // free by default: the generator's own samples, as every table made before the option
+  app.add_option("--replay-spread", spread, "anchor | free (replay/spread_anchor.hpp)");
   if (const int code = parse_bench_flags(app, argc, argv); code >= 0) return code;
   try {
     const Dataset ds = load_dataset(data_path);
     if (window_norm != "task" && window_norm != "none")
       throw std::runtime_error("--window-norm: expected task or none, found '" + window_norm + "'");
+    const bool anchor = parse_choice<ReplaySpread>(spread) == ReplaySpread::Anchor;
     const Dataset held_out = collect_held_out(1, kFidelityHeldOutPerTask, 2);
     for (const std::string& name : split(task_name)) {
       const TaskEntry* entry = find_task(name);
@@ -105,10 +108,11 @@ int main(int argc, char** argv) {
           name.c_str(), trajs.size(), static_cast<long long>(real.size()), epochs, now() - t0,
           100 * teacher_rate);
       std::printf(
-          "generator: %s U-net %s, %s prediction, windows %s, lr %g, batch 32; students learn %.1f generated "
+          "generator: %s U-net %s, %s prediction, windows %s, spread %s, lr %g, batch 32; students learn "
+          "%.1f generated "
           "states per real pair, labelled by the teacher, for %d epochs; %d evaluation episodes\n",
           dgr ? "DGR" : "t-DGR", unet.c_str(), prediction.c_str(),
-          window_norm == "task" ? "standardised" : "raw", lr, ratio, epochs, episodes);
+          window_norm == "task" ? "standardised" : "raw", spread.c_str(), lr, ratio, epochs, episodes);
       std::printf("%8s %10s %9s %12s %10s %8s %15s %15s %8s %10s %9s\n", "steps", "gen loss", "sampler",
                   "evals/win", "sample s", "spread", "cover (floor)", "prec (floor)", "ch dist", "student %",
                   "teacher %");
@@ -117,6 +121,7 @@ int main(int argc, char** argv) {
       gt.lr = lr;
       gt.diffusion.prediction = parse_choice<Prediction>(prediction);
       gt.standardize = window_norm == "task";
+      gt.anchor_spread = anchor;
       if (gt.standardize) gt.diffusion.clip_range = kStandardizedClipRange;
       WindowGenerator gen = make_unet_generator(unet, 16, !dgr, gt, 3);
       gen.record_real(ds, trajs);
