@@ -38,7 +38,8 @@ if want multitask; then
 fi
 if want tdgr; then
   for s in ${SEEDS:-1 2 3}; do
-    scripts/experiment.sh runs/tdgr20-s$s --method tdgr --seed "$s" $D
+    # made before the spread anchor: --replay-spread free is what their binary did
+    scripts/experiment.sh runs/tdgr20-s$s --method tdgr --seed "$s" $D --replay-spread free
     runtime_check runs/tdgr20-s$s
   done
 fi
@@ -46,7 +47,7 @@ if [ "$step" = fresh ]; then
   fresh=runs/cw10-r3-fresh.tdgrd
   [ -f "$fresh" ] || "$tdgr" collect --out "$fresh" --per-task 100 --seed 1 --reset-obs fresh
   for s in ${SEEDS:-1}; do
-    scripts/experiment.sh runs/tdgr20fresh-s$s --method tdgr --seed "$s" --reset-obs fresh \
+    scripts/experiment.sh runs/tdgr20fresh-s$s --method tdgr --seed "$s" --reset-obs fresh --replay-spread free \
       --data "$fresh" --preset default --benchmark cw10
     runtime_check runs/tdgr20fresh-s$s
   done
